@@ -1,0 +1,33 @@
+//! The batched environment interface and its implementations. The CPU backend is the reference;
+//! a GPU backend implements the same interface over the same struct-of-arrays layout.
+
+pub mod cpu;
+pub mod layout;
+
+pub use cpu::CpuBackend;
+pub use layout::{EpisodeEnds, StepOutputs};
+
+use crate::env::ObsLayout;
+use crate::math::Real;
+
+/// N environments stepped in lockstep.
+///
+/// Shape contracts: `actions` is `(n_envs, dof)` row-major; every output in [`StepOutputs`] is
+/// described there.
+pub trait EnvBackend {
+    /// Number of environments.
+    fn n_envs(&self) -> usize;
+    /// The observation layout.
+    fn layout(&self) -> ObsLayout;
+    /// Uses these workspace points (indices) for auto-resets from now on (curriculum changes).
+    fn set_reset_points(&mut self, indices: &[u32]);
+    /// Starts a fresh episode in every environment from the reset points.
+    fn reset(&mut self);
+    /// Starts env i's episode at workspace point `starts[i]` with the target taken from point
+    /// `targets[i]` (both `(n_envs,)`); used for the fixed test episodes.
+    fn reset_to(&mut self, starts: &[u32], targets: &[u32]);
+    /// Advances every environment one control step; finished ones auto-reset.
+    fn step(&mut self, actions: &[Real]);
+    /// The outputs of the last `reset`/`step`.
+    fn outputs(&self) -> &StepOutputs;
+}

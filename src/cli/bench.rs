@@ -1,0 +1,87 @@
+//! `reachrl bench`: kinematics and environment-step throughput on the CPU.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Duration;
+
+use super::common::{maybe_json, WorkspaceArgs};
+use crate::bench::{env_step_throughput, kinematics_throughput, Throughput};
+use crate::env::Task;
+use crate::error::{Error, Result};
+use crate::report::table::Table;
+use crate::robot::load_robot;
+
+/// Arguments of `reachrl bench`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The robot to measure.
+    #[arg(long, default_value = "panda")]
+    robot: String,
+    /// Environment counts, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,100,1000,10000")]
+    envs: Vec<usize>,
+    /// Thread counts, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,2")]
+    threads: Vec<usize>,
+    /// Tasks, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "reach,pose")]
+    tasks: Vec<Task>,
+    /// Seconds each cell runs for.
+    #[arg(long, default_value_t = 1.0)]
+    seconds: f64,
+    #[command(flatten)]
+    ws: WorkspaceArgs,
+    /// Also write the figures as JSON.
+    #[arg(long)]
+    json: Option<PathBuf>,
+}
+
+/// Measures and prints the table.
+pub fn run(a: Args) -> Result<()> {
+    if a.envs.contains(&0) || a.threads.contains(&0) {
+        return Err(Error::InvalidValue {
+            what: "--envs/--threads".into(),
+            value: "0".into(),
+            valid: "counts of 1 or more".into(),
+        });
+    }
+    if !(a.seconds.is_finite() && a.seconds > 0.0) {
+        return Err(Error::InvalidValue {
+            what: "--seconds".into(),
+            value: a.seconds.to_string(),
+            valid: "a number > 0".into(),
+        });
+    }
+    let robot = load_robot(&a.robot)?;
+    let (ws, _, _) = a.ws.load(&robot)?;
+    let ws = Arc::new(ws);
+    let min_time = Duration::from_secs_f64(a.seconds);
+    let mut results: Vec<Throughput> = Vec::new();
+    for &task in &a.tasks {
+        for &n in &a.envs {
+            for &th in &a.threads {
+                results.push(kinematics_throughput(&robot.chain, &ws, task, n, th, min_time));
+                results.push(env_step_throughput(&robot.chain, &ws, task, n, th, min_time));
+            }
+        }
+    }
+    println!(
+        "robot {} ({} joints), CPU backend, {} logical CPUs",
+        robot.chain.name,
+        robot.chain.dof(),
+        std::thread::available_parallelism().map_or(0, |n| n.get())
+    );
+    let mut t = Table::new(["measure", "task", "envs", "threads", "env-steps/s", "ns/step·thread"]);
+    for r in &results {
+        t.row([
+            r.what.clone(),
+            format!("{:?}", r.task).to_lowercase(),
+            r.n_envs.to_string(),
+            r.threads.to_string(),
+            format!("{:.0}", r.steps_per_s),
+            format!("{:.0}", r.ns_per_step_per_thread),
+        ]);
+    }
+    print!("{}", t.markdown());
+    maybe_json(a.json.as_deref(), &results)
+}

@@ -1,0 +1,57 @@
+//! Pieces several subcommands share: robot selection, workspace loading, JSON output.
+
+use std::path::{Path, PathBuf};
+
+use crate::error::Result;
+use crate::io::cache_dir::cache_dir;
+use crate::robot::{load_robot, shipped, Robot};
+use crate::workspace::cache::{load_or_sample, CacheStatus};
+use crate::workspace::{Workspace, WorkspaceSpec};
+
+/// The robots `--robot` names: `all` expands to the shipped robots.
+pub fn robots(spec: &str) -> Result<Vec<Robot>> {
+    if spec == "all" {
+        shipped::SHIPPED.iter().map(|r| load_robot(r.name)).collect()
+    } else {
+        Ok(vec![load_robot(spec)?])
+    }
+}
+
+/// Workspace sampling options.
+#[derive(Debug, Clone, clap::Args)]
+pub struct WorkspaceArgs {
+    /// Joint vectors sampled per robot.
+    #[arg(long, default_value_t = 200_000, value_parser = clap::value_parser!(u32).range(1000..))]
+    pub samples: u32,
+    /// Seed of the workspace draw.
+    #[arg(long, default_value_t = 0)]
+    pub workspace_seed: u32,
+    /// Cache directory (default: $REACHRL_CACHE_DIR, $XDG_CACHE_HOME/reachrl or ~/.cache/reachrl).
+    #[arg(long)]
+    pub cache_dir: Option<PathBuf>,
+}
+
+impl WorkspaceArgs {
+    /// The sampling spec for `robot`.
+    pub fn spec(&self, robot: &Robot) -> WorkspaceSpec {
+        let z = robot.config.workspace_z;
+        let mut spec = WorkspaceSpec::new([z[0] as f32, z[1] as f32]);
+        spec.samples = self.samples;
+        spec.seed = self.workspace_seed;
+        spec
+    }
+
+    /// The workspace of `robot`, from the cache when possible.
+    pub fn load(&self, robot: &Robot) -> Result<(Workspace, CacheStatus, PathBuf)> {
+        load_or_sample(&robot.chain, &self.spec(robot), &cache_dir(self.cache_dir.as_ref()))
+    }
+}
+
+/// Writes `value` to `path` when `--json` was given, and says so.
+pub fn maybe_json<T: serde::Serialize>(path: Option<&Path>, value: &T) -> Result<()> {
+    if let Some(p) = path {
+        crate::io::json::write_json(p, value)?;
+        eprintln!("wrote {}", p.display());
+    }
+    Ok(())
+}

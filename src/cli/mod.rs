@@ -1,0 +1,48 @@
+//! Command-line interface: one file per subcommand; `main.rs` only parses and dispatches.
+
+mod bench;
+mod common;
+mod eval;
+mod fk;
+mod robot;
+mod workspace;
+
+use clap::{Parser, Subcommand};
+
+use crate::error::Result;
+
+/// reachrl — trains robot arms to reach positions and poses in large workspaces
+/// (damped-least-squares control + PPO), thousands of environments at once.
+#[derive(Debug, Parser)]
+#[command(name = "reachrl", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Print a robot's kinematic chain: joints, types, limits, links.
+    Robot(robot::Args),
+    /// Forward kinematics and Jacobian at one configuration.
+    Fk(fk::Args),
+    /// Sample a robot's workspace, print its regions and draw them.
+    Workspace(workspace::Args),
+    /// Evaluate an agent on the fixed test episodes.
+    Eval(eval::Args),
+    /// Measure kinematics and environment-step throughput.
+    Bench(bench::Args),
+}
+
+impl Cli {
+    /// Runs the parsed command.
+    pub fn run(self) -> Result<()> {
+        match self.command {
+            Command::Robot(a) => robot::run(a),
+            Command::Fk(a) => fk::run(a),
+            Command::Workspace(a) => workspace::run(a),
+            Command::Eval(a) => eval::run(a),
+            Command::Bench(a) => bench::run(a),
+        }
+    }
+}

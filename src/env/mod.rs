@@ -1,0 +1,13 @@
+//! The reaching and pose tasks as per-environment functions (observation, reward, command,
+//! integration, reset), shared by every backend. Batching lives in [`crate::backend`].
+
+pub mod integrate;
+pub mod measure;
+pub mod observation;
+pub mod params;
+pub mod reward;
+
+pub use measure::{measure, Measure};
+pub use observation::ObsLayout;
+pub use params::{Control, EnvParams, RewardWeights, Task};
+pub use reward::RewardTerms;

@@ -1,0 +1,75 @@
+//! The observation vector `s = [q, qd, dx, S, qd_pinv, dq]` (SPEC §2) and its layout.
+//!
+//! Order and length, for a chain of n joints:
+//! | slice | length | content |
+//! |---|---|---|
+//! | q | n | joint positions (continuous joints wrapped to [−π, π)) |
+//! | qd | n | actual joint velocities of the last step |
+//! | dx | 3 | position error `x_target − x_ee` (m, base frame) |
+//! | S | 1 | 1 if ‖dx‖ < success radius, else 0 |
+//! | qd_pinv | n | DLS velocity (hybrid and pinv control only) |
+//! | dq | 4 | `q_cur ⊗ q_target⁻¹` as (w, x, y, z), w ≥ 0 (pose task only) |
+
+use super::measure::Measure;
+use super::params::{Control, EnvParams, Task};
+use crate::math::Real;
+
+/// Where each part of the observation sits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ObsLayout {
+    /// Joints n.
+    pub dof: usize,
+    /// Whether `qd_pinv` is included.
+    pub with_pinv: bool,
+    /// Whether `dq` is included.
+    pub with_orientation: bool,
+}
+
+impl ObsLayout {
+    /// The layout for a chain of `dof` joints under `params`.
+    pub fn new(dof: usize, params: &EnvParams) -> Self {
+        ObsLayout { dof, with_pinv: params.control != Control::Pure, with_orientation: params.task == Task::Pose }
+    }
+
+    /// Observation length.
+    pub fn dim(&self) -> usize {
+        2 * self.dof + 4 + if self.with_pinv { self.dof } else { 0 } + if self.with_orientation { 4 } else { 0 }
+    }
+
+    /// Writes the observation for one environment into `out` (len = `dim()`).
+    #[inline]
+    pub fn write(&self, q: &[Real], qd: &[Real], m: &Measure, success_radius: Real, out: &mut [Real]) {
+        let n = self.dof;
+        out[..n].copy_from_slice(&q[..n]);
+        out[n..2 * n].copy_from_slice(&qd[..n]);
+        out[2 * n] = m.dx.x;
+        out[2 * n + 1] = m.dx.y;
+        out[2 * n + 2] = m.dx.z;
+        out[2 * n + 3] = if m.dx.length() < success_radius { 1.0 } else { 0.0 };
+        let mut o = 2 * n + 4;
+        if self.with_pinv {
+            out[o..o + n].copy_from_slice(&m.qd_pinv[..n]);
+            o += n;
+        }
+        if self.with_orientation {
+            out[o] = m.dq.w;
+            out[o + 1] = m.dq.x;
+            out[o + 2] = m.dq.y;
+            out[o + 3] = m.dq.z;
+        }
+    }
+
+    /// Names of each entry, for logs and exported models.
+    pub fn names(&self, joints: &[String]) -> Vec<String> {
+        let mut v: Vec<String> = joints.iter().map(|j| format!("q/{j}")).collect();
+        v.extend(joints.iter().map(|j| format!("qd/{j}")));
+        v.extend(["dx/x", "dx/y", "dx/z", "success"].map(String::from));
+        if self.with_pinv {
+            v.extend(joints.iter().map(|j| format!("qd_pinv/{j}")));
+        }
+        if self.with_orientation {
+            v.extend(["dq/w", "dq/x", "dq/y", "dq/z"].map(String::from));
+        }
+        v
+    }
+}

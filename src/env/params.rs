@@ -1,0 +1,87 @@
+//! Task and environment parameters (SPEC §1–2), with the thesis values as defaults.
+
+use serde::{Deserialize, Serialize};
+
+use crate::math::Real;
+
+/// What the end-effector must reach.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Task {
+    /// A 3D position; DLS uses the 3×n position Jacobian.
+    Reach,
+    /// A full 6D pose; DLS uses the 6×n Jacobian with a rotation-vector error.
+    Pose,
+}
+
+/// How the commanded joint velocity is formed from the DLS velocity and the action.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Control {
+    /// `qd_cmd = a` (agents 1–2).
+    Pure,
+    /// `qd_cmd = qd_pinv + a` (agents 3–4).
+    Hybrid,
+    /// `qd_cmd = qd_pinv`; actions are ignored (agent 5).
+    Pinv,
+}
+
+/// Reward coefficients of `r = exp(−λ_pos‖dx‖²) − λ_vel‖qd‖/(1+‖dx‖) − λ_coll·c + exp(−λ_ori·β²)`.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RewardWeights {
+    /// λ_pos (1/m²).
+    pub position: Real,
+    /// λ_vel (s/rad).
+    pub velocity: Real,
+    /// λ_ori (1/rad²); the term is dropped for the reach task.
+    pub orientation: Real,
+    /// λ_coll; the term is dropped when collisions are ignored.
+    pub collision: Real,
+}
+
+impl Default for RewardWeights {
+    fn default() -> Self {
+        RewardWeights { position: 100.0, velocity: 0.1, orientation: 50.0, collision: 10.0 }
+    }
+}
+
+/// Everything the per-environment step needs besides the chain.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+pub struct EnvParams {
+    /// Reach or pose.
+    pub task: Task,
+    /// How actions combine with the DLS velocity.
+    pub control: Control,
+    /// Control period (s).
+    pub dt: Real,
+    /// DLS damping k.
+    pub damping: Real,
+    /// Task-space gain K (1/s): DLS tracks `v = K·e`.
+    pub gain: Real,
+    /// Steps per episode before truncation.
+    pub episode_len: u32,
+    /// Radius (m) of the success flag S in the observation.
+    pub success_radius: Real,
+    /// Reward coefficients.
+    pub reward: RewardWeights,
+    /// Whether self-collisions are penalised and end episodes.
+    pub collisions: bool,
+}
+
+impl EnvParams {
+    /// The thesis defaults for a task and control mode.
+    pub fn new(task: Task, control: Control) -> Self {
+        EnvParams {
+            task,
+            control,
+            dt: 0.01,
+            damping: 0.05,
+            gain: 1.0,
+            episode_len: 1000,
+            success_radius: 0.01,
+            reward: RewardWeights::default(),
+            collisions: false,
+        }
+    }
+}

@@ -1,0 +1,77 @@
+//! The metrics of SPEC §6, taken at the last step of each episode.
+
+use serde::Serialize;
+
+/// Evaluation figures over a set of episodes.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct Metrics {
+    /// Episodes evaluated.
+    pub episodes: usize,
+    /// Mean final distance (cm).
+    pub mae_cm: f64,
+    /// Root mean square final distance (cm).
+    pub rmse_cm: f64,
+    /// Share with final distance < 1 cm.
+    pub sr_1cm: f64,
+    /// Share with final distance < 5 cm.
+    pub sr_5cm: f64,
+    /// Mean final joint-velocity norm (rad/s).
+    pub mjv: f64,
+    /// Share with distance < 10 cm and angle < 30° (pose task).
+    pub sr_10cm30: Option<f64>,
+    /// Share with distance < 5 cm and angle < 10° (pose task).
+    pub sr_5cm10: Option<f64>,
+    /// Share of episodes that ended in a self-collision (collision-aware runs).
+    pub collision_rate: Option<f64>,
+}
+
+impl Metrics {
+    /// Metrics from final distances (m), joint speeds (rad/s), angles (rad) and collision flags;
+    /// `pose` adds the orientation success rates, `collisions` the collision rate.
+    pub fn from_finals(
+        distance: &[f32],
+        speed: &[f32],
+        angle: &[f32],
+        collided: &[bool],
+        pose: bool,
+        collisions: bool,
+    ) -> Self {
+        let n = distance.len().max(1) as f64;
+        let share = |f: &dyn Fn(usize) -> bool| (0..distance.len()).filter(|&i| f(i)).count() as f64 / n;
+        let d = |i: usize| distance[i] as f64;
+        let deg = |i: usize| (angle[i] as f64).to_degrees();
+        Metrics {
+            episodes: distance.len(),
+            mae_cm: 100.0 * (0..distance.len()).map(d).sum::<f64>() / n,
+            rmse_cm: 100.0 * ((0..distance.len()).map(|i| d(i) * d(i)).sum::<f64>() / n).sqrt(),
+            sr_1cm: share(&|i| d(i) < 0.01),
+            sr_5cm: share(&|i| d(i) < 0.05),
+            mjv: speed.iter().map(|&s| s as f64).sum::<f64>() / n,
+            sr_10cm30: pose.then(|| share(&|i| d(i) < 0.10 && deg(i) < 30.0)),
+            sr_5cm10: pose.then(|| share(&|i| d(i) < 0.05 && deg(i) < 10.0)),
+            collision_rate: collisions.then(|| share(&|i| collided[i])),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hand_computed_metrics() {
+        let dist = [0.005, 0.03, 0.2, 0.0];
+        let speed = [0.1, 0.2, 0.3, 0.4];
+        let angle = [0.1f32.to_radians(), 20f32.to_radians(), 5f32.to_radians(), 40f32.to_radians()];
+        let m = Metrics::from_finals(&dist, &speed, &angle, &[false, true, false, false], true, true);
+        assert!((m.mae_cm - 100.0 * 0.235 / 4.0).abs() < 1e-6);
+        let rmse = 100.0 * ((0.005f64.powi(2) + 0.03f64.powi(2) + 0.2f64.powi(2)) / 4.0).sqrt();
+        assert!((m.rmse_cm - rmse).abs() < 1e-4);
+        assert_eq!(m.sr_1cm, 0.5);
+        assert_eq!(m.sr_5cm, 0.75);
+        assert!((m.mjv - 0.25).abs() < 1e-6);
+        assert_eq!(m.sr_10cm30, Some(0.5)); // episodes 0 and 1
+        assert_eq!(m.sr_5cm10, Some(0.25)); // episode 0
+        assert_eq!(m.collision_rate, Some(0.25));
+    }
+}

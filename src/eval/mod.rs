@@ -1,0 +1,9 @@
+//! Evaluation on the fixed test episodes (SPEC §6): the episodes, the metrics, the runner.
+
+pub mod episodes;
+pub mod metrics;
+pub mod runner;
+
+pub use episodes::test_episodes;
+pub use metrics::Metrics;
+pub use runner::{evaluate, EpisodeFinals};

@@ -1,0 +1,139 @@
+//! Damped least squares: `qd = Jᵀ (J Jᵀ + k² I)⁻¹ v`, solved by Cholesky of the small symmetric
+//! positive-definite matrix (3×3 for position targets, 6×6 for poses).
+
+use super::jacobian::Jacobian;
+use crate::math::{Real, Vec3};
+
+/// Solves `a x = b` in place for symmetric positive-definite `a` (only the lower triangle is
+/// read); `b` becomes `x`. `a` is overwritten by its Cholesky factor.
+#[inline]
+pub fn cholesky_solve<const M: usize>(a: &mut [[Real; M]; M], b: &mut [Real; M]) {
+    for j in 0..M {
+        let mut d = a[j][j];
+        for k in 0..j {
+            d -= a[j][k] * a[j][k];
+        }
+        let d = d.max(Real::MIN_POSITIVE).sqrt();
+        a[j][j] = d;
+        for i in j + 1..M {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= a[i][k] * a[j][k];
+            }
+            a[i][j] = s / d;
+        }
+    }
+    for i in 0..M {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= a[i][k] * b[k];
+        }
+        b[i] = s / a[i][i];
+    }
+    for i in (0..M).rev() {
+        let mut s = b[i];
+        for k in i + 1..M {
+            s -= a[k][i] * b[k];
+        }
+        b[i] = s / a[i][i];
+    }
+}
+
+/// Joint velocities that move the end-effector position at velocity `v` (3×n DLS, damping `k`).
+/// Writes `jac.dof` values into `qd`.
+#[inline]
+pub fn dls_position(jac: &Jacobian, k: Real, v: Vec3, qd: &mut [Real]) {
+    let n = jac.dof;
+    let mut a = [[0.0; 3]; 3];
+    for c in 0..n {
+        let l = jac.lin[c];
+        a[0][0] += l.x * l.x;
+        a[1][0] += l.y * l.x;
+        a[1][1] += l.y * l.y;
+        a[2][0] += l.z * l.x;
+        a[2][1] += l.z * l.y;
+        a[2][2] += l.z * l.z;
+    }
+    let k2 = k * k;
+    for (d, row) in a.iter_mut().enumerate() {
+        row[d] += k2;
+    }
+    let mut y = v.to_array();
+    cholesky_solve(&mut a, &mut y);
+    let y = Vec3::from_array(y);
+    for c in 0..n {
+        qd[c] = jac.lin[c].dot(y);
+    }
+}
+
+/// Joint velocities for end-effector twist (`v_lin`, `v_ang`) (6×n DLS, damping `k`).
+#[inline]
+pub fn dls_pose(jac: &Jacobian, k: Real, v_lin: Vec3, v_ang: Vec3, qd: &mut [Real]) {
+    let n = jac.dof;
+    let mut a = [[0.0; 6]; 6];
+    for c in 0..n {
+        let col = [jac.lin[c].x, jac.lin[c].y, jac.lin[c].z, jac.ang[c].x, jac.ang[c].y, jac.ang[c].z];
+        for i in 0..6 {
+            for j in 0..=i {
+                a[i][j] += col[i] * col[j];
+            }
+        }
+    }
+    let k2 = k * k;
+    for (d, row) in a.iter_mut().enumerate() {
+        row[d] += k2;
+    }
+    let mut y = [v_lin.x, v_lin.y, v_lin.z, v_ang.x, v_ang.y, v_ang.z];
+    cholesky_solve(&mut a, &mut y);
+    let (yl, ya) = (Vec3::new(y[0], y[1], y[2]), Vec3::new(y[3], y[4], y[5]));
+    for c in 0..n {
+        qd[c] = jac.lin[c].dot(yl) + jac.ang[c].dot(ya);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::MAX_DOF;
+
+    #[test]
+    fn cholesky_solves_hand_computed_system() {
+        // a = [[4,2,0],[2,5,1],[0,1,3]], x = [1,-1,2] → b = a x = [2, -1, 5]
+        let mut a = [[4.0, 0.0, 0.0], [2.0, 5.0, 0.0], [0.0, 1.0, 3.0]];
+        let mut b = [2.0, -1.0, 5.0];
+        cholesky_solve(&mut a, &mut b);
+        for (got, want) in b.iter().zip([1.0, -1.0, 2.0]) {
+            assert!((got - want).abs() < 1e-5, "{b:?}");
+        }
+    }
+
+    fn planar_jacobian() -> Jacobian {
+        // Two columns along x and y, one zero column.
+        let mut j = Jacobian { lin: [Vec3::ZERO; MAX_DOF], ang: [Vec3::ZERO; MAX_DOF], dof: 3 };
+        j.lin[0] = Vec3::X;
+        j.lin[1] = Vec3::Y * 2.0;
+        j.ang[2] = Vec3::Z;
+        j
+    }
+
+    #[test]
+    fn dls_position_matches_closed_form() {
+        // J Jᵀ = diag(1, 4, 0); qd_0 = vx / (1 + k²), qd_1 = 2 vy / (4 + k²).
+        let (k, v) = (0.1, Vec3::new(0.3, -0.2, 0.5));
+        let mut qd = [0.0; 3];
+        dls_position(&planar_jacobian(), k, v, &mut qd);
+        assert!((qd[0] - 0.3 / 1.01).abs() < 1e-6);
+        assert!((qd[1] - 2.0 * -0.2 / 4.01).abs() < 1e-6);
+        assert_eq!(qd[2], 0.0);
+    }
+
+    #[test]
+    fn dls_pose_matches_closed_form() {
+        let k = 0.1;
+        let mut qd = [0.0; 3];
+        dls_pose(&planar_jacobian(), k, Vec3::new(0.3, -0.2, 0.0), Vec3::new(0.0, 0.0, 0.7), &mut qd);
+        assert!((qd[0] - 0.3 / 1.01).abs() < 1e-6);
+        assert!((qd[1] - 2.0 * -0.2 / 4.01).abs() < 1e-6);
+        assert!((qd[2] - 0.7 / 1.01).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,13 @@
+//! Kinematics of the flat chain: forward kinematics, the geometric Jacobian, the damped
+//! least-squares solve and rotation errors. Small pure functions over fixed-size arrays, written
+//! so that `shaders/kinematics.wgsl` can mirror them line by line.
+
+pub mod dls;
+pub mod fk;
+pub mod jacobian;
+pub mod rotation;
+
+pub use dls::{dls_pose, dls_position};
+pub use fk::{forward, link_poses, JointFrames};
+pub use jacobian::{jacobian, Jacobian};
+pub use rotation::{orientation_difference, rotation_angle, rotation_error};

@@ -1,0 +1,26 @@
+//! reachrl: trains robot arms to reach positions and poses anywhere in a large workspace.
+//!
+//! Hybrid control: a damped-least-squares pseudo-inverse gives joint velocities and a PPO policy
+//! adds corrective ones. The data flow follows the module tree:
+//! config → [`robot`] → [`workspace`] → [`env`] (per-environment math) → [`backend`] (batched
+//! environments) → [`eval`] → [`report`].
+
+// Index loops over joints and matrix entries mirror the WGSL kernels line by line.
+#![allow(clippy::needless_range_loop)]
+
+pub mod backend;
+pub mod bench;
+pub mod cli;
+pub mod env;
+pub mod error;
+pub mod eval;
+pub mod io;
+pub mod kinematics;
+pub mod math;
+pub mod report;
+pub mod rng;
+pub mod robot;
+pub mod thesis;
+pub mod workspace;
+
+pub use error::{Error, Result};

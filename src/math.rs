@@ -1,0 +1,44 @@
+//! Scalar and vector types used everywhere, named once.
+//!
+//! The hot loop runs in `f32` on both backends (WGSL has no `f64` in the baseline), so the batched
+//! state, kinematics and rewards use [`Real`]. URDF parsing and chain construction stay in `f64`
+//! and round once when the flat chain is built.
+
+/// The scalar of the batched hot loop (CPU and GPU).
+pub type Real = f32;
+/// A 3-vector of [`Real`] (SIMD-aligned on the CPU).
+pub type Vec3 = glam::Vec3A;
+/// A 3×3 rotation matrix of [`Real`].
+pub type Mat3 = glam::Mat3A;
+/// A unit quaternion of [`Real`], stored (x, y, z, w) by glam; printed (w, x, y, z) by the CLI.
+pub type Quat = glam::Quat;
+/// A rigid transform (rotation + translation) of [`Real`].
+pub type Iso = glam::Affine3A;
+
+/// Largest number of movable joints on a chain. Fixed so that per-environment scratch arrays live
+/// on the stack (CPU) and in registers/private memory (GPU).
+pub const MAX_DOF: usize = 12;
+
+/// π as [`Real`].
+pub const PI: Real = std::f32::consts::PI;
+
+/// Wraps an angle into [-π, π).
+#[inline]
+pub fn wrap_angle(a: Real) -> Real {
+    let two_pi = 2.0 * PI;
+    a - two_pi * ((a + PI) / two_pi).floor()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_angle_maps_into_range() {
+        for &(a, want) in &[(0.0, 0.0), (PI + 0.5, -PI + 0.5), (-PI - 0.5, PI - 0.5), (7.0, 7.0 - 2.0 * PI)] {
+            let w = wrap_angle(a);
+            assert!((w - want).abs() < 1e-5, "wrap({a}) = {w}, want {want}");
+            assert!((-PI..PI).contains(&w));
+        }
+    }
+}

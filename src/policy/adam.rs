@@ -1,0 +1,64 @@
+//! Adam (Kingma & Ba 2015) with PyTorch's bias correction, over one flat parameter vector.
+
+use serde::{Deserialize, Serialize};
+
+/// Adam's moments and step count.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Adam {
+    /// Learning rate.
+    pub lr: f32,
+    /// First-moment decay β1.
+    pub beta1: f32,
+    /// Second-moment decay β2.
+    pub beta2: f32,
+    /// Denominator epsilon.
+    pub eps: f32,
+    /// Steps taken.
+    pub t: u64,
+    /// First moments.
+    pub m: Vec<f32>,
+    /// Second moments.
+    pub v: Vec<f32>,
+}
+
+impl Adam {
+    /// Adam for `n` parameters with PyTorch's defaults for the betas.
+    pub fn new(n: usize, lr: f32, eps: f32) -> Self {
+        Adam { lr, beta1: 0.9, beta2: 0.999, eps, t: 0, m: vec![0.0; n], v: vec![0.0; n] }
+    }
+
+    /// One update of `params` with gradient `g`.
+    pub fn step(&mut self, params: &mut [f32], g: &[f32]) {
+        self.t += 1;
+        let bc1 = 1.0 - (self.beta1 as f64).powi(self.t as i32);
+        let bc2 = 1.0 - (self.beta2 as f64).powi(self.t as i32);
+        let step = (self.lr as f64 / bc1) as f32;
+        let sqrt_bc2 = bc2.sqrt() as f32;
+        for i in 0..params.len() {
+            self.m[i] = self.beta1 * self.m[i] + (1.0 - self.beta1) * g[i];
+            self.v[i] = self.beta2 * self.v[i] + (1.0 - self.beta2) * g[i] * g[i];
+            let denom = self.v[i].sqrt() / sqrt_bc2 + self.eps;
+            params[i] -= step * self.m[i] / denom;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn first_step_moves_by_lr_times_sign() {
+        // After one step m̂ = g and v̂ = g², so Δ = −lr·g/(|g| + eps) ≈ −lr·sign(g).
+        let mut adam = Adam::new(2, 0.1, 1e-8);
+        let mut p = [1.0, -1.0];
+        adam.step(&mut p, &[0.5, -2.0]);
+        assert!((p[0] - 0.9).abs() < 1e-6 && (p[1] + 0.9).abs() < 1e-6, "{p:?}");
+        // Second step with the same gradient: hand-computed m, v.
+        adam.step(&mut p, &[0.5, -2.0]);
+        let m = 0.9 * 0.05 + 0.1 * 0.5; // 0.095
+        let v = 0.999 * 0.00025 + 0.001 * 0.25; // 0.00049975
+        let want = 0.9 - 0.1 / (1.0 - 0.81) * m / ((v as f64).sqrt() / (1.0 - 0.998001f64).sqrt() + 1e-8);
+        assert!((p[0] as f64 - want).abs() < 1e-5, "{} vs {want}", p[0]);
+    }
+}

@@ -1,0 +1,149 @@
+//! A tanh MLP with a linear output layer over a flat parameter slice, batched forward and
+//! backward. Weights are `(out, in)` row-major followed by the bias, layer after layer — the
+//! layout PyTorch's `nn.Linear` uses, so exported weights read the same.
+
+use super::gemm::{gemm, View};
+
+/// Layer sizes `[in, hidden..., out]` and where each layer's parameters sit.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct MlpShape {
+    /// Sizes of the input, the hidden layers and the output.
+    pub sizes: Vec<usize>,
+}
+
+impl MlpShape {
+    /// An MLP from `input` through `hidden` to `output`.
+    pub fn new(input: usize, hidden: &[usize], output: usize) -> Self {
+        let mut sizes = vec![input];
+        sizes.extend_from_slice(hidden);
+        sizes.push(output);
+        MlpShape { sizes }
+    }
+
+    /// Number of weight layers.
+    pub fn layers(&self) -> usize {
+        self.sizes.len() - 1
+    }
+
+    /// Output size.
+    pub fn output(&self) -> usize {
+        *self.sizes.last().expect("an MLP has an output")
+    }
+
+    /// Offset of layer `l`'s weights; its bias follows them.
+    pub fn offset(&self, l: usize) -> usize {
+        (0..l).map(|i| self.sizes[i + 1] * (self.sizes[i] + 1)).sum()
+    }
+
+    /// Total parameters.
+    pub fn n_params(&self) -> usize {
+        self.offset(self.layers())
+    }
+}
+
+/// Activations of one batch, kept for the backward pass.
+#[derive(Clone, Debug, Default)]
+pub struct MlpCache {
+    /// `acts[l]`: output of layer l, `(batch, sizes[l + 1])` row-major (tanh for hidden layers).
+    pub acts: Vec<Vec<f32>>,
+    /// Rows of the batch.
+    pub batch: usize,
+    /// Scratch gradients, one per layer output.
+    grads: Vec<Vec<f32>>,
+}
+
+/// Forward pass of `batch` rows of `x` `(batch, in)`; the output is `cache.acts.last()`.
+pub fn forward(shape: &MlpShape, params: &[f32], x: &[f32], batch: usize, cache: &mut MlpCache) {
+    let layers = shape.layers();
+    cache.batch = batch;
+    cache.acts.resize_with(layers, Vec::new);
+    for l in 0..layers {
+        let (n_in, n_out) = (shape.sizes[l], shape.sizes[l + 1]);
+        let off = shape.offset(l);
+        let w = View::rows(&params[off..off + n_out * n_in], n_out, n_in);
+        let bias = &params[off + n_out * n_in..off + n_out * (n_in + 1)];
+        let mut out = std::mem::take(&mut cache.acts[l]);
+        out.resize(batch * n_out, 0.0);
+        for row in out.chunks_exact_mut(n_out) {
+            row.copy_from_slice(bias);
+        }
+        let input = if l == 0 { x } else { &cache.acts[l - 1] };
+        gemm(1.0, View::rows(&input[..batch * n_in], batch, n_in), w.t(), 1.0, &mut out);
+        if l + 1 < layers {
+            out.iter_mut().for_each(|v| *v = v.tanh());
+        }
+        cache.acts[l] = out;
+    }
+}
+
+/// Backward pass: given `d_out = ∂L/∂output` `(batch, out)`, adds `∂L/∂params` into `grads`.
+pub fn backward(shape: &MlpShape, params: &[f32], x: &[f32], cache: &mut MlpCache, d_out: &[f32], grads: &mut [f32]) {
+    let layers = shape.layers();
+    let batch = cache.batch;
+    cache.grads.resize_with(layers, Vec::new);
+    let mut dz = std::mem::take(&mut cache.grads[layers - 1]);
+    dz.clear();
+    dz.extend_from_slice(&d_out[..batch * shape.output()]);
+    for l in (0..layers).rev() {
+        let (n_in, n_out) = (shape.sizes[l], shape.sizes[l + 1]);
+        let off = shape.offset(l);
+        let input = if l == 0 { &x[..batch * n_in] } else { &cache.acts[l - 1][..] };
+        let (gw, gb) = grads[off..off + n_out * (n_in + 1)].split_at_mut(n_out * n_in);
+        // dW += dZᵀ · A_prev
+        gemm(1.0, View::rows(&dz, batch, n_out).t(), View::rows(input, batch, n_in), 1.0, gw);
+        for row in dz.chunks_exact(n_out) {
+            for (g, d) in gb.iter_mut().zip(row) {
+                *g += d;
+            }
+        }
+        if l > 0 {
+            // dA_prev = dZ · W, then through tanh: dZ_prev = dA_prev ⊙ (1 − A_prev²).
+            let mut dprev = std::mem::take(&mut cache.grads[l - 1]);
+            dprev.resize(batch * n_in, 0.0);
+            let w = View::rows(&params[off..off + n_out * n_in], n_out, n_in);
+            gemm(1.0, View::rows(&dz, batch, n_out), w, 0.0, &mut dprev);
+            for (d, a) in dprev.iter_mut().zip(input) {
+                *d *= 1.0 - a * a;
+            }
+            cache.grads[l] = dz;
+            dz = dprev;
+        }
+    }
+    cache.grads[0] = dz;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::KeyedRng;
+
+    /// L = Σ c ⊙ f(x): gradients against central differences in f64-accumulated f32.
+    #[test]
+    fn gradients_match_finite_differences() {
+        let shape = MlpShape::new(5, &[8, 6], 3);
+        let rng = KeyedRng { seed: 3 };
+        let params: Vec<f32> = (0..shape.n_params()).map(|i| 0.5 * rng.normals(i as u32, 0, 0)[0]).collect();
+        let batch = 4;
+        let x: Vec<f32> = (0..batch * 5).map(|i| rng.normals(i as u32, 1, 0)[0]).collect();
+        let c: Vec<f32> = (0..batch * 3).map(|i| rng.normals(i as u32, 2, 0)[0]).collect();
+        let loss = |p: &[f32]| {
+            let mut cache = MlpCache::default();
+            forward(&shape, p, &x, batch, &mut cache);
+            cache.acts.last().unwrap().iter().zip(&c).map(|(a, b)| (*a as f64) * (*b as f64)).sum::<f64>()
+        };
+        let mut cache = MlpCache::default();
+        forward(&shape, &params, &x, batch, &mut cache);
+        let mut grads = vec![0.0; shape.n_params()];
+        backward(&shape, &params, &x, &mut cache, &c, &mut grads);
+        let h = 1e-2f32;
+        for i in 0..shape.n_params() {
+            let mut p = params.clone();
+            p[i] += h;
+            let up = loss(&p);
+            p[i] -= 2.0 * h;
+            let down = loss(&p);
+            let fd = (up - down) / (2.0 * h as f64);
+            assert!((fd - grads[i] as f64).abs() < 2e-3 * (1.0 + fd.abs()), "param {i}: fd {fd} vs {}", grads[i]);
+        }
+    }
+}

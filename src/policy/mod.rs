@@ -1,0 +1,14 @@
+//! The actor-critic policy: tanh MLPs with hand-written batched forward and backward passes on
+//! `matrixmultiply`'s SGEMM, a diagonal Gaussian head, orthogonal initialisation and Adam.
+//! No autograd framework: a 3 × 128 network needs four matrix products forward and eight back.
+
+pub mod actor_critic;
+pub mod adam;
+pub mod gaussian;
+pub mod gemm;
+pub mod init;
+pub mod mlp;
+
+pub use actor_critic::ActorCritic;
+pub use adam::Adam;
+pub use mlp::{MlpCache, MlpShape};

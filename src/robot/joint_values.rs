@@ -1,0 +1,41 @@
+//! Checking joint vectors given by users (`--q 0.1,0.2,...`, CSV rows): length, finiteness and
+//! position limits, with errors that name the joint.
+
+use super::Chain;
+use crate::error::{Error, Result};
+use crate::math::Real;
+
+/// Parses comma-separated joint values for `chain`; `what` names the input in errors.
+pub fn parse_joint_values(chain: &Chain, what: &str, text: &str) -> Result<Vec<Real>> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).filter(|s| !s.is_empty()).collect();
+    if parts.len() != chain.dof() {
+        return Err(Error::WrongLength {
+            what: what.to_owned(),
+            robot: chain.name.clone(),
+            expected: chain.dof(),
+            got: parts.len(),
+            joints: chain.joint_names(),
+        });
+    }
+    let mut q = Vec::with_capacity(parts.len());
+    for (j, s) in chain.joints.iter().zip(parts) {
+        let v: f64 = s.parse().ok().filter(|v: &f64| v.is_finite()).ok_or_else(|| Error::NotFinite {
+            what: what.to_owned(),
+            joint: j.name.clone(),
+            value: s.to_owned(),
+        })?;
+        // A small tolerance accepts limits printed with fewer digits than the URDF holds.
+        let tol = 1e-6;
+        if j.is_limited() && (v < j.lower as f64 - tol || v > j.upper as f64 + tol) {
+            return Err(Error::OutOfLimits {
+                what: what.to_owned(),
+                joint: j.name.clone(),
+                value: v,
+                lower: j.lower,
+                upper: j.upper,
+            });
+        }
+        q.push(v as Real);
+    }
+    Ok(q)
+}

@@ -1,0 +1,133 @@
+//! Loads a robot from what `--robot` names: a shipped robot, a directory holding `robot.toml`,
+//! a `robot.toml` file, or a bare URDF.
+
+use std::path::{Path, PathBuf};
+
+use super::config::RobotConfig;
+use super::mesh_path::MeshResolver;
+use super::shipped;
+use super::urdf_adapter::build_chain;
+use super::Chain;
+use crate::error::{Error, Result};
+
+/// A loaded robot: its config, its chain and the collision meshes its URDF references.
+#[derive(Clone, Debug)]
+pub struct Robot {
+    /// The robot config (given or derived for a bare URDF).
+    pub config: RobotConfig,
+    /// The flat chain from base to end-effector.
+    pub chain: Chain,
+    /// Where the URDF came from (`<embedded>/...` for shipped robots).
+    pub urdf_path: PathBuf,
+    /// Off-chain movable joints and their held values.
+    pub held_joints: Vec<(String, f64)>,
+    /// (link, resolved file) for every collision mesh of the URDF.
+    pub collision_meshes: Vec<(String, PathBuf)>,
+}
+
+/// Loads the robot `spec` names (see the module doc).
+pub fn load_robot(spec: &str) -> Result<Robot> {
+    if let Some(r) = shipped::find(spec) {
+        let cfg_path = PathBuf::from(format!("<embedded>/robots/{}/robot.toml", r.name));
+        let cfg = RobotConfig::from_toml(r.config, &cfg_path)?;
+        let urdf_path = PathBuf::from(format!("<embedded>/robots/{}", r.name)).join(&cfg.urdf);
+        return from_urdf_text(r.urdf, &urdf_path, cfg, None);
+    }
+    let p = Path::new(spec);
+    if p.is_dir() {
+        return from_config_file(&p.join("robot.toml"));
+    }
+    if p.is_file() {
+        return match p.extension().and_then(|e| e.to_str()) {
+            Some("toml") => from_config_file(p),
+            _ => from_bare_urdf(p),
+        };
+    }
+    Err(Error::UnknownRobot { name: spec.to_owned(), shipped: shipped::names() })
+}
+
+fn read(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| Error::reading(path, e))
+}
+
+fn from_config_file(cfg_path: &Path) -> Result<Robot> {
+    let mut cfg = RobotConfig::from_toml(&read(cfg_path)?, cfg_path)?;
+    let dir = cfg_path.parent().unwrap_or(Path::new("."));
+    for root in cfg.package_roots.values_mut() {
+        *root = dir.join(&*root);
+    }
+    let urdf_path = dir.join(&cfg.urdf);
+    let text = read(&urdf_path)?;
+    let roots = cfg.package_roots.clone();
+    from_urdf_text(&text, &urdf_path, cfg, Some(MeshResolver::new(&urdf_path, roots)))
+}
+
+fn parse_urdf(text: &str, path: &Path) -> Result<urdf_rs::Robot> {
+    urdf_rs::read_from_string(text).map_err(|e| Error::UrdfSyntax { path: path.to_owned(), message: e.to_string() })
+}
+
+fn from_bare_urdf(urdf_path: &Path) -> Result<Robot> {
+    let text = read(urdf_path)?;
+    let parsed = parse_urdf(&text, urdf_path)?;
+    let children: std::collections::HashSet<&str> = parsed.joints.iter().map(|j| j.child.link.as_str()).collect();
+    let parents: std::collections::HashSet<&str> = parsed.joints.iter().map(|j| j.parent.link.as_str()).collect();
+    let roots: Vec<&str> = parsed.links.iter().map(|l| l.name.as_str()).filter(|n| !children.contains(n)).collect();
+    let leaves: Vec<&str> = parsed.links.iter().map(|l| l.name.as_str()).filter(|n| !parents.contains(n)).collect();
+    let (root, leaf) = match (roots.as_slice(), leaves.as_slice()) {
+        ([root], [leaf]) => (root.to_string(), leaf.to_string()),
+        _ => {
+            return Err(Error::Config {
+                path: urdf_path.to_owned(),
+                message: format!(
+                    "a bare URDF needs one root and one leaf link to pick the chain; found roots [{}] and leaves [{}]: write a robot.toml naming base_link and ee_link",
+                    roots.join(", "),
+                    leaves.join(", ")
+                ),
+            })
+        }
+    };
+    let name = urdf_path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| parsed.name.clone());
+    let cfg = RobotConfig::for_bare_urdf(name, urdf_path.to_owned(), root, leaf);
+    let resolver = MeshResolver::new(urdf_path, Default::default());
+    assemble(parsed, urdf_path, cfg, Some(resolver))
+}
+
+fn from_urdf_text(text: &str, urdf_path: &Path, cfg: RobotConfig, resolver: Option<MeshResolver>) -> Result<Robot> {
+    let parsed = parse_urdf(text, urdf_path)?;
+    assemble(parsed, urdf_path, cfg, resolver)
+}
+
+fn assemble(
+    parsed: urdf_rs::Robot,
+    urdf_path: &Path,
+    cfg: RobotConfig,
+    resolver: Option<MeshResolver>,
+) -> Result<Robot> {
+    let built = build_chain(&parsed, &cfg, urdf_path)?;
+    let mut collision_meshes = Vec::new();
+    for link in &parsed.links {
+        for c in &link.collision {
+            if let urdf_rs::Geometry::Mesh { filename, .. } = &c.geometry {
+                match &resolver {
+                    Some(r) => collision_meshes.push((link.name.clone(), r.resolve(&link.name, filename)?)),
+                    None => {
+                        return Err(Error::Config {
+                            path: urdf_path.to_owned(),
+                            message: format!(
+                                "link '{}': embedded robots cannot reference mesh '{filename}'",
+                                link.name
+                            ),
+                        })
+                    }
+                }
+            }
+        }
+    }
+    Ok(Robot {
+        config: cfg,
+        chain: built.chain,
+        urdf_path: urdf_path.to_owned(),
+        held_joints: built.held_joints,
+        collision_meshes,
+    })
+}

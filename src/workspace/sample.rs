@@ -1,0 +1,164 @@
+//! Sampling the workspace: uniform joint vectors → FK → filters → regions.
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::regions::{RegionSpec, N_REGIONS};
+use crate::error::{Error, Result};
+use crate::kinematics::{forward, JointFrames};
+use crate::math::{Quat, Real, MAX_DOF};
+use crate::rng::{unit_f32, KeyedRng, Stream};
+use crate::robot::Chain;
+
+/// How the workspace of a robot is sampled.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WorkspaceSpec {
+    /// Joint vectors drawn.
+    pub samples: u32,
+    /// Seed of the draw.
+    pub seed: u32,
+    /// Allowed end-effector height [z_min, z_max] (m).
+    pub z_range: [Real; 2],
+    /// Points closer than this to the base origin are dropped (m).
+    pub min_radius: Real,
+    /// Curriculum regions.
+    pub regions: RegionSpec,
+}
+
+impl WorkspaceSpec {
+    /// The defaults for a robot whose config gives `z_range`.
+    pub fn new(z_range: [Real; 2]) -> Self {
+        WorkspaceSpec { samples: 200_000, seed: 0, z_range, min_radius: 0.2, regions: RegionSpec::default() }
+    }
+}
+
+/// The kept points, in draw order. Point i: joints `q[i*dof..]`, end-effector position `pos[i]`
+/// and orientation `quat[i]` (x, y, z, w), and the smallest region `region[i]` (1–4) holding it.
+#[derive(Clone, Debug)]
+pub struct Workspace {
+    /// Joints per point.
+    pub dof: usize,
+    /// Joint vectors, point-major.
+    pub q: Vec<Real>,
+    /// End-effector positions.
+    pub pos: Vec<[Real; 3]>,
+    /// End-effector orientations (x, y, z, w).
+    pub quat: Vec<[Real; 4]>,
+    /// Smallest region containing each point (1-based).
+    pub region: Vec<u8>,
+    /// Counts of the draw: total, below/above the height range, inside the base sphere, behind.
+    pub rejected: Rejections,
+}
+
+/// Why drawn samples were not kept.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Rejections {
+    /// Samples drawn.
+    pub drawn: u64,
+    /// End-effector outside the height range.
+    pub height: u64,
+    /// End-effector inside the base sphere.
+    pub base_sphere: u64,
+    /// End-effector behind the robot (outside the largest region).
+    pub behind: u64,
+}
+
+/// Outcome of one draw.
+enum Draw {
+    Kept([Real; MAX_DOF], [Real; 3], [Real; 4], u8),
+    Height,
+    BaseSphere,
+    Behind,
+}
+
+/// The joint vector of draw `i` (uniform within each joint's sampling range).
+pub fn draw_joints(chain: &Chain, rng: &KeyedRng, i: u32) -> [Real; MAX_DOF] {
+    let mut q = [0.0; MAX_DOF];
+    for k in 0..chain.dof() {
+        let w = rng.words(i, 0, Stream::Workspace as u32 + (k / 4) as u32)[k % 4];
+        let (lo, hi) = chain.sample_range(k);
+        q[k] = lo + (hi - lo) * unit_f32(w);
+    }
+    q
+}
+
+fn draw(chain: &Chain, spec: &WorkspaceSpec, rng: &KeyedRng, i: u32) -> Draw {
+    let q = draw_joints(chain, rng, i);
+    let mut frames = JointFrames::default();
+    let ee = forward(chain, &q[..chain.dof()], &mut frames);
+    let p = ee.translation;
+    if !(p.z > spec.z_range[0] && p.z < spec.z_range[1]) {
+        return Draw::Height;
+    }
+    if p.length() < spec.min_radius {
+        return Draw::BaseSphere;
+    }
+    match spec.regions.region_of(p.x, p.y) {
+        None => Draw::Behind,
+        Some(r) => {
+            let quat = Quat::from_mat3a(&ee.matrix3).normalize();
+            Draw::Kept(q, p.to_array(), quat.to_array(), r)
+        }
+    }
+}
+
+impl Workspace {
+    /// Samples the workspace of `chain` (deterministic in `spec`, whatever the thread count).
+    pub fn sample(chain: &Chain, spec: &WorkspaceSpec) -> Workspace {
+        let rng = KeyedRng { seed: spec.seed };
+        let draws: Vec<Draw> = (0..spec.samples).into_par_iter().map(|i| draw(chain, spec, &rng, i)).collect();
+        let dof = chain.dof();
+        let mut ws = Workspace {
+            dof,
+            q: Vec::new(),
+            pos: Vec::new(),
+            quat: Vec::new(),
+            region: Vec::new(),
+            rejected: Rejections { drawn: spec.samples as u64, ..Default::default() },
+        };
+        for d in draws {
+            match d {
+                Draw::Kept(q, p, quat, r) => {
+                    ws.q.extend_from_slice(&q[..dof]);
+                    ws.pos.push(p);
+                    ws.quat.push(quat);
+                    ws.region.push(r);
+                }
+                Draw::Height => ws.rejected.height += 1,
+                Draw::BaseSphere => ws.rejected.base_sphere += 1,
+                Draw::Behind => ws.rejected.behind += 1,
+            }
+        }
+        ws
+    }
+
+    /// Number of kept points (the main workspace).
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// Whether no point was kept.
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    /// Joint vector of point `i`.
+    pub fn joints(&self, i: usize) -> &[Real] {
+        &self.q[i * self.dof..(i + 1) * self.dof]
+    }
+
+    /// Indices of the points in region `r` (1-based; region r contains regions 1..r).
+    pub fn region_indices(&self, r: usize) -> Vec<u32> {
+        (0..self.len() as u32).filter(|&i| (self.region[i as usize] as usize) <= r).collect()
+    }
+
+    /// Indices of region `r`, or an error naming the robot when it holds fewer than `min` points.
+    pub fn checked_region(&self, robot: &str, r: usize, min: usize) -> Result<Vec<u32>> {
+        assert!((1..=N_REGIONS).contains(&r), "region {r} out of 1..={N_REGIONS}");
+        let idx = self.region_indices(r);
+        if idx.len() < min {
+            return Err(Error::EmptyRegion { robot: robot.to_owned(), region: r, points: idx.len(), min });
+        }
+        Ok(idx)
+    }
+}
