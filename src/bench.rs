@@ -96,3 +96,79 @@ pub fn env_step_throughput(
     let (steps, elapsed) = time_loop(min_time, n_envs as u64, || env.step(&actions));
     finish("env step", task, n_envs, threads, steps, elapsed)
 }
+
+/// A synthetic rollout of `n_envs × n_steps` samples with Panda reach (hybrid) observation and
+/// action sizes, and everything the PPO update needs, built once so that only the update is timed.
+pub struct UpdateBench {
+    buf: crate::ppo::RolloutBuffer,
+    ac: crate::policy::ActorCritic,
+    adam: crate::policy::Adam,
+    updater: crate::ppo::Updater,
+    rng: crate::rng::KeyedRng,
+    pool: rayon::ThreadPool,
+}
+
+impl UpdateBench {
+    /// The rollout and networks; `epochs` passes with minibatches of `batch_size`.
+    pub fn new(n_envs: usize, n_steps: usize, epochs: usize, batch_size: usize, threads: usize) -> Self {
+        use crate::policy::{ActorCritic, Adam};
+        use crate::ppo::loss::Coefs;
+        use crate::ppo::{RolloutBuffer, Updater};
+        let (obs_dim, act_dim) = (25, 7);
+        let rng = crate::rng::KeyedRng { seed: 1 };
+        let mut buf = RolloutBuffer::new(n_steps, n_envs, obs_dim, act_dim);
+        let fill =
+            |v: &mut Vec<f32>, s: u32| v.iter_mut().enumerate().for_each(|(i, x)| *x = rng.normals(i as u32, s, 0)[0]);
+        fill(&mut buf.obs, 0);
+        fill(&mut buf.actions, 1);
+        fill(&mut buf.advantages, 2);
+        fill(&mut buf.returns, 3);
+        buf.log_probs.iter_mut().for_each(|x| *x = -8.0);
+        let ac = ActorCritic::new(obs_dim, act_dim, &[128, 128, 128], 0.0, 0);
+        let adam = Adam::new(ac.params.len(), 3e-4, 1e-5);
+        let updater = Updater::new(epochs, batch_size, Coefs { clip_range: 0.2, vf_coef: 0.5 }, 0.0, 0.5);
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
+        UpdateBench { buf, ac, adam, updater, rng, pool }
+    }
+
+    /// One update; returns its statistics.
+    pub fn run(&mut self) -> crate::ppo::LossStats {
+        crate::ppo::update(&mut self.updater, &mut self.ac, &mut self.adam, &self.buf, &self.rng, 0, &self.pool)
+    }
+}
+
+/// PPO update throughput (samples × epochs per second) and the update's wall time.
+pub fn ppo_update_throughput(
+    n_envs: usize,
+    n_steps: usize,
+    epochs: usize,
+    batch_size: usize,
+    threads: usize,
+) -> (f64, Duration) {
+    let mut b = UpdateBench::new(n_envs, n_steps, epochs, batch_size, threads);
+    let start = Instant::now();
+    let stats = b.run();
+    let elapsed = start.elapsed();
+    (stats.samples as f64 / elapsed.as_secs_f64(), elapsed)
+}
+
+/// Whole-training throughput (env steps per second, rollout and update included) of the
+/// thesis's Panda reach agent-3 settings, over `iterations` iterations in a scratch directory.
+pub fn training_throughput(
+    iterations: u32,
+    threads: usize,
+    cache: Option<&std::path::PathBuf>,
+) -> crate::Result<(f64, Duration)> {
+    use crate::config::TrainConfig;
+    use crate::train::Trainer;
+    let text = format!("name = \"bench\"\nrobot = \"panda\"\ntask = \"reach\"\nagent = 3\nthreads = {threads}\n");
+    let cfg = TrainConfig::parse(&text, std::path::Path::new("<bench>"))?;
+    let steps = (iterations as usize * cfg.rollout_len()) as f64;
+    let dir = std::env::temp_dir().join(format!("reachrl-bench-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut t = Trainer::create(cfg, &dir, cache)?;
+    let out = t.run(Some(iterations), false);
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = out?;
+    Ok((steps / out.wall_s, Duration::from_secs_f64(out.wall_s)))
+}

@@ -11,16 +11,20 @@
 pub mod backend;
 pub mod bench;
 pub mod cli;
+pub mod config;
 pub mod env;
 pub mod error;
 pub mod eval;
 pub mod io;
 pub mod kinematics;
 pub mod math;
+pub mod policy;
+pub mod ppo;
 pub mod report;
 pub mod rng;
 pub mod robot;
 pub mod thesis;
+pub mod train;
 pub mod workspace;
 
 pub use error::{Error, Result};

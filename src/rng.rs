@@ -56,6 +56,10 @@ pub enum Stream {
     Workspace = 64,
     /// The fixed test episodes.
     TestEpisodes = 96,
+    /// Minibatch permutations of the PPO update (one stream per epoch from here).
+    Minibatch = 128,
+    /// Curriculum evaluation episodes (one stream per evaluation from here).
+    CurriculumEval = 1 << 20,
 }
 
 /// A stateless generator bound to one seed: `draw(env, step, stream)` is deterministic.

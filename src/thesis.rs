@@ -26,9 +26,9 @@ pub fn workspace_row(robot: &str) -> Option<WorkspaceRow> {
     })
 }
 
-/// The thesis's Pseudo (raw pseudo-inverse) row for a robot and task, collisions ignored.
+/// A row of thesis Tables 7.1 (reach) and 7.2 (pose), collisions ignored.
 #[derive(Clone, Copy, Debug, Default, serde::Serialize)]
-pub struct PseudoRow {
+pub struct ThesisRow {
     /// Mean absolute error (cm); reach only.
     pub mae_cm: Option<f32>,
     /// SR@1cm; reach only.
@@ -43,20 +43,127 @@ pub struct PseudoRow {
     pub sr_5cm10: Option<f32>,
 }
 
-/// Table 7.1 (reach) and 7.2 (pose) Pseudo rows.
-pub fn pseudo_row(robot: &str, pose: bool) -> Option<PseudoRow> {
-    let reach =
-        |mae, sr1, sr5, mjv| PseudoRow { mae_cm: Some(mae), sr1: Some(sr1), sr5: Some(sr5), mjv, ..Default::default() };
-    let pose_row = |a, b, mjv| PseudoRow { sr_10cm30: Some(a), sr_5cm10: Some(b), mjv, ..Default::default() };
-    Some(match (robot, pose) {
-        ("panda", false) => reach(3.2, 0.845, 0.906, 0.006),
-        ("jaco7", false) => reach(0.5, 0.941, 0.973, 0.002),
-        ("jaco6", false) => reach(3.8, 0.823, 0.866, 0.006),
-        ("ur5", false) => reach(5.1, 0.77, 0.824, 0.004),
-        ("panda", true) => pose_row(0.595, 0.502, 0.148),
-        ("jaco7", true) => pose_row(0.896, 0.865, 0.055),
-        ("jaco6", true) => pose_row(0.402, 0.371, 0.612),
-        ("ur5", true) => pose_row(0.535, 0.473, 0.193),
+/// Reach rows: (MAE, SR1, SR5, MJV) for agents Pseudo, 1, 2, 3, 3/Sw, 4, 4/Sw.
+const REACH: [(&str, [[f32; 4]; 7]); 4] = [
+    (
+        "panda",
+        [
+            [3.2, 0.845, 0.906, 0.006],
+            [52.0, 0.0, 0.073, 0.077],
+            [3.1, 0.816, 0.965, 0.056],
+            [1.4, 0.858, 0.97, 0.091],
+            [0.9, 0.938, 0.97, 0.004],
+            [1.5, 0.778, 0.97, 0.065],
+            [0.8, 0.947, 0.97, 0.001],
+        ],
+    ),
+    (
+        "jaco7",
+        [
+            [0.5, 0.941, 0.973, 0.002],
+            [62.7, 0.0, 0.001, 0.043],
+            [23.2, 0.067, 0.569, 0.123],
+            [0.6, 0.877, 1.0, 0.047],
+            [0.06, 0.98, 1.0, 0.0],
+            [0.7, 0.867, 1.0, 0.052],
+            [0.06, 0.98, 1.0, 0.0],
+        ],
+    ),
+    (
+        "jaco6",
+        [
+            [3.8, 0.823, 0.866, 0.006],
+            [50.3, 0.001, 0.031, 0.034],
+            [6.8, 0.677, 0.902, 0.118],
+            [2.8, 0.748, 0.917, 0.055],
+            [2.3, 0.85, 0.921, 0.007],
+            [3.3, 0.72, 0.907, 0.044],
+            [2.8, 0.85, 0.912, 0.007],
+        ],
+    ),
+    (
+        "ur5",
+        [
+            [5.1, 0.77, 0.824, 0.004],
+            [23.3, 0.086, 0.538, 0.11],
+            [21.1, 0.081, 0.543, 0.097],
+            [5.1, 0.415, 0.848, 0.053],
+            [4.1, 0.782, 0.85, 0.012],
+            [5.0, 0.449, 0.85, 0.057],
+            [4.1, 0.791, 0.85, 0.011],
+        ],
+    ),
+];
+
+/// Pose rows: (SR 10cm30, SR 5cm10, MJV) in the same agent order.
+const POSE: [(&str, [[f32; 3]; 7]); 4] = [
+    (
+        "panda",
+        [
+            [0.595, 0.502, 0.148],
+            [0.0, 0.0, 0.052],
+            [0.014, 0.001, 0.065],
+            [0.644, 0.54, 0.185],
+            [0.635, 0.54, 0.152],
+            [0.616, 0.514, 0.153],
+            [0.598, 0.508, 0.14],
+        ],
+    ),
+    (
+        "jaco7",
+        [
+            [0.896, 0.865, 0.055],
+            [0.0, 0.0, 0.037],
+            [0.01, 0.0, 0.121],
+            [0.94, 0.93, 0.053],
+            [0.94, 0.929, 0.041],
+            [0.94, 0.93, 0.052],
+            [0.94, 0.925, 0.036],
+        ],
+    ),
+    (
+        "jaco6",
+        [
+            [0.402, 0.371, 0.612],
+            [0.0, 0.0, 0.029],
+            [0.021, 0.002, 0.070],
+            [0.443, 0.374, 0.561],
+            [0.439, 0.38, 0.573],
+            [0.381, 0.336, 0.6],
+            [0.389, 0.343, 0.618],
+        ],
+    ),
+    (
+        "ur5",
+        [
+            [0.535, 0.473, 0.193],
+            [0.002, 0.001, 0.099],
+            [0.002, 0.0, 0.115],
+            [0.55, 0.425, 0.183],
+            [0.55, 0.452, 0.170],
+            [0.549, 0.434, 0.187],
+            [0.544, 0.46, 0.187],
+        ],
+    ),
+];
+
+/// The thesis's row for `robot`, `pose` task, `agent` (1–4, or 5 for Pseudo) and switching.
+pub fn thesis_row(robot: &str, pose: bool, agent: u8, switching: bool) -> Option<ThesisRow> {
+    let col = match (agent, switching) {
+        (5, _) => 0,
+        (1, false) => 1,
+        (2, false) => 2,
+        (3, false) => 3,
+        (3, true) => 4,
+        (4, false) => 5,
+        (4, true) => 6,
         _ => return None,
-    })
+    };
+    if pose {
+        let r = POSE.iter().find(|(n, _)| *n == robot)?.1[col];
+        Some(ThesisRow { sr_10cm30: Some(r[0]), sr_5cm10: Some(r[1]), mjv: r[2], ..Default::default() })
+    } else {
+        let r = REACH.iter().find(|(n, _)| *n == robot)?.1[col];
+        Some(ThesisRow { mae_cm: Some(r[0]), sr1: Some(r[1]), sr5: Some(r[2]), mjv: r[3], ..Default::default() })
+    }
 }

@@ -53,6 +53,9 @@ pub struct EpisodeEnds {
     pub ret: Vec<Real>,
     /// Episode length in steps `(n_envs,)`.
     pub length: Vec<u32>,
+    /// Observation of the final state, before the auto-reset `(n_envs, obs_dim)`: the critic's
+    /// input for the time-limit bootstrap.
+    pub obs: Vec<Real>,
 }
 
 /// What a step returns.
@@ -85,6 +88,7 @@ impl StepOutputs {
                 angle: vec![0.0; n],
                 ret: vec![0.0; n],
                 length: vec![0; n],
+                obs: vec![0.0; n * obs_dim],
             },
         }
     }

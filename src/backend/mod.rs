@@ -5,7 +5,7 @@ pub mod cpu;
 pub mod layout;
 
 pub use cpu::CpuBackend;
-pub use layout::{EpisodeEnds, StepOutputs};
+pub use layout::{EnvState, EpisodeEnds, StepOutputs};
 
 use crate::env::ObsLayout;
 use crate::math::Real;
@@ -30,4 +30,8 @@ pub trait EnvBackend {
     fn step(&mut self, actions: &[Real]);
     /// The outputs of the last `reset`/`step`.
     fn outputs(&self) -> &StepOutputs;
+    /// A copy of the state and the current observations `(n_envs, obs_dim)`, for checkpoints.
+    fn snapshot(&self) -> (EnvState, Vec<Real>);
+    /// Restores a snapshot taken from a backend of the same size and robot.
+    fn restore(&mut self, state: EnvState, obs: Vec<Real>);
 }

@@ -5,7 +5,9 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use super::common::{maybe_json, WorkspaceArgs};
-use crate::bench::{env_step_throughput, kinematics_throughput, Throughput};
+use crate::bench::{
+    env_step_throughput, kinematics_throughput, ppo_update_throughput, training_throughput, Throughput,
+};
 use crate::env::Task;
 use crate::error::{Error, Result};
 use crate::report::table::Table;
@@ -26,6 +28,10 @@ pub struct Args {
     /// Tasks, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "reach,pose")]
     tasks: Vec<Task>,
+    /// Also measure the PPO update (thesis sizes: 100 × 1000 samples, minibatch 2048, 10 epochs)
+    /// and whole training (2 iterations of Panda reach, agent 3).
+    #[arg(long)]
+    ppo: bool,
     /// Seconds each cell runs for.
     #[arg(long, default_value_t = 1.0)]
     seconds: f64,
@@ -34,6 +40,19 @@ pub struct Args {
     /// Also write the figures as JSON.
     #[arg(long)]
     json: Option<PathBuf>,
+}
+
+#[derive(serde::Serialize)]
+struct PpoBench {
+    threads: usize,
+    update_samples_epochs_per_s: f64,
+    training_env_steps_per_s: f64,
+}
+
+#[derive(serde::Serialize)]
+struct BenchJson {
+    steps: Vec<Throughput>,
+    ppo: Option<PpoBench>,
 }
 
 /// Measures and prints the table.
@@ -83,5 +102,26 @@ pub fn run(a: Args) -> Result<()> {
         ]);
     }
     print!("{}", t.markdown());
-    maybe_json(a.json.as_deref(), &results)
+    let mut ppo = None;
+    if a.ppo {
+        let threads = *a.threads.iter().max().unwrap_or(&2);
+        let (update_sps, update_t) = ppo_update_throughput(100, 1000, 10, 2048, threads);
+        let (train_sps, train_t) = training_throughput(2, threads, a.ws.cache_dir.as_ref())?;
+        let mut p = Table::new(["measure", "threads", "figure", "time"]);
+        p.row([
+            "PPO update (100×1000 samples, minibatch 2048, 10 epochs)".to_owned(),
+            threads.to_string(),
+            format!("{update_sps:.0} samples×epochs/s"),
+            format!("{:.2} s", update_t.as_secs_f64()),
+        ]);
+        p.row([
+            "whole training (Panda reach, agent 3, 2 iterations)".to_owned(),
+            threads.to_string(),
+            format!("{train_sps:.0} env-steps/s"),
+            format!("{:.2} s", train_t.as_secs_f64()),
+        ]);
+        print!("{}", p.markdown());
+        ppo = Some(PpoBench { threads, update_samples_epochs_per_s: update_sps, training_env_steps_per_s: train_sps });
+    }
+    maybe_json(a.json.as_deref(), &BenchJson { steps: results, ppo })
 }

@@ -11,8 +11,9 @@ use crate::env::{Control, EnvParams, Task};
 use crate::error::{Error, Result};
 use crate::eval::episodes::N_TEST_EPISODES;
 use crate::eval::{evaluate, test_episodes, Metrics};
-use crate::report::table::Table;
-use crate::thesis::pseudo_row;
+use crate::report::eval_table::{eval_table, EvalRow};
+use crate::thesis::thesis_row;
+use crate::train::Trainer;
 
 /// Agents `eval` can run without a checkpoint.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -25,14 +26,20 @@ enum Agent {
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// A robot (shipped name, directory, robot.toml or URDF), or `all` for the shipped four.
-    #[arg(long)]
+    #[arg(long, required_unless_present = "checkpoint", default_value = "all")]
     robot: String,
     /// Reach (position) or pose (position + orientation) targets.
     #[arg(long, value_enum, default_value = "reach")]
     task: Task,
-    /// The agent to evaluate.
+    /// The agent to evaluate (without --checkpoint).
     #[arg(long, value_enum, default_value = "pinv")]
     agent: Agent,
+    /// Evaluate a trained run instead: its directory (`runs/<name>`); robot and task come from it.
+    #[arg(long, conflicts_with_all = ["robot", "task"])]
+    checkpoint: Option<std::path::PathBuf>,
+    /// With --checkpoint: also evaluate with switching (DLS alone within 5 cm).
+    #[arg(long, requires = "checkpoint")]
+    switching: bool,
     /// Evaluate the first N of the 1000 test episodes.
     #[arg(long, default_value_t = N_TEST_EPISODES)]
     episodes: usize,
@@ -59,7 +66,7 @@ struct EvalJson {
     agent: &'static str,
     params: EnvParams,
     metrics: Metrics,
-    thesis_pseudo: Option<crate::thesis::PseudoRow>,
+    thesis: Option<crate::thesis::ThesisRow>,
 }
 
 fn check(a: &Args) -> Result<()> {
@@ -81,29 +88,14 @@ fn check(a: &Args) -> Result<()> {
     Ok(())
 }
 
-fn opt(v: Option<f64>, digits: usize) -> String {
-    v.map_or("–".to_owned(), |x| format!("{x:.digits$}"))
-}
-
 /// Runs the evaluation and prints the table.
 pub fn run(a: Args) -> Result<()> {
     check(&a)?;
+    if let Some(dir) = &a.checkpoint {
+        return run_checkpoint(&a, dir);
+    }
     let pose = a.task == Task::Pose;
-    let mut t = if pose {
-        Table::new([
-            "robot",
-            "agent",
-            "SR 10cm30",
-            "SR 5cm10",
-            "MAE (cm)",
-            "RMSE (cm)",
-            "SR@1cm",
-            "SR@5cm",
-            "MJV (rad/s)",
-        ])
-    } else {
-        Table::new(["robot", "agent", "MAE (cm)", "RMSE (cm)", "SR@1cm", "SR@5cm", "MJV (rad/s)"])
-    };
+    let mut rows = Vec::new();
     let mut out = Vec::new();
     for robot in robots(&a.robot)? {
         let (ws, _, _) = a.ws.load(&robot)?;
@@ -116,51 +108,39 @@ pub fn run(a: Args) -> Result<()> {
         let f = evaluate(&mut env, &starts, &targets, params.episode_len, |_, _| {});
         let m = Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, pose, params.collisions);
         let name = robot.chain.name.clone();
-        let base = [
-            format!("{:.2}", m.mae_cm),
-            format!("{:.2}", m.rmse_cm),
-            format!("{:.3}", m.sr_1cm),
-            format!("{:.3}", m.sr_5cm),
-            format!("{:.3}", m.mjv),
-        ];
-        let th = pseudo_row(&name, pose);
-        if pose {
-            let mut row = vec![name.clone(), "pinv (reachrl)".into(), opt(m.sr_10cm30, 3), opt(m.sr_5cm10, 3)];
-            row.extend(base);
-            t.row(row);
-            if let Some(th) = th {
-                t.row([
-                    String::new(),
-                    "Pseudo (thesis)".into(),
-                    format!("{:.3}", th.sr_10cm30.unwrap_or(f32::NAN)),
-                    format!("{:.3}", th.sr_5cm10.unwrap_or(f32::NAN)),
-                    "–".into(),
-                    "–".into(),
-                    "–".into(),
-                    "–".into(),
-                    format!("{:.3}", th.mjv),
-                ]);
-            }
-        } else {
-            let mut row = vec![name.clone(), "pinv (reachrl)".into()];
-            row.extend(base);
-            t.row(row);
-            if let Some(th) = th {
-                let f = |v: Option<f32>, d: usize| v.map_or("–".into(), |x| format!("{x:.d$}"));
-                t.row([
-                    String::new(),
-                    "Pseudo (thesis)".into(),
-                    f(th.mae_cm, 2),
-                    "–".into(),
-                    f(th.sr1, 3),
-                    f(th.sr5, 3),
-                    format!("{:.3}", th.mjv),
-                ]);
-            }
-        }
-        out.push(EvalJson { robot: name, task: a.task, agent: "pinv", params, metrics: m, thesis_pseudo: th });
+        let th = thesis_row(&name, pose, 5, false);
+        rows.push(EvalRow { robot: name.clone(), agent: "pinv".into(), metrics: m, thesis: th });
+        out.push(EvalJson { robot: name, task: a.task, agent: "pinv", params, metrics: m, thesis: th });
     }
     println!("{} test episodes, task {:?}, damping {}, gain {} 1/s", a.episodes, a.task, a.damping, a.gain);
-    print!("{}", t.markdown());
+    print!("{}", eval_table(&rows, pose));
     maybe_json(a.json.as_deref(), &out)
+}
+
+/// Evaluates a trained run's newest checkpoint.
+fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
+    let t = Trainer::open(dir, a.ws.cache_dir.as_ref())?;
+    let e = t.final_eval_with(a.episodes, a.switching);
+    let pose = t.cfg.task == Task::Pose;
+    let agent = u8::from(t.cfg.agent);
+    let mut rows = vec![EvalRow {
+        robot: e.robot.clone(),
+        agent: agent.to_string(),
+        metrics: e.policy,
+        thesis: thesis_row(&e.robot, pose, agent, false),
+    }];
+    if let Some(m) = e.switching {
+        rows.push(EvalRow {
+            robot: e.robot.clone(),
+            agent: format!("{agent}/Sw"),
+            metrics: m,
+            thesis: thesis_row(&e.robot, pose, agent, true),
+        });
+    }
+    println!(
+        "{}: {} test episodes, task {:?}, agent {agent}, {} training steps",
+        e.run, a.episodes, t.cfg.task, e.env_steps
+    );
+    print!("{}", eval_table(&rows, pose));
+    maybe_json(a.json.as_deref(), &e)
 }

@@ -5,6 +5,7 @@ mod common;
 mod eval;
 mod fk;
 mod robot;
+mod train;
 mod workspace;
 
 use clap::{Parser, Subcommand};
@@ -28,6 +29,8 @@ enum Command {
     Fk(fk::Args),
     /// Sample a robot's workspace, print its regions and draw them.
     Workspace(workspace::Args),
+    /// Train an agent (PPO, on the CPU) from a config, or resume a run.
+    Train(train::Args),
     /// Evaluate an agent on the fixed test episodes.
     Eval(eval::Args),
     /// Measure kinematics and environment-step throughput.
@@ -41,6 +44,7 @@ impl Cli {
             Command::Robot(a) => robot::run(a),
             Command::Fk(a) => fk::run(a),
             Command::Workspace(a) => workspace::run(a),
+            Command::Train(a) => train::run(a),
             Command::Eval(a) => eval::run(a),
             Command::Bench(a) => bench::run(a),
         }

@@ -28,7 +28,7 @@ pub enum Control {
 
 /// Reward coefficients of `r = exp(−λ_pos‖dx‖²) − λ_vel‖qd‖/(1+‖dx‖) − λ_coll·c + exp(−λ_ori·β²)`.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct RewardWeights {
     /// λ_pos (1/m²).
     pub position: Real,

@@ -30,6 +30,26 @@ impl OwnedTensor {
         }
     }
 
+    /// An f64 tensor.
+    pub fn f64(name: &str, shape: Vec<usize>, data: &[f64]) -> Self {
+        OwnedTensor {
+            name: name.to_owned(),
+            dtype: Dtype::F64,
+            shape,
+            bytes: data.iter().flat_map(|v| v.to_le_bytes()).collect(),
+        }
+    }
+
+    /// A u32 tensor.
+    pub fn u32(name: &str, shape: Vec<usize>, data: &[u32]) -> Self {
+        OwnedTensor {
+            name: name.to_owned(),
+            dtype: Dtype::U32,
+            shape,
+            bytes: data.iter().flat_map(|v| v.to_le_bytes()).collect(),
+        }
+    }
+
     /// A u8 tensor.
     pub fn u8(name: &str, shape: Vec<usize>, data: &[u8]) -> Self {
         OwnedTensor { name: name.to_owned(), dtype: Dtype::U8, shape, bytes: data.to_vec() }
@@ -101,6 +121,18 @@ impl TensorFile {
     pub fn f32(&self, name: &str, shape: &[usize]) -> Result<Vec<f32>> {
         let b = self.view(name, Dtype::F32, shape)?;
         Ok(b.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect())
+    }
+
+    /// The f64 tensor `name`, which must have `shape`.
+    pub fn f64(&self, name: &str, shape: &[usize]) -> Result<Vec<f64>> {
+        let b = self.view(name, Dtype::F64, shape)?;
+        Ok(b.chunks_exact(8).map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]])).collect())
+    }
+
+    /// The u32 tensor `name`, which must have `shape`.
+    pub fn u32(&self, name: &str, shape: &[usize]) -> Result<Vec<u32>> {
+        let b = self.view(name, Dtype::U32, shape)?;
+        Ok(b.chunks_exact(4).map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect())
     }
 
     /// The u8 tensor `name`, which must have `shape`.

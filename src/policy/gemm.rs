@@ -1,5 +1,5 @@
 //! The one matrix product of the crate: `C = alpha·A·B + beta·C` over strided `f32` views,
-//! dispatched to `matrixmultiply` (which selects AVX-512/AVX2/FMA kernels at run time).
+//! dispatched to the `gemm` crate (which selects AVX2/FMA or NEON kernels at run time).
 
 /// A strided matrix view: `rows × cols`, element (r, c) at `r * rs + c * cs`.
 #[derive(Clone, Copy, Debug)]
@@ -44,21 +44,26 @@ pub fn gemm(alpha: f32, a: View, b: View, beta: f32, c: &mut [f32]) {
     // SAFETY: the asserts above keep every strided access inside the slices; c is exclusively
     // borrowed and does not alias a or b.
     unsafe {
-        matrixmultiply::sgemm(
+        gemm::gemm(
             a.rows,
-            a.cols,
             b.cols,
-            alpha,
-            a.data.as_ptr(),
-            a.rs as isize,
-            a.cs as isize,
-            b.data.as_ptr(),
-            b.rs as isize,
-            b.cs as isize,
-            beta,
+            a.cols,
             c.as_mut_ptr(),
-            b.cols as isize,
             1,
+            b.cols as isize,
+            beta != 0.0,
+            a.data.as_ptr(),
+            a.cs as isize,
+            a.rs as isize,
+            b.data.as_ptr(),
+            b.cs as isize,
+            b.rs as isize,
+            beta,
+            alpha,
+            false,
+            false,
+            false,
+            gemm::Parallelism::None,
         );
     }
 }

@@ -7,9 +7,8 @@ use crate::rng::KeyedRng;
 pub fn orthogonal(rows: usize, cols: usize, gain: f32, rng: &KeyedRng, stream: u32) -> Vec<f32> {
     // Orthonormalise the columns of a tall (big × small) Gaussian matrix; transpose if wide.
     let (big, small) = (rows.max(cols), rows.min(cols));
-    let mut q: Vec<Vec<f64>> = (0..small)
-        .map(|c| (0..big).map(|r| rng.normals(r as u32, c as u32, stream)[0] as f64).collect())
-        .collect();
+    let mut q: Vec<Vec<f64>> =
+        (0..small).map(|c| (0..big).map(|r| rng.normals(r as u32, c as u32, stream)[0] as f64).collect()).collect();
     for c in 0..small {
         for p in 0..c {
             let d: f64 = q[c].iter().zip(&q[p]).map(|(a, b)| a * b).sum();

@@ -2,6 +2,7 @@
 //! backward. Weights are `(out, in)` row-major followed by the bias, layer after layer — the
 //! layout PyTorch's `nn.Linear` uses, so exported weights read the same.
 
+use super::activation::{add_column_sums, bias_activation, tanh_backward};
 use super::gemm::{gemm, View};
 
 /// Layer sizes `[in, hidden..., out]` and where each layer's parameters sit.
@@ -64,14 +65,9 @@ pub fn forward(shape: &MlpShape, params: &[f32], x: &[f32], batch: usize, cache:
         let bias = &params[off + n_out * n_in..off + n_out * (n_in + 1)];
         let mut out = std::mem::take(&mut cache.acts[l]);
         out.resize(batch * n_out, 0.0);
-        for row in out.chunks_exact_mut(n_out) {
-            row.copy_from_slice(bias);
-        }
         let input = if l == 0 { x } else { &cache.acts[l - 1] };
-        gemm(1.0, View::rows(&input[..batch * n_in], batch, n_in), w.t(), 1.0, &mut out);
-        if l + 1 < layers {
-            out.iter_mut().for_each(|v| *v = v.tanh());
-        }
+        gemm(1.0, View::rows(&input[..batch * n_in], batch, n_in), w.t(), 0.0, &mut out);
+        bias_activation(&mut out, bias, l + 1 < layers);
         cache.acts[l] = out;
     }
 }
@@ -91,20 +87,14 @@ pub fn backward(shape: &MlpShape, params: &[f32], x: &[f32], cache: &mut MlpCach
         let (gw, gb) = grads[off..off + n_out * (n_in + 1)].split_at_mut(n_out * n_in);
         // dW += dZᵀ · A_prev
         gemm(1.0, View::rows(&dz, batch, n_out).t(), View::rows(input, batch, n_in), 1.0, gw);
-        for row in dz.chunks_exact(n_out) {
-            for (g, d) in gb.iter_mut().zip(row) {
-                *g += d;
-            }
-        }
+        add_column_sums(gb, &dz);
         if l > 0 {
             // dA_prev = dZ · W, then through tanh: dZ_prev = dA_prev ⊙ (1 − A_prev²).
             let mut dprev = std::mem::take(&mut cache.grads[l - 1]);
             dprev.resize(batch * n_in, 0.0);
             let w = View::rows(&params[off..off + n_out * n_in], n_out, n_in);
             gemm(1.0, View::rows(&dz, batch, n_out), w, 0.0, &mut dprev);
-            for (d, a) in dprev.iter_mut().zip(input) {
-                *d *= 1.0 - a * a;
-            }
+            tanh_backward(&mut dprev, input);
             cache.grads[l] = dz;
             dz = dprev;
         }

@@ -1,4 +1,6 @@
-//! Figures and tables for people: fonts for the image backends, text tables.
+//! Figures and tables for people: curves, fonts for the image backends, text tables.
 
+pub mod curve;
+pub mod eval_table;
 pub mod font;
 pub mod table;

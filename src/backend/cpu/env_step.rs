@@ -43,6 +43,7 @@ pub struct Views<'a> {
     end_angle: ParSlice<'a, Real>,
     end_return: ParSlice<'a, Real>,
     end_length: ParSlice<'a, u32>,
+    end_obs: ParSlice<'a, Real>,
 }
 
 impl<'a> Views<'a> {
@@ -67,6 +68,7 @@ impl<'a> Views<'a> {
             end_angle: ParSlice::new(&mut o.ends.angle),
             end_return: ParSlice::new(&mut o.ends.ret),
             end_length: ParSlice::new(&mut o.ends.length),
+            end_obs: ParSlice::new(&mut o.ends.obs),
         }
     }
 }
@@ -178,6 +180,8 @@ impl EnvKernel {
             v.end_angle.set(e, m.beta);
             v.end_return.set(e, ret);
             v.end_length.set(e, t);
+            let dim = self.layout.dim();
+            self.layout.write(&q, &qd, &m, p.success_radius, v.end_obs.chunk(e * dim, dim));
             self.reset_env(v, e);
         } else {
             v.t.set(e, t);

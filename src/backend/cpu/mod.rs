@@ -106,4 +106,15 @@ impl EnvBackend for CpuBackend {
     fn outputs(&self) -> &StepOutputs {
         &self.out
     }
+
+    fn snapshot(&self) -> (EnvState, Vec<Real>) {
+        (self.state.clone(), self.out.obs.clone())
+    }
+
+    fn restore(&mut self, state: EnvState, obs: Vec<Real>) {
+        assert_eq!(state.t.len(), self.n, "snapshot of another size");
+        assert_eq!(obs.len(), self.out.obs.len(), "snapshot of another observation size");
+        self.state = state;
+        self.out.obs = obs;
+    }
 }

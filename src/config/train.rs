@@ -1,0 +1,468 @@
+//! `configs/<name>.toml`: what one training run does. Every key has the thesis's value as its
+//! default; unknown keys are rejected with their path, invalid values with the valid range.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::env::{Control, EnvParams, RewardWeights, Task};
+use crate::error::{Error, Result};
+
+/// The four trainable agents of the thesis (§5.6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "u8", into = "u8")]
+pub enum Agent {
+    /// 1: pure RL.
+    PureRl,
+    /// 2: pure RL with curriculum.
+    PureRlCurriculum,
+    /// 3: hybrid (DLS + RL).
+    Hybrid,
+    /// 4: hybrid with curriculum.
+    HybridCurriculum,
+}
+
+impl TryFrom<u8> for Agent {
+    type Error = String;
+    fn try_from(v: u8) -> std::result::Result<Self, String> {
+        Ok(match v {
+            1 => Agent::PureRl,
+            2 => Agent::PureRlCurriculum,
+            3 => Agent::Hybrid,
+            4 => Agent::HybridCurriculum,
+            _ => return Err(format!("agent = {v}: valid agents are 1 (pure RL), 2 (pure RL + curriculum), 3 (hybrid), 4 (hybrid + curriculum); agent 5 (pinv) is evaluated, not trained")),
+        })
+    }
+}
+
+impl From<Agent> for u8 {
+    fn from(a: Agent) -> u8 {
+        a as u8 + 1
+    }
+}
+
+impl Agent {
+    /// Whether the DLS velocity is part of the command.
+    pub fn hybrid(self) -> bool {
+        matches!(self, Agent::Hybrid | Agent::HybridCurriculum)
+    }
+
+    /// Whether the curriculum schedule is used.
+    pub fn curriculum(self) -> bool {
+        matches!(self, Agent::PureRlCurriculum | Agent::HybridCurriculum)
+    }
+
+    /// The thesis's training length: hybrid 18 M steps, pure RL 33 M.
+    pub fn default_steps(self) -> u64 {
+        if self.hybrid() {
+            18_000_000
+        } else {
+            33_000_000
+        }
+    }
+}
+
+/// `[env]`: the task's numbers.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EnvSection {
+    /// Control period (s).
+    pub dt: f32,
+    /// DLS damping k.
+    pub damping: f32,
+    /// DLS task-space gain K (1/s).
+    pub gain: f32,
+    /// Steps per episode.
+    pub episode_len: u32,
+    /// Reward coefficients.
+    pub reward: RewardWeights,
+}
+
+impl Default for EnvSection {
+    fn default() -> Self {
+        let p = EnvParams::new(Task::Reach, Control::Hybrid);
+        EnvSection { dt: p.dt, damping: p.damping, gain: p.gain, episode_len: p.episode_len, reward: p.reward }
+    }
+}
+
+/// `[ppo]`: Table 6.2 and Stable-Baselines3's PPO defaults.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PpoSection {
+    /// Parallel environments.
+    pub n_envs: usize,
+    /// Steps per environment per rollout.
+    pub n_steps: usize,
+    /// Minibatch size.
+    pub batch_size: usize,
+    /// Passes over each rollout.
+    pub epochs: usize,
+    /// Adam learning rate.
+    pub learning_rate: f32,
+    /// Adam epsilon.
+    pub adam_eps: f32,
+    /// Discount γ.
+    pub gamma: f32,
+    /// GAE λ.
+    pub gae_lambda: f32,
+    /// Surrogate clip ε.
+    pub clip_range: f32,
+    /// Value-loss coefficient.
+    pub vf_coef: f32,
+    /// Entropy coefficient.
+    pub ent_coef: f32,
+    /// Global gradient-norm limit.
+    pub max_grad_norm: f32,
+    /// Hidden layer widths of both networks.
+    pub hidden: Vec<usize>,
+    /// Initial log standard deviation of the actions.
+    pub log_std_init: f32,
+    /// Normalise observations with running statistics (SB3's `VecNormalize`, clip 10); off in
+    /// the thesis's setting.
+    pub normalize_observations: bool,
+}
+
+impl Default for PpoSection {
+    fn default() -> Self {
+        PpoSection {
+            n_envs: 100,
+            n_steps: 1000,
+            batch_size: 2048,
+            epochs: 10,
+            learning_rate: 3e-4,
+            adam_eps: 1e-5,
+            gamma: 0.95,
+            gae_lambda: 0.95,
+            clip_range: 0.2,
+            vf_coef: 0.5,
+            ent_coef: 0.0,
+            max_grad_norm: 0.5,
+            hidden: vec![128, 128, 128],
+            log_std_init: 0.0,
+            normalize_observations: false,
+        }
+    }
+}
+
+/// `[curriculum]`: SPEC §3 progression.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CurriculumSection {
+    /// Training steps between curriculum evaluations.
+    pub eval_every: u64,
+    /// Episodes per curriculum evaluation.
+    pub eval_episodes: usize,
+    /// Move on when the evaluation's MAE is below this (cm) …
+    pub max_mae_cm: f64,
+    /// … and its MJV below this (rad/s).
+    pub max_mjv: f64,
+    /// With self-collisions on: move on every this many steps instead.
+    pub collision_every: u64,
+}
+
+impl Default for CurriculumSection {
+    fn default() -> Self {
+        CurriculumSection {
+            eval_every: 2_000_000,
+            eval_episodes: 500,
+            max_mae_cm: 5.0,
+            max_mjv: 0.15,
+            collision_every: 3_000_000,
+        }
+    }
+}
+
+/// `[workspace]`: the point set episodes are drawn from.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WorkspaceSection {
+    /// Joint vectors sampled.
+    pub samples: u32,
+    /// Seed of the draw (also fixes the test episodes).
+    pub seed: u32,
+}
+
+impl Default for WorkspaceSection {
+    fn default() -> Self {
+        WorkspaceSection { samples: 200_000, seed: 0 }
+    }
+}
+
+/// `[checkpoint]`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CheckpointSection {
+    /// Iterations between checkpoints (and always at the end).
+    pub every: u32,
+    /// Checkpoints kept on disk.
+    pub keep: usize,
+}
+
+impl Default for CheckpointSection {
+    fn default() -> Self {
+        CheckpointSection { every: 5, keep: 2 }
+    }
+}
+
+/// `[eval]`: the final evaluation.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EvalSection {
+    /// Test episodes (at most 1000).
+    pub episodes: usize,
+    /// Switching radius (m): inside it hybrid agents use the DLS velocity alone.
+    pub switching_radius: f32,
+}
+
+impl Default for EvalSection {
+    fn default() -> Self {
+        EvalSection { episodes: 1000, switching_radius: 0.05 }
+    }
+}
+
+/// One training run.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainConfig {
+    /// Run name (the run directory's name); defaults to the config file's stem.
+    #[serde(default)]
+    pub name: String,
+    /// Robot: shipped name, robot directory, robot.toml or URDF (paths relative to the config).
+    pub robot: String,
+    /// Reach or pose.
+    pub task: Task,
+    /// Agent 1–4.
+    pub agent: Agent,
+    /// Self-collision penalty and termination.
+    #[serde(default)]
+    pub collisions: bool,
+    /// Environment steps to train; defaults to 18 M (hybrid) or 33 M (pure RL).
+    #[serde(default)]
+    pub total_steps: Option<u64>,
+    /// Seed of initialisation, sampling and resets.
+    #[serde(default)]
+    pub seed: u32,
+    /// Worker threads.
+    #[serde(default = "default_threads")]
+    pub threads: usize,
+    /// Task numbers.
+    #[serde(default)]
+    pub env: EnvSection,
+    /// PPO settings.
+    #[serde(default)]
+    pub ppo: PpoSection,
+    /// Curriculum schedule (agents 2 and 4).
+    #[serde(default)]
+    pub curriculum: CurriculumSection,
+    /// Workspace sampling.
+    #[serde(default)]
+    pub workspace: WorkspaceSection,
+    /// Checkpointing.
+    #[serde(default)]
+    pub checkpoint: CheckpointSection,
+    /// Final evaluation.
+    #[serde(default)]
+    pub eval: EvalSection,
+}
+
+fn default_threads() -> usize {
+    std::thread::available_parallelism().map_or(2, |n| n.get())
+}
+
+impl TrainConfig {
+    /// Reads, parses and validates `path`; relative robot paths become relative to its folder.
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::reading(path, e))?;
+        let mut cfg = Self::parse(&text, path)?;
+        if cfg.name.is_empty() {
+            cfg.name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
+        }
+        if crate::robot::shipped::find(&cfg.robot).is_none() {
+            let p = Path::new(&cfg.robot);
+            if p.is_relative() {
+                cfg.robot = path.parent().unwrap_or(Path::new(".")).join(p).display().to_string();
+            }
+        }
+        Ok(cfg)
+    }
+
+    /// Parses and validates TOML text; `path` names it in errors.
+    pub fn parse(text: &str, path: &Path) -> Result<Self> {
+        let cfg: TrainConfig =
+            toml::from_str(text).map_err(|e| Error::Config { path: path.to_owned(), message: e.to_string() })?;
+        cfg.validate(path)?;
+        Ok(cfg)
+    }
+
+    /// Environment steps this run trains for.
+    pub fn total_steps(&self) -> u64 {
+        self.total_steps.unwrap_or_else(|| self.agent.default_steps())
+    }
+
+    /// The per-environment parameters.
+    pub fn env_params(&self) -> EnvParams {
+        let control = if self.agent.hybrid() { Control::Hybrid } else { Control::Pure };
+        let mut p = EnvParams::new(self.task, control);
+        p.dt = self.env.dt;
+        p.damping = self.env.damping;
+        p.gain = self.env.gain;
+        p.episode_len = self.env.episode_len;
+        p.reward = self.env.reward;
+        p.collisions = self.collisions;
+        p
+    }
+
+    /// Samples per rollout (n_envs × n_steps).
+    pub fn rollout_len(&self) -> usize {
+        self.ppo.n_envs * self.ppo.n_steps
+    }
+
+    fn validate(&self, path: &Path) -> Result<()> {
+        let fail = |key: &str, value: String, valid: &str| {
+            Err(Error::Config {
+                path: path.to_owned(),
+                message: format!("key '{key}' = {value} is invalid; valid: {valid}"),
+            })
+        };
+        let pos = |v: f32| v.is_finite() && v > 0.0;
+        let unit = |v: f32| v.is_finite() && v > 0.0 && v <= 1.0;
+        let p = &self.ppo;
+        if p.n_envs == 0 {
+            return fail("ppo.n_envs", p.n_envs.to_string(), "1 or more");
+        }
+        if p.n_steps == 0 {
+            return fail("ppo.n_steps", p.n_steps.to_string(), "1 or more");
+        }
+        if p.batch_size < 2 || p.batch_size > self.rollout_len() {
+            return fail(
+                "ppo.batch_size",
+                p.batch_size.to_string(),
+                &format!("2 to ppo.n_envs × ppo.n_steps = {}", self.rollout_len()),
+            );
+        }
+        if p.epochs == 0 {
+            return fail("ppo.epochs", "0".into(), "1 or more");
+        }
+        for (k, v) in [
+            ("ppo.learning_rate", p.learning_rate),
+            ("ppo.adam_eps", p.adam_eps),
+            ("ppo.clip_range", p.clip_range),
+            ("ppo.max_grad_norm", p.max_grad_norm),
+        ] {
+            if !pos(v) {
+                return fail(k, v.to_string(), "a finite number > 0");
+            }
+        }
+        for (k, v) in [("ppo.gamma", p.gamma), ("ppo.gae_lambda", p.gae_lambda)] {
+            if !unit(v) {
+                return fail(k, v.to_string(), "in (0, 1]");
+            }
+        }
+        for (k, v) in [("ppo.vf_coef", p.vf_coef), ("ppo.ent_coef", p.ent_coef)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return fail(k, v.to_string(), "a finite number ≥ 0");
+            }
+        }
+        if p.hidden.is_empty() || p.hidden.contains(&0) {
+            return fail("ppo.hidden", format!("{:?}", p.hidden), "one or more layer widths ≥ 1");
+        }
+        if !p.log_std_init.is_finite() {
+            return fail("ppo.log_std_init", p.log_std_init.to_string(), "a finite number");
+        }
+        let e = &self.env;
+        for (k, v) in [("env.dt", e.dt), ("env.damping", e.damping), ("env.gain", e.gain)] {
+            if !pos(v) {
+                return fail(k, v.to_string(), "a finite number > 0");
+            }
+        }
+        if e.episode_len == 0 {
+            return fail("env.episode_len", "0".into(), "1 or more");
+        }
+        let w = &e.reward;
+        for (k, v) in [
+            ("env.reward.position", w.position),
+            ("env.reward.velocity", w.velocity),
+            ("env.reward.orientation", w.orientation),
+            ("env.reward.collision", w.collision),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return fail(k, v.to_string(), "a finite number ≥ 0");
+            }
+        }
+        let c = &self.curriculum;
+        if c.eval_every == 0 || c.collision_every == 0 {
+            return fail("curriculum.eval_every / collision_every", "0".into(), "1 or more steps");
+        }
+        if c.eval_episodes == 0 || c.eval_episodes > 100_000 {
+            return fail("curriculum.eval_episodes", c.eval_episodes.to_string(), "1 to 100000");
+        }
+        if self.eval.episodes == 0 || self.eval.episodes > crate::eval::episodes::N_TEST_EPISODES {
+            return fail("eval.episodes", self.eval.episodes.to_string(), "1 to 1000");
+        }
+        if !pos(self.eval.switching_radius) {
+            return fail("eval.switching_radius", self.eval.switching_radius.to_string(), "a finite number > 0 (m)");
+        }
+        if self.workspace.samples < 1000 {
+            return fail("workspace.samples", self.workspace.samples.to_string(), "1000 or more");
+        }
+        if self.checkpoint.every == 0 || self.checkpoint.keep == 0 {
+            return fail("checkpoint.every / checkpoint.keep", "0".into(), "1 or more");
+        }
+        if self.threads == 0 {
+            return fail("threads", "0".into(), "1 or more");
+        }
+        if self.total_steps == Some(0) {
+            return fail("total_steps", "0".into(), "1 or more");
+        }
+        if self.collisions {
+            return fail("collisions", "true".into(), "false (self-collision models are not part of this build)");
+        }
+        Ok(())
+    }
+
+    /// The config as TOML, with every default written out (stored in the run directory).
+    pub fn to_toml(&self) -> String {
+        toml::to_string_pretty(self).unwrap_or_default()
+    }
+}
+
+/// The run directory of a config: `<runs_dir>/<name>`.
+pub fn run_dir(runs_dir: &Path, cfg: &TrainConfig) -> PathBuf {
+    runs_dir.join(&cfg.name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<TrainConfig> {
+        TrainConfig::parse(text, Path::new("configs/x.toml"))
+    }
+
+    #[test]
+    fn defaults_are_the_thesis_settings() {
+        let c = parse("robot = \"panda\"\ntask = \"reach\"\nagent = 3\n").unwrap();
+        assert_eq!(c.total_steps(), 18_000_000);
+        assert_eq!((c.ppo.n_envs, c.ppo.n_steps, c.ppo.batch_size, c.ppo.epochs), (100, 1000, 2048, 10));
+        assert_eq!((c.ppo.gamma, c.ppo.gae_lambda, c.ppo.clip_range, c.ppo.learning_rate), (0.95, 0.95, 0.2, 3e-4));
+        assert_eq!(c.ppo.hidden, vec![128, 128, 128]);
+        assert_eq!(parse("robot = \"panda\"\ntask = \"pose\"\nagent = 1\n").unwrap().total_steps(), 33_000_000);
+    }
+
+    #[test]
+    fn bad_keys_and_values_are_named() {
+        let e =
+            parse("robot = \"panda\"\ntask = \"reach\"\nagent = 3\n[ppo]\nbatchsize = 64\n").unwrap_err().to_string();
+        assert!(e.contains("configs/x.toml") && e.contains("batchsize"), "{e}");
+        let e = parse("robot = \"panda\"\ntask = \"reach\"\nagent = 7\n").unwrap_err().to_string();
+        assert!(e.contains("agent = 7") && e.contains("valid agents"), "{e}");
+        let e = parse("robot = \"panda\"\ntask = \"reach\"\nagent = 3\n[ppo]\ngamma = 1.5\n").unwrap_err().to_string();
+        assert!(e.contains("ppo.gamma") && e.contains("(0, 1]"), "{e}");
+        let e = parse("robot = \"panda\"\ntask = \"reach\"\nagent = 3\n[ppo]\nn_envs = 2\nn_steps = 10\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("ppo.batch_size") && e.contains("= 20"), "{e}");
+        let e = parse("robot = \"panda\"\ntask = \"walk\"\nagent = 3\n").unwrap_err().to_string();
+        assert!(e.contains("walk"), "{e}");
+    }
+}

@@ -1,0 +1,9 @@
+//! The training runner: rollout → GAE → update, the curriculum schedule, metrics logs and
+//! checkpoints with resume.
+
+pub mod checkpoint;
+pub mod curriculum;
+pub mod log;
+pub mod runner;
+
+pub use runner::{TrainOutcome, Trainer};

@@ -1,0 +1,475 @@
+//! The training loop, top-down as the algorithm: rollout (T steps × N envs) → GAE → epochs ×
+//! minibatches → log → curriculum → checkpoint; at the end, the evaluation of SPEC §6.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+
+use super::checkpoint::{self, TrainerState};
+use super::curriculum::Curriculum;
+use super::log::{IterationLog, MetricsLog};
+use crate::backend::{CpuBackend, EnvBackend};
+use crate::config::TrainConfig;
+use crate::env::{EnvParams, ObsLayout};
+use crate::error::{Error, Result};
+use crate::eval::policy::{clip_actions, policy_actions};
+use crate::eval::{evaluate, test_episodes, Metrics};
+use crate::io::cache_dir::cache_dir;
+use crate::policy::actor_critic::{output, Caches};
+use crate::policy::normalize::{ObsNorm, CLIP};
+use crate::policy::{ActorCritic, Adam, MlpCache};
+use crate::ppo::loss::Coefs;
+use crate::ppo::{act, compute_returns, update, RolloutBuffer, Updater};
+use crate::rng::{index, KeyedRng, Stream};
+use crate::robot::{load_robot, Robot};
+use crate::workspace::cache::load_or_sample;
+use crate::workspace::{Workspace, WorkspaceSpec};
+
+/// A training run in memory.
+pub struct Trainer {
+    /// The run's configuration.
+    pub cfg: TrainConfig,
+    /// Where it writes.
+    pub run_dir: PathBuf,
+    /// The robot.
+    pub robot: Robot,
+    ws: Arc<Workspace>,
+    params: EnvParams,
+    env: CpuBackend,
+    /// The networks.
+    pub ac: ActorCritic,
+    adam: Adam,
+    updater: Updater,
+    buf: RolloutBuffer,
+    rng: KeyedRng,
+    pool: rayon::ThreadPool,
+    /// Counters and curriculum.
+    pub state: TrainerState,
+    limits: Vec<f32>,
+    log: MetricsLog,
+    obs_norm: Option<ObsNorm>,
+}
+
+/// How a call to [`Trainer::run`] ended.
+#[derive(Clone, Debug, Serialize)]
+pub struct TrainOutcome {
+    /// Iterations run by this call.
+    pub iterations_run: u32,
+    /// Whether the run reached its total steps.
+    pub finished: bool,
+    /// Wall time of this call (s).
+    pub wall_s: f64,
+}
+
+/// Evaluation figures of a trained policy, without and with switching.
+#[derive(Clone, Debug, Serialize)]
+pub struct FinalEval {
+    /// Robot.
+    pub robot: String,
+    /// Run name.
+    pub run: String,
+    /// Environment steps trained.
+    pub env_steps: u64,
+    /// Deterministic policy.
+    pub policy: Metrics,
+    /// With switching (hybrid agents).
+    pub switching: Option<Metrics>,
+}
+
+fn rollout_stats(ends: &[(f32, f32, u32)]) -> (f64, f64, f64, f64, f64) {
+    if ends.is_empty() {
+        return (f64::NAN, f64::NAN, f64::NAN, f64::NAN, f64::NAN);
+    }
+    let n = ends.len() as f64;
+    let mean = |f: &dyn Fn(&(f32, f32, u32)) -> f64| ends.iter().map(f).sum::<f64>() / n;
+    (
+        mean(&|e| e.1 as f64),
+        mean(&|e| e.2 as f64),
+        mean(&|e| (e.0 < 0.01) as u8 as f64),
+        mean(&|e| (e.0 < 0.05) as u8 as f64),
+        mean(&|e| 100.0 * e.0 as f64),
+    )
+}
+
+impl Trainer {
+    /// A fresh run of `cfg` in `runs_dir/<name>`; refuses to overwrite a run that has
+    /// checkpoints.
+    pub fn create(cfg: TrainConfig, runs_dir: &Path, cache: Option<&PathBuf>) -> Result<Self> {
+        let run_dir = runs_dir.join(&cfg.name);
+        if run_dir.join("checkpoints/latest").exists() {
+            return Err(Error::InvalidValue {
+                what: "run directory".into(),
+                value: run_dir.display().to_string(),
+                valid: "a new run name (this run has checkpoints: continue it with `reachrl train --resume DIR`)"
+                    .into(),
+            });
+        }
+        crate::io::write_atomic(&run_dir.join("config.toml"), cfg.to_toml().as_bytes())?;
+        Self::build(cfg, run_dir, cache, 0)
+    }
+
+    /// Continues the run in `run_dir` from its newest checkpoint.
+    pub fn resume(run_dir: &Path, cache: Option<&PathBuf>) -> Result<Self> {
+        let cfg_path = run_dir.join("config.toml");
+        let text = std::fs::read_to_string(&cfg_path).map_err(|e| Error::reading(&cfg_path, e))?;
+        let cfg = TrainConfig::parse(&text, &cfg_path)?;
+        let probe = Self::build(cfg.clone(), run_dir.to_owned(), cache, u32::MAX)?;
+        let dof = probe.robot.chain.dof();
+        let ck = checkpoint::load(
+            run_dir,
+            probe.ac.params.len(),
+            cfg.ppo.n_envs,
+            dof,
+            probe.ac.obs_dim,
+            cfg.ppo.normalize_observations,
+        )?;
+        let mut t = Self::build(cfg, run_dir.to_owned(), cache, ck.state.iteration)?;
+        t.ac.params = ck.params;
+        t.adam = ck.adam;
+        t.env.restore(ck.env, ck.obs);
+        t.state = ck.state;
+        t.obs_norm = ck.obs_norm;
+        let region = t.ws.checked_region(&t.robot.chain.name, t.state.curriculum.region, 2)?;
+        t.env.set_reset_points(&region);
+        eprintln!(
+            "resumed {} at iteration {} ({} steps) from {}",
+            t.cfg.name,
+            t.state.iteration,
+            t.state.env_steps,
+            ck.dir.display()
+        );
+        Ok(t)
+    }
+
+    fn build(cfg: TrainConfig, run_dir: PathBuf, cache: Option<&PathBuf>, log_from: u32) -> Result<Self> {
+        let robot = load_robot(&cfg.robot)?;
+        let z = robot.config.workspace_z;
+        let mut spec = WorkspaceSpec::new([z[0] as f32, z[1] as f32]);
+        spec.samples = cfg.workspace.samples;
+        spec.seed = cfg.workspace.seed;
+        let (ws, _, _) = load_or_sample(&robot.chain, &spec, &cache_dir(cache))?;
+        let ws = Arc::new(ws);
+        let params = cfg.env_params();
+        let layout = ObsLayout::new(robot.chain.dof(), &params);
+        let n = cfg.ppo.n_envs;
+        let curriculum = Curriculum::new(cfg.agent.curriculum(), &cfg.curriculum, cfg.collisions);
+        let region = ws.checked_region(&robot.chain.name, curriculum.region, 2)?;
+        let mut env = CpuBackend::new(robot.chain.clone(), params, ws.clone(), n, cfg.seed, cfg.threads);
+        env.set_reset_points(&region);
+        env.reset();
+        let ac = ActorCritic::new(layout.dim(), robot.chain.dof(), &cfg.ppo.hidden, cfg.ppo.log_std_init, cfg.seed);
+        let adam = Adam::new(ac.params.len(), cfg.ppo.learning_rate, cfg.ppo.adam_eps);
+        let p = &cfg.ppo;
+        let updater = Updater::new(
+            p.epochs,
+            p.batch_size,
+            Coefs { clip_range: p.clip_range, vf_coef: p.vf_coef },
+            p.ent_coef,
+            p.max_grad_norm,
+        );
+        let buf = RolloutBuffer::new(p.n_steps, n, layout.dim(), robot.chain.dof());
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(cfg.threads).build().expect("thread pool");
+        let limits = robot.chain.joints.iter().map(|j| j.velocity).collect();
+        let cfg_norm = cfg.ppo.normalize_observations;
+        let log = if log_from == u32::MAX {
+            MetricsLog::open_readonly(&run_dir)
+        } else {
+            MetricsLog::open(&run_dir, log_from)?
+        };
+        Ok(Trainer {
+            rng: KeyedRng { seed: cfg.seed },
+            state: TrainerState { iteration: 0, env_steps: 0, clock: 0, curriculum },
+            cfg,
+            run_dir,
+            robot,
+            ws,
+            params,
+            env,
+            ac,
+            adam,
+            updater,
+            buf,
+            pool,
+            limits,
+            log,
+            obs_norm: cfg_norm.then(|| ObsNorm::new(layout.dim(), CLIP)),
+        })
+    }
+
+    /// Iterations the whole run takes.
+    pub fn total_iterations(&self) -> u32 {
+        self.cfg.total_steps().div_ceil(self.cfg.rollout_len() as u64) as u32
+    }
+
+    /// Trains until the run's total steps, or for at most `max_iterations` more iterations,
+    /// checkpointing every `checkpoint.every` iterations and at the end of the call.
+    pub fn run(&mut self, max_iterations: Option<u32>, progress: bool) -> Result<TrainOutcome> {
+        let start = Instant::now();
+        let total = self.total_iterations();
+        let bar = if progress { ProgressBar::new(self.cfg.total_steps()) } else { ProgressBar::hidden() };
+        bar.set_style(
+            ProgressStyle::with_template("{bar:30} {pos}/{len} steps  {msg}  eta {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        bar.set_position(self.state.env_steps);
+        let mut ran = 0;
+        while self.state.iteration < total && max_iterations.is_none_or(|m| ran < m) {
+            let row = self.iteration();
+            self.log.append(&row)?;
+            bar.set_position(self.state.env_steps);
+            bar.set_message(format!(
+                "{:.0} sps  return {:.1}  SR@5cm {:.2}  region {}",
+                row.sps, row.episode_return, row.success_5cm, row.region
+            ));
+            if self.state.curriculum.due(self.state.env_steps) {
+                self.curriculum_check()?;
+            }
+            ran += 1;
+            if self.state.iteration.is_multiple_of(self.cfg.checkpoint.every) || self.state.iteration == total {
+                self.checkpoint()?;
+            }
+        }
+        if ran > 0 && !self.state.iteration.is_multiple_of(self.cfg.checkpoint.every) && self.state.iteration != total {
+            self.checkpoint()?;
+        }
+        bar.finish_and_clear();
+        Ok(TrainOutcome {
+            iterations_run: ran,
+            finished: self.state.iteration >= total,
+            wall_s: start.elapsed().as_secs_f64(),
+        })
+    }
+
+    fn checkpoint(&self) -> Result<PathBuf> {
+        let (env, obs) = self.env.snapshot();
+        checkpoint::save(
+            &self.run_dir,
+            self.cfg.checkpoint.keep,
+            &self.ac,
+            &self.adam,
+            self.obs_norm.as_ref(),
+            &env,
+            &obs,
+            &self.state,
+        )
+    }
+
+    /// One iteration: rollout, returns, update.
+    fn iteration(&mut self) -> IterationLog {
+        let t0 = Instant::now();
+        let ends = self.rollout();
+        let t1 = Instant::now();
+        let last_values = self.last_values();
+        let p = &self.cfg.ppo;
+        let b = &mut self.buf;
+        compute_returns(
+            b.n_envs,
+            &b.rewards,
+            &b.values,
+            &b.dones,
+            &last_values,
+            p.gamma,
+            p.gae_lambda,
+            &mut b.advantages,
+            &mut b.returns,
+        );
+        let loss = update(
+            &mut self.updater,
+            &mut self.ac,
+            &mut self.adam,
+            &self.buf,
+            &self.rng,
+            self.state.iteration,
+            &self.pool,
+        );
+        let t2 = Instant::now();
+        self.state.iteration += 1;
+        let steps = self.cfg.rollout_len() as u64;
+        self.state.env_steps += steps;
+        let (ret, len, sr1, sr5, dist) = rollout_stats(&ends);
+        IterationLog {
+            iteration: self.state.iteration,
+            env_steps: self.state.env_steps,
+            sps: steps as f64 / (t2 - t0).as_secs_f64(),
+            region: self.state.curriculum.region,
+            episodes: ends.len(),
+            episode_return: ret,
+            episode_length: len,
+            success_1cm: sr1,
+            success_5cm: sr5,
+            final_distance_cm: dist,
+            loss,
+            rollout_s: (t1 - t0).as_secs_f64(),
+            update_s: (t2 - t1).as_secs_f64(),
+        }
+    }
+
+    fn last_values(&self) -> Vec<f32> {
+        let mut cache = MlpCache::default();
+        let mut input = Vec::new();
+        self.network_input(&self.env.outputs().obs, &mut input);
+        self.ac.forward_critic(&input, self.cfg.ppo.n_envs, &mut cache);
+        output(&cache).to_vec()
+    }
+
+    /// The networks' input for raw observations: normalised when the run normalises.
+    fn network_input(&self, raw: &[f32], out: &mut Vec<f32>) {
+        match &self.obs_norm {
+            Some(norm) => norm.apply(raw, out),
+            None => {
+                out.clear();
+                out.extend_from_slice(raw);
+            }
+        }
+    }
+
+    /// Fills the rollout buffer; returns (final distance, return, length) of each episode that
+    /// ended.
+    fn rollout(&mut self) -> Vec<(f32, f32, u32)> {
+        let n = self.cfg.ppo.n_envs;
+        let dim = self.ac.obs_dim;
+        let gamma = self.cfg.ppo.gamma;
+        let (mut obs, mut actions, mut log_probs, mut values) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let (mut clipped, mut rewards, mut dones, mut final_obs, mut trunc) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut caches = Caches::default();
+        let mut critic = MlpCache::default();
+        let mut ends = Vec::new();
+        self.buf.clear();
+        let mut final_input = Vec::new();
+        for _ in 0..self.cfg.ppo.n_steps {
+            if let Some(norm) = &mut self.obs_norm {
+                norm.update(&self.env.outputs().obs, n);
+            }
+            self.network_input(&self.env.outputs().obs, &mut obs);
+            act(&self.ac, &obs, n, &self.rng, self.state.clock, &mut caches, &mut actions, &mut log_probs, &mut values);
+            clipped.clone_from(&actions);
+            clip_actions(&mut clipped, &self.limits);
+            self.env.step(&clipped);
+            let o = self.env.outputs();
+            rewards.clone_from(&o.reward);
+            dones.clear();
+            dones.extend((0..n).map(|e| (o.terminated[e] | o.truncated[e]) as f32));
+            // Time-limit bootstrap: r += γ·V(s_final) where the episode was cut off, not ended.
+            trunc.clear();
+            trunc.extend((0..n).filter(|&e| o.truncated[e] != 0 && o.terminated[e] == 0));
+            if !trunc.is_empty() {
+                final_obs.clear();
+                for &e in &trunc {
+                    final_obs.extend_from_slice(&o.ends.obs[e * dim..(e + 1) * dim]);
+                }
+                self.network_input(&final_obs, &mut final_input);
+                self.ac.forward_critic(&final_input, trunc.len(), &mut critic);
+                for (k, &e) in trunc.iter().enumerate() {
+                    rewards[e] += gamma * output(&critic)[k];
+                }
+            }
+            for e in 0..n {
+                if dones[e] != 0.0 {
+                    ends.push((o.ends.distance[e], o.ends.ret[e], o.ends.length[e]));
+                }
+            }
+            self.buf.record_step(&obs, &actions, &log_probs, &values, &rewards, &dones);
+            self.state.clock = self.state.clock.wrapping_add(1);
+        }
+        ends
+    }
+
+    /// Evaluates the deterministic policy on `starts`/`targets` (point indices).
+    fn evaluate_on(&self, starts: &[u32], targets: &[u32], switching: Option<f32>) -> Metrics {
+        let n = starts.len();
+        let mut env =
+            CpuBackend::new(self.robot.chain.clone(), self.params, self.ws.clone(), n, self.cfg.seed, self.cfg.threads);
+        let layout = env.layout();
+        let mut cache = MlpCache::default();
+        let mut input = Vec::new();
+        let f = evaluate(&mut env, starts, targets, self.params.episode_len, |obs, actions| {
+            self.network_input(obs, &mut input);
+            policy_actions(&self.ac, &input, obs, n, layout, &self.limits, switching, &mut cache, actions)
+        });
+        Metrics::from_finals(
+            &f.distance,
+            &f.speed,
+            &f.angle,
+            &f.collided,
+            self.params.task == crate::env::Task::Pose,
+            self.params.collisions,
+        )
+    }
+
+    fn curriculum_check(&mut self) -> Result<()> {
+        let c = &self.cfg.curriculum;
+        let region = self.ws.region_indices(self.state.curriculum.region);
+        let key = Stream::CurriculumEval as u32 + self.state.curriculum.history.len() as u32;
+        let len = region.len() as u32;
+        let (starts, targets): (Vec<u32>, Vec<u32>) = (0..c.eval_episodes as u32)
+            .map(|i| {
+                let w = self.rng.words(i, 0, key);
+                (region[index(w[0], len) as usize], region[index(w[1], len) as usize])
+            })
+            .unzip();
+        let m = self.evaluate_on(&starts, &targets, None);
+        let moved = self.state.curriculum.check(
+            self.state.env_steps,
+            &self.cfg.curriculum,
+            self.cfg.collisions,
+            m.mae_cm,
+            m.mjv,
+        );
+        if moved {
+            let next = self.ws.checked_region(&self.robot.chain.name, self.state.curriculum.region, 2)?;
+            self.env.set_reset_points(&next);
+        }
+        eprintln!(
+            "curriculum at {} steps: region {} MAE {:.2} cm MJV {:.3} → {}",
+            self.state.env_steps,
+            self.state.curriculum.region - moved as usize,
+            m.mae_cm,
+            m.mjv,
+            if moved { format!("region {}", self.state.curriculum.region) } else { "stay".into() }
+        );
+        Ok(())
+    }
+
+    /// The final evaluation: the fixed test episodes, without and (hybrid agents) with switching.
+    pub fn final_eval(&self) -> FinalEval {
+        self.final_eval_with(self.cfg.eval.episodes, self.cfg.agent.hybrid())
+    }
+
+    /// The first `episodes` test episodes, without and (if `switching`) with switching.
+    pub fn final_eval_with(&self, episodes: usize, switching: bool) -> FinalEval {
+        let (starts, targets) = test_episodes(&self.ws, episodes);
+        let policy = self.evaluate_on(&starts, &targets, None);
+        let switching = switching.then(|| self.evaluate_on(&starts, &targets, Some(self.cfg.eval.switching_radius)));
+        FinalEval {
+            robot: self.robot.chain.name.clone(),
+            run: self.cfg.name.clone(),
+            env_steps: self.state.env_steps,
+            policy,
+            switching,
+        }
+    }
+
+    /// A finished or interrupted run opened for evaluation: its newest weights, nothing written.
+    pub fn open(run_dir: &Path, cache: Option<&PathBuf>) -> Result<Self> {
+        let cfg_path = run_dir.join("config.toml");
+        let text = std::fs::read_to_string(&cfg_path).map_err(|e| Error::reading(&cfg_path, e))?;
+        let cfg = TrainConfig::parse(&text, &cfg_path)?;
+        let mut t = Self::build(cfg, run_dir.to_owned(), cache, u32::MAX)?;
+        let (params, norm, state, dir) =
+            checkpoint::load_params(run_dir, t.ac.params.len(), t.ac.obs_dim, t.cfg.ppo.normalize_observations)?;
+        t.ac.params = params;
+        t.obs_norm = norm;
+        t.state = state;
+        eprintln!("evaluating {} from {}", t.cfg.name, dir.display());
+        Ok(t)
+    }
+
+    /// The metrics log file.
+    pub fn metrics_path(&self) -> &Path {
+        self.log.path()
+    }
+}

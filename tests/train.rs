@@ -1,0 +1,100 @@
+//! Training runs: interrupted-and-resumed equals uninterrupted bit for bit; damaged or
+//! mismatched checkpoints are refused with a clear error.
+
+use std::path::Path;
+
+use reachrl::config::TrainConfig;
+use reachrl::train::Trainer;
+
+const CONFIG: &str = r#"
+name = "resume"
+robot = "panda"
+task = "pose"
+agent = 4
+total_steps = 1600
+seed = 3
+threads = 2
+
+[env]
+episode_len = 30
+
+[ppo]
+n_envs = 8
+n_steps = 50
+batch_size = 100
+epochs = 2
+normalize_observations = true
+
+[curriculum]
+eval_every = 400
+eval_episodes = 16
+max_mae_cm = 1000.0
+max_mjv = 1000.0
+
+[workspace]
+samples = 5000
+
+[checkpoint]
+every = 1
+keep = 2
+
+[eval]
+episodes = 16
+"#;
+
+fn config() -> TrainConfig {
+    TrainConfig::parse(CONFIG, Path::new("resume.toml")).unwrap()
+}
+
+#[test]
+fn resumed_run_ends_with_the_same_weights() {
+    let cache = tempfile::tempdir().unwrap();
+    let cache_dir = cache.path().to_path_buf();
+    let straight = tempfile::tempdir().unwrap();
+    let mut a = Trainer::create(config(), straight.path(), Some(&cache_dir)).unwrap();
+    let out = a.run(None, false).unwrap();
+    assert!(out.finished && out.iterations_run == 4);
+    // The permissive thresholds make the curriculum advance at each check (every 400 steps).
+    assert_eq!(a.state.curriculum.region, 4, "{:?}", a.state.curriculum.history);
+
+    let split = tempfile::tempdir().unwrap();
+    let mut b = Trainer::create(config(), split.path(), Some(&cache_dir)).unwrap();
+    assert_eq!(b.run(Some(2), false).unwrap().iterations_run, 2);
+    drop(b);
+    let mut b = Trainer::resume(&split.path().join("resume"), Some(&cache_dir)).unwrap();
+    assert_eq!(b.state.iteration, 2);
+    let out = b.run(None, false).unwrap();
+    assert!(out.finished && out.iterations_run == 2);
+
+    assert!(a.ac.params == b.ac.params, "weights differ after resume");
+    assert_eq!(a.state, b.state);
+    let rows = |d: &Path| std::fs::read_to_string(d.join("resume/metrics.csv")).unwrap().lines().count();
+    assert_eq!(rows(straight.path()), 5);
+    assert_eq!(rows(split.path()), 5, "resume keeps one row per iteration");
+}
+
+#[test]
+fn damaged_or_foreign_checkpoints_are_refused() {
+    let cache = tempfile::tempdir().unwrap();
+    let cache_dir = cache.path().to_path_buf();
+    let runs = tempfile::tempdir().unwrap();
+    let mut t = Trainer::create(config(), runs.path(), Some(&cache_dir)).unwrap();
+    t.run(Some(1), false).unwrap();
+    let run = runs.path().join("resume");
+    // A second fresh run with the same name must not overwrite it.
+    let e = Trainer::create(config(), runs.path(), Some(&cache_dir)).err().expect("refused").to_string();
+    assert!(e.contains("--resume"), "{e}");
+    // Another configuration's run directory.
+    let cfg_path = run.join("config.toml");
+    let original = std::fs::read_to_string(&cfg_path).unwrap();
+    std::fs::write(&cfg_path, original.replace("n_envs = 8", "n_envs = 9")).unwrap();
+    let e = Trainer::resume(&run, Some(&cache_dir)).err().expect("refused").to_string();
+    assert!(e.contains("trainer.json") && e.contains("environments = 8") && e.contains("9"), "{e}");
+    std::fs::write(&cfg_path, original).unwrap();
+    // A damaged weights file.
+    let latest = std::fs::read_to_string(run.join("checkpoints/latest")).unwrap();
+    let model = run.join("checkpoints").join(latest.trim()).join("model.safetensors");
+    std::fs::write(&model, b"\x08\0\0\0\0\0\0\0{garbage").unwrap();
+    let e = Trainer::resume(&run, Some(&cache_dir)).err().expect("refused").to_string();
+    assert!(e.contains("model.safetensors"), "{e}");
+}
