@@ -57,7 +57,7 @@ mod tests {
         // Second step with the same gradient: hand-computed m, v.
         adam.step(&mut p, &[0.5, -2.0]);
         let m = 0.9 * 0.05 + 0.1 * 0.5; // 0.095
-        let v = 0.999 * 0.00025 + 0.001 * 0.25; // 0.00049975
+        let v: f64 = 0.999 * 0.00025 + 0.001 * 0.25; // 0.00049975
         let want = 0.9 - 0.1 / (1.0 - 0.81) * m / (v.sqrt() / (1.0 - 0.998001f64).sqrt() + 1e-8);
         assert!((p[0] as f64 - want).abs() < 1e-5, "{} vs {want}", p[0]);
     }
