@@ -97,6 +97,26 @@ pub fn env_step_throughput(
     finish("env step", task, n_envs, threads, steps, elapsed)
 }
 
+/// The GPU environment kernel alone: `steps` control steps per submission, no readback between
+/// (zero corrective action: no policy); the clock includes one final wait for the device.
+pub fn gpu_env_step_throughput(
+    ctx: std::sync::Arc<crate::backend::gpu::GpuContext>,
+    chain: &Chain,
+    ws: &Workspace,
+    task: Task,
+    n_envs: usize,
+    min_time: Duration,
+) -> Throughput {
+    use crate::backend::gpu::GpuBackend;
+    let params = EnvParams::new(task, Control::Hybrid);
+    let mut env = GpuBackend::new(ctx, chain, params, ws, n_envs, 0);
+    eprintln!("gpu {task:?} {n_envs} envs: {} bytes of device memory per environment", env.bytes_per_env());
+    env.reset();
+    let batch = 50u32;
+    let (steps, elapsed) = time_loop(min_time, n_envs as u64 * batch as u64, || env.run_steps(batch));
+    finish("env step (gpu kernel)", task, n_envs, 1, steps, elapsed)
+}
+
 /// A synthetic rollout of `n_envs × n_steps` samples with Panda reach (hybrid) observation and
 /// action sizes, and everything the PPO update needs, built once so that only the update is timed.
 pub struct UpdateBench {

@@ -238,6 +238,13 @@ pub enum Error {
         min: usize,
     },
 
+    /// No usable GPU adapter, or a device error.
+    #[error("GPU: {message}")]
+    Gpu {
+        /// What went wrong and what to do.
+        message: String,
+    },
+
     /// A plot could not be drawn.
     #[error("drawing {path}: {message}")]
     Plot {

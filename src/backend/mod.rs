@@ -1,11 +1,14 @@
 //! The batched environment interface and its implementations. The CPU backend is the reference;
-//! a GPU backend implements the same interface over the same struct-of-arrays layout.
+//! the GPU backend runs the same step in WGSL over the same struct-of-arrays layout.
 
 pub mod cpu;
+pub mod gpu;
 pub mod layout;
+pub mod select;
 
 pub use cpu::CpuBackend;
 pub use layout::{EnvState, EpisodeEnds, StepOutputs};
+pub use select::{make_backend, BackendKind};
 
 use crate::env::ObsLayout;
 use crate::math::Real;

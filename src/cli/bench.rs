@@ -1,12 +1,16 @@
-//! `reachrl bench`: kinematics and environment-step throughput on the CPU.
+//! `reachrl bench`: kinematics and environment-step throughput on the CPU (and the GPU kernel
+//! with `--backend`), PPO-update and whole-training throughput with `--ppo`.
 
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
 
 use super::common::{maybe_json, WorkspaceArgs};
+use crate::backend::gpu::{AdapterChoice, GpuContext};
+use crate::backend::BackendKind;
 use crate::bench::{
-    env_step_throughput, kinematics_throughput, ppo_update_throughput, training_throughput, Throughput,
+    env_step_throughput, gpu_env_step_throughput, kinematics_throughput, ppo_update_throughput, training_throughput,
+    Throughput,
 };
 use crate::env::Task;
 use crate::error::{Error, Result};
@@ -28,6 +32,9 @@ pub struct Args {
     /// Tasks, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "reach,pose")]
     tasks: Vec<Task>,
+    /// Measure the environment step on the GPU too: `gpu` (hardware) or `gpu-software` (llvmpipe).
+    #[arg(long, value_enum)]
+    backend: Option<BackendKind>,
     /// Also measure the PPO update (thesis sizes: 100 × 1000 samples, minibatch 2048, 10 epochs)
     /// and whole training (2 iterations of Panda reach, agent 3).
     #[arg(long)]
@@ -84,21 +91,42 @@ pub fn run(a: Args) -> Result<()> {
             }
         }
     }
+    if let Some(kind) = a.backend {
+        let choice = match kind {
+            BackendKind::Gpu | BackendKind::Auto => AdapterChoice::Hardware,
+            BackendKind::GpuSoftware => AdapterChoice::Software,
+            BackendKind::Cpu => {
+                return Err(Error::InvalidValue {
+                    what: "--backend".into(),
+                    value: "cpu".into(),
+                    valid: "gpu or gpu-software (the CPU rows are always measured)".into(),
+                })
+            }
+        };
+        let ctx = Arc::new(GpuContext::new(choice)?);
+        println!("GPU adapter: {}", ctx.adapter);
+        for &task in &a.tasks {
+            for &n in &a.envs {
+                results.push(gpu_env_step_throughput(ctx.clone(), &robot.chain, &ws, task, n, min_time));
+            }
+        }
+    }
     println!(
-        "robot {} ({} joints), CPU backend, {} logical CPUs",
+        "robot {} ({} joints), {} logical CPUs",
         robot.chain.name,
         robot.chain.dof(),
         std::thread::available_parallelism().map_or(0, |n| n.get())
     );
     let mut t = Table::new(["measure", "task", "envs", "threads", "env-steps/s", "ns/step·thread"]);
     for r in &results {
+        let gpu = r.what.contains("gpu");
         t.row([
             r.what.clone(),
             format!("{:?}", r.task).to_lowercase(),
             r.n_envs.to_string(),
-            r.threads.to_string(),
+            if gpu { "gpu".to_owned() } else { r.threads.to_string() },
             format!("{:.0}", r.steps_per_s),
-            format!("{:.0}", r.ns_per_step_per_thread),
+            if gpu { "–".to_owned() } else { format!("{:.0}", r.ns_per_step_per_thread) },
         ]);
     }
     print!("{}", t.markdown());

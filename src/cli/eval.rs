@@ -6,7 +6,7 @@ use std::sync::Arc;
 use serde::Serialize;
 
 use super::common::{maybe_json, robots, WorkspaceArgs};
-use crate::backend::CpuBackend;
+use crate::backend::{make_backend, BackendKind};
 use crate::env::{Control, EnvParams, Task};
 use crate::error::{Error, Result};
 use crate::eval::episodes::N_TEST_EPISODES;
@@ -49,9 +49,12 @@ pub struct Args {
     /// Task-space gain K (1/s).
     #[arg(long, default_value_t = 1.0)]
     gain: f32,
-    /// Worker threads.
+    /// Worker threads (CPU backend).
     #[arg(long, default_value_t = 2)]
     threads: usize,
+    /// Where the environments run.
+    #[arg(long, value_enum, default_value = "cpu")]
+    backend: BackendKind,
     #[command(flatten)]
     ws: WorkspaceArgs,
     /// Also write the figures as JSON.
@@ -104,8 +107,9 @@ pub fn run(a: Args) -> Result<()> {
         params.damping = a.damping;
         params.gain = a.gain;
         let (starts, targets) = test_episodes(&ws, a.episodes);
-        let mut env = CpuBackend::new(robot.chain.clone(), params, ws, a.episodes, 0, a.threads);
-        let f = evaluate(&mut env, &starts, &targets, params.episode_len, |_, _| {});
+        let (mut env, device) = make_backend(a.backend, &robot.chain, params, ws, a.episodes, 0, a.threads)?;
+        eprintln!("{}: {device}", robot.chain.name);
+        let f = evaluate(env.as_mut(), &starts, &targets, params.episode_len, |_, _| {});
         let m = Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, pose, params.collisions);
         let name = robot.chain.name.clone();
         let th = thesis_row(&name, pose, 5, false);

@@ -1,0 +1,418 @@
+// The batched environment step on the GPU: one invocation per environment runs the same
+// per-environment functions as the CPU reference (src/env/, src/kinematics/, src/rng.rs),
+// line by line: command → integrate → FK → Jacobian → DLS → reward → auto-reset → observation.
+// Its Rust twin, src/backend/gpu/env_step.rs, owns the bind-group layout and the Params mirror.
+
+const MAX_DOF: u32 = 12u;
+const PI: f32 = 3.14159265358979;
+const STREAM_RESET: u32 = 0u;
+
+struct Params {
+    n_envs: u32, dof: u32, obs_dim: u32, task: u32,             // task: 0 reach, 1 pose
+    control: u32, episode_len: u32, seed: u32, n_reset: u32,   // control: 0 pure, 1 hybrid, 2 pinv
+    collisions: u32, with_pinv: u32, with_orientation: u32, point_stride: u32,
+    dt: f32, damping: f32, gain: f32, success_radius: f32,
+    w_pos: f32, w_vel: f32, w_ori: f32, w_coll: f32,
+    o_q: u32, o_qd: u32, o_qd_pinv: u32, o_tpos: u32,
+    o_tquat: u32, o_ep_return: u32, o_reward: u32, o_end_distance: u32,
+    o_end_speed: u32, o_end_angle: u32, o_end_return: u32, o_obs: u32,
+    o_end_obs: u32, u_t: u32, u_clock: u32, u_term: u32,
+    u_trunc: u32, u_end_len: u32, pad0: u32, pad1: u32,
+};
+
+@group(0) @binding(0) var<uniform> p: Params;
+// Per joint 16 floats: origin rotation columns x, y, z (9), translation (3), kind, lower, upper,
+// velocity; then the end-effector offset (12 floats) at MAX_DOF * 16.
+@group(0) @binding(1) var<storage, read> chain: array<f32>;
+// Workspace points, point_stride floats each: q (dof), position (3), quaternion x y z w (4).
+@group(0) @binding(2) var<storage, read> points: array<f32>;
+@group(0) @binding(3) var<storage, read> reset_points: array<u32>;
+@group(0) @binding(4) var<storage, read> actions: array<f32>;
+@group(0) @binding(5) var<storage, read_write> fs: array<f32>;
+@group(0) @binding(6) var<storage, read_write> us: array<u32>;
+// Explicit (start, target) point indices for reset_to: starts at [0, n), targets at [n, 2n).
+@group(0) @binding(7) var<storage, read> start_target: array<u32>;
+
+struct Iso { r: mat3x3<f32>, t: vec3<f32> };
+
+fn iso_mul(a: Iso, b: Iso) -> Iso {
+    return Iso(a.r * b.r, a.r * b.t + a.t);
+}
+
+fn chain_iso(base: u32) -> Iso {
+    let c = base;
+    return Iso(
+        mat3x3<f32>(vec3<f32>(chain[c], chain[c + 1u], chain[c + 2u]),
+                    vec3<f32>(chain[c + 3u], chain[c + 4u], chain[c + 5u]),
+                    vec3<f32>(chain[c + 6u], chain[c + 7u], chain[c + 8u])),
+        vec3<f32>(chain[c + 9u], chain[c + 10u], chain[c + 11u]));
+}
+
+fn joint_kind(i: u32) -> u32 { return u32(chain[i * 16u + 12u]); }
+fn joint_lower(i: u32) -> f32 { return chain[i * 16u + 13u]; }
+fn joint_upper(i: u32) -> f32 { return chain[i * 16u + 14u]; }
+fn joint_velocity(i: u32) -> f32 { return chain[i * 16u + 15u]; }
+
+// ---- rng.rs ----
+fn pcg_mix(v: vec4<u32>) -> vec4<u32> {
+    var r = v;
+    r.x = r.x + r.y * r.w;
+    r.y = r.y + r.z * r.x;
+    r.z = r.z + r.x * r.y;
+    r.w = r.w + r.y * r.z;
+    return r;
+}
+
+fn pcg4d(a: u32, b: u32, c: u32, d: u32) -> vec4<u32> {
+    var v = vec4<u32>(a, b, c, d) * 1664525u + vec4<u32>(1013904223u);
+    v = pcg_mix(v);
+    v = v ^ (v >> vec4<u32>(16u));
+    return pcg_mix(v);
+}
+
+// High 32 bits of a 32×32-bit product (WGSL has no 64-bit integers).
+fn mul_hi(a: u32, b: u32) -> u32 {
+    let a_lo = a & 0xffffu; let a_hi = a >> 16u;
+    let b_lo = b & 0xffffu; let b_hi = b >> 16u;
+    let lo_lo = a_lo * b_lo;
+    let hi_lo = a_hi * b_lo;
+    let lo_hi = a_lo * b_hi;
+    let hi_hi = a_hi * b_hi;
+    let cross = (lo_lo >> 16u) + (hi_lo & 0xffffu) + (lo_hi & 0xffffu);
+    return hi_hi + (hi_lo >> 16u) + (lo_hi >> 16u) + (cross >> 16u);
+}
+
+fn rng_index(word: u32, len: u32) -> u32 { return mul_hi(word, len); }
+
+// ---- math.rs ----
+fn wrap_angle(a: f32) -> f32 {
+    let two_pi = 2.0 * PI;
+    return a - two_pi * floor((a + PI) / two_pi);
+}
+
+// ---- quaternions (x, y, z, w) as glam ----
+fn quat_mul(a: vec4<f32>, b: vec4<f32>) -> vec4<f32> {
+    return vec4<f32>(
+        a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+        a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
+        a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w,
+        a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z);
+}
+
+fn quat_conj(q: vec4<f32>) -> vec4<f32> { return vec4<f32>(-q.xyz, q.w); }
+
+fn quat_from_mat(m: mat3x3<f32>) -> vec4<f32> {
+    let m00 = m[0].x; let m01 = m[0].y; let m02 = m[0].z;
+    let m10 = m[1].x; let m11 = m[1].y; let m12 = m[1].z;
+    let m20 = m[2].x; let m21 = m[2].y; let m22 = m[2].z;
+    var q: vec4<f32>;
+    if (m22 <= 0.0) {
+        let dif10 = m11 - m00;
+        let omm22 = 1.0 - m22;
+        if (dif10 <= 0.0) {
+            let f = omm22 - dif10; let inv = 0.5 / sqrt(f);
+            q = vec4<f32>(f * inv, (m01 + m10) * inv, (m02 + m20) * inv, (m12 - m21) * inv);
+        } else {
+            let f = omm22 + dif10; let inv = 0.5 / sqrt(f);
+            q = vec4<f32>((m01 + m10) * inv, f * inv, (m12 + m21) * inv, (m20 - m02) * inv);
+        }
+    } else {
+        let sum10 = m11 + m00;
+        let opm22 = 1.0 + m22;
+        if (sum10 <= 0.0) {
+            let f = opm22 - sum10; let inv = 0.5 / sqrt(f);
+            q = vec4<f32>((m02 + m20) * inv, (m12 + m21) * inv, f * inv, (m01 - m10) * inv);
+        } else {
+            let f = opm22 + sum10; let inv = 0.5 / sqrt(f);
+            q = vec4<f32>((m12 - m21) * inv, (m20 - m02) * inv, (m01 - m10) * inv, f * inv);
+        }
+    }
+    return normalize(q);
+}
+
+// ---- kinematics/rotation.rs ----
+fn rotation_error(cur: vec4<f32>, goal: vec4<f32>) -> vec3<f32> {
+    var e = quat_mul(goal, quat_conj(cur));
+    if (e.w < 0.0) { e = -e; }
+    let v = e.xyz;
+    let s = length(v);
+    if (s < 1e-7) { return v * 2.0; }
+    return v * (2.0 * atan2(s, e.w) / s);
+}
+
+fn orientation_difference(cur: vec4<f32>, goal: vec4<f32>) -> vec4<f32> {
+    let d = quat_mul(cur, quat_conj(goal));
+    if (d.w < 0.0) { return -d; }
+    return d;
+}
+
+fn rotation_angle(d: vec4<f32>) -> f32 { return 2.0 * atan2(length(d.xyz), abs(d.w)); }
+
+// ---- kinematics: FK, Jacobian, DLS ----
+var<private> jpos: array<vec3<f32>, MAX_DOF>;
+var<private> jaxis: array<vec3<f32>, MAX_DOF>;
+var<private> jlin: array<vec3<f32>, MAX_DOF>;
+var<private> jang: array<vec3<f32>, MAX_DOF>;
+var<private> q: array<f32, MAX_DOF>;
+var<private> qd: array<f32, MAX_DOF>;
+var<private> qd_pinv: array<f32, MAX_DOF>;
+var<private> cmd: array<f32, MAX_DOF>;
+var<private> a: array<f32, 36>;
+var<private> b: array<f32, 6>;
+
+fn move_along_z(t: Iso, kind: u32, v: f32) -> Iso {
+    var o = t;
+    if (kind == 2u) {
+        o.t = t.t + t.r[2] * v;
+    } else {
+        let s = sin(v); let c = cos(v);
+        let x = t.r[0]; let y = t.r[1];
+        o.r[0] = x * c + y * s;
+        o.r[1] = y * c - x * s;
+    }
+    return o;
+}
+
+fn forward() -> Iso {
+    var t = Iso(mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0)), vec3<f32>(0.0));
+    for (var i = 0u; i < p.dof; i++) {
+        t = iso_mul(t, chain_iso(i * 16u));
+        jpos[i] = t.t;
+        jaxis[i] = t.r[2];
+        t = move_along_z(t, joint_kind(i), q[i]);
+    }
+    return iso_mul(t, chain_iso(MAX_DOF * 16u));
+}
+
+fn jacobian(p_ee: vec3<f32>) {
+    for (var i = 0u; i < p.dof; i++) {
+        let ax = jaxis[i];
+        if (joint_kind(i) == 2u) {
+            jlin[i] = ax;
+            jang[i] = vec3<f32>(0.0);
+        } else {
+            jlin[i] = cross(ax, p_ee - jpos[i]);
+            jang[i] = ax;
+        }
+    }
+}
+
+// Solves a x = b for the m×m SPD matrix in a (row-major, stride 6); b becomes x.
+fn cholesky_solve(m: u32) {
+    for (var j = 0u; j < m; j++) {
+        var d = a[j * 6u + j];
+        for (var k = 0u; k < j; k++) { d -= a[j * 6u + k] * a[j * 6u + k]; }
+        d = sqrt(max(d, 1.17549435e-38));
+        a[j * 6u + j] = d;
+        for (var i = j + 1u; i < m; i++) {
+            var s = a[i * 6u + j];
+            for (var k = 0u; k < j; k++) { s -= a[i * 6u + k] * a[j * 6u + k]; }
+            a[i * 6u + j] = s / d;
+        }
+    }
+    for (var i = 0u; i < m; i++) {
+        var s = b[i];
+        for (var k = 0u; k < i; k++) { s -= a[i * 6u + k] * b[k]; }
+        b[i] = s / a[i * 6u + i];
+    }
+    for (var ii = 0u; ii < m; ii++) {
+        let i = m - 1u - ii;
+        var s = b[i];
+        for (var k = i + 1u; k < m; k++) { s -= a[k * 6u + i] * b[k]; }
+        b[i] = s / a[i * 6u + i];
+    }
+}
+
+fn column(c: u32, i: u32) -> f32 {
+    if (i < 3u) { return jlin[c][i]; }
+    return jang[c][i - 3u];
+}
+
+fn dls(m: u32, v_lin: vec3<f32>, v_ang: vec3<f32>) {
+    for (var i = 0u; i < 36u; i++) { a[i] = 0.0; }
+    for (var c = 0u; c < p.dof; c++) {
+        for (var i = 0u; i < m; i++) {
+            for (var j = 0u; j <= i; j++) { a[i * 6u + j] += column(c, i) * column(c, j); }
+        }
+    }
+    let k2 = p.damping * p.damping;
+    for (var d = 0u; d < m; d++) { a[d * 6u + d] += k2; }
+    b[0] = v_lin.x; b[1] = v_lin.y; b[2] = v_lin.z;
+    b[3] = v_ang.x; b[4] = v_ang.y; b[5] = v_ang.z;
+    cholesky_solve(m);
+    let yl = vec3<f32>(b[0], b[1], b[2]);
+    for (var c = 0u; c < p.dof; c++) {
+        var v = dot(jlin[c], yl);
+        if (m == 6u) { v += dot(jang[c], vec3<f32>(b[3], b[4], b[5])); }
+        qd_pinv[c] = v;
+    }
+    for (var c = p.dof; c < MAX_DOF; c++) { qd_pinv[c] = 0.0; }
+}
+
+struct Measure { dx: vec3<f32>, dq: vec4<f32>, beta: f32 };
+
+// env/measure.rs: FK → Jacobian → DLS at q (fills qd_pinv).
+fn measure(tpos: vec3<f32>, tquat: vec4<f32>) -> Measure {
+    let ee = forward();
+    let ee_quat = quat_from_mat(ee.r);
+    let dx = tpos - ee.t;
+    let dq = orientation_difference(ee_quat, tquat);
+    jacobian(ee.t);
+    if (p.task == 0u) {
+        dls(3u, dx * p.gain, vec3<f32>(0.0));
+    } else {
+        dls(6u, dx * p.gain, rotation_error(ee_quat, tquat) * p.gain);
+    }
+    return Measure(dx, dq, rotation_angle(dq));
+}
+
+// ---- env/integrate.rs ----
+fn command(e: u32) {
+    for (var i = 0u; i < p.dof; i++) {
+        if (p.control == 0u) { cmd[i] = actions[e * p.dof + i]; }
+        else if (p.control == 1u) { cmd[i] = qd_pinv[i] + actions[e * p.dof + i]; }
+        else { cmd[i] = qd_pinv[i]; }
+    }
+}
+
+fn integrate() {
+    for (var i = 0u; i < p.dof; i++) {
+        let vmax = joint_velocity(i);
+        let v = clamp(cmd[i], -vmax, vmax);
+        if (joint_kind(i) != 1u) {
+            let next = clamp(q[i] + v * p.dt, joint_lower(i), joint_upper(i));
+            qd[i] = (next - q[i]) / p.dt;
+            q[i] = next;
+        } else {
+            q[i] = wrap_angle(q[i] + v * p.dt);
+            qd[i] = v;
+        }
+    }
+}
+
+// ---- env/reward.rs ----
+fn reward(dist: f32, speed: f32, beta: f32, collided: bool) -> f32 {
+    var r = exp(-p.w_pos * dist * dist) - p.w_vel * speed / (1.0 + dist);
+    if (p.collisions != 0u && collided) { r -= p.w_coll; }
+    if (p.task == 1u) { r += exp(-p.w_ori * beta * beta); }
+    return r;
+}
+
+// ---- env/observation.rs ----
+fn write_obs(base: u32, m: Measure) {
+    let n = p.dof;
+    for (var i = 0u; i < n; i++) {
+        fs[base + i] = q[i];
+        fs[base + n + i] = qd[i];
+    }
+    fs[base + 2u * n] = m.dx.x;
+    fs[base + 2u * n + 1u] = m.dx.y;
+    fs[base + 2u * n + 2u] = m.dx.z;
+    fs[base + 2u * n + 3u] = select(0.0, 1.0, length(m.dx) < p.success_radius);
+    var o = base + 2u * n + 4u;
+    if (p.with_pinv != 0u) {
+        for (var i = 0u; i < n; i++) { fs[o + i] = qd_pinv[i]; }
+        o += n;
+    }
+    if (p.with_orientation != 0u) {
+        fs[o] = m.dq.w; fs[o + 1u] = m.dq.x; fs[o + 2u] = m.dq.y; fs[o + 3u] = m.dq.z;
+    }
+}
+
+// ---- backend/cpu/env_step.rs ----
+fn target_pos(e: u32) -> vec3<f32> {
+    let n = p.n_envs;
+    return vec3<f32>(fs[p.o_tpos + e], fs[p.o_tpos + n + e], fs[p.o_tpos + 2u * n + e]);
+}
+
+fn target_quat(e: u32) -> vec4<f32> {
+    let n = p.n_envs;
+    return vec4<f32>(fs[p.o_tquat + e], fs[p.o_tquat + n + e], fs[p.o_tquat + 2u * n + e], fs[p.o_tquat + 3u * n + e]);
+}
+
+fn publish(e: u32, m: Measure) {
+    let n = p.n_envs;
+    for (var k = 0u; k < p.dof; k++) {
+        fs[p.o_q + k * n + e] = q[k];
+        fs[p.o_qd + k * n + e] = qd[k];
+        fs[p.o_qd_pinv + k * n + e] = qd_pinv[k];
+    }
+    write_obs(p.o_obs + e * p.obs_dim, m);
+}
+
+fn start_episode(e: u32, start: u32, tgt: u32) {
+    let n = p.n_envs;
+    let sp = start * p.point_stride;
+    let tp = tgt * p.point_stride + p.dof;
+    for (var k = 0u; k < p.dof; k++) { q[k] = points[sp + k]; qd[k] = 0.0; }
+    for (var k = 0u; k < 3u; k++) { fs[p.o_tpos + k * n + e] = points[tp + k]; }
+    for (var k = 0u; k < 4u; k++) { fs[p.o_tquat + k * n + e] = points[tp + 3u + k]; }
+    us[p.u_t + e] = 0u;
+    fs[p.o_ep_return + e] = 0.0;
+    let m = measure(target_pos(e), target_quat(e));
+    publish(e, m);
+}
+
+fn reset_env(e: u32) {
+    let clock = us[p.u_clock + e];
+    let w = pcg4d(p.seed, e, clock, STREAM_RESET);
+    let start = reset_points[rng_index(w.x, p.n_reset)];
+    let tgt = reset_points[rng_index(w.y, p.n_reset)];
+    us[p.u_clock + e] = clock + 1u;
+    start_episode(e, start, tgt);
+}
+
+@compute @workgroup_size(64)
+fn step(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let e = gid.x;
+    if (e >= p.n_envs) { return; }
+    let n = p.n_envs;
+    for (var k = 0u; k < p.dof; k++) {
+        q[k] = fs[p.o_q + k * n + e];
+        qd_pinv[k] = fs[p.o_qd_pinv + k * n + e];
+    }
+    command(e);
+    integrate();
+    let m = measure(target_pos(e), target_quat(e));
+    let dist = length(m.dx);
+    var s2 = 0.0;
+    for (var k = 0u; k < p.dof; k++) { s2 += qd[k] * qd[k]; }
+    let speed = sqrt(s2);
+    let collided = false;
+    let r = reward(dist, speed, m.beta, collided);
+    let t = us[p.u_t + e] + 1u;
+    let ret = fs[p.o_ep_return + e] + r;
+    let terminated = p.collisions != 0u && collided;
+    let truncated = !terminated && t >= p.episode_len;
+    fs[p.o_reward + e] = r;
+    us[p.u_term + e] = select(0u, 1u, terminated);
+    us[p.u_trunc + e] = select(0u, 1u, truncated);
+    us[p.u_clock + e] = us[p.u_clock + e] + 1u;
+    if (terminated || truncated) {
+        fs[p.o_end_distance + e] = dist;
+        fs[p.o_end_speed + e] = speed;
+        fs[p.o_end_angle + e] = m.beta;
+        fs[p.o_end_return + e] = ret;
+        us[p.u_end_len + e] = t;
+        write_obs(p.o_end_obs + e * p.obs_dim, m);
+        reset_env(e);
+    } else {
+        us[p.u_t + e] = t;
+        fs[p.o_ep_return + e] = ret;
+        publish(e, m);
+    }
+}
+
+@compute @workgroup_size(64)
+fn reset(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let e = gid.x;
+    if (e >= p.n_envs) { return; }
+    reset_env(e);
+}
+
+@compute @workgroup_size(64)
+fn reset_to(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let e = gid.x;
+    if (e >= p.n_envs) { return; }
+    start_episode(e, start_target[e], start_target[p.n_envs + e]);
+}

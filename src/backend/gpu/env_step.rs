@@ -1,0 +1,258 @@
+//! Rust twin of `shaders/env_step.wgsl`: the `Params` uniform mirror, the packing of the chain
+//! and workspace tables, the state-buffer layout, and the bind-group layout and pipelines.
+
+use bytemuck::{Pod, Zeroable};
+
+use crate::env::{Control, EnvParams, ObsLayout, Task};
+use crate::math::MAX_DOF;
+use crate::robot::{Chain, JointKind};
+use crate::workspace::Workspace;
+
+/// The kernel source.
+pub const SHADER: &str = include_str!("../../../shaders/env_step.wgsl");
+
+/// Floats per joint in the chain table (origin 12, kind, lower, upper, velocity).
+pub const JOINT_FLOATS: usize = 16;
+
+/// Mirror of the WGSL `Params` uniform: 40 four-byte fields, 160 bytes, no implicit padding.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
+pub struct Params {
+    pub n_envs: u32,
+    pub dof: u32,
+    pub obs_dim: u32,
+    pub task: u32,
+    pub control: u32,
+    pub episode_len: u32,
+    pub seed: u32,
+    pub n_reset: u32,
+    pub collisions: u32,
+    pub with_pinv: u32,
+    pub with_orientation: u32,
+    pub point_stride: u32,
+    pub dt: f32,
+    pub damping: f32,
+    pub gain: f32,
+    pub success_radius: f32,
+    pub w_pos: f32,
+    pub w_vel: f32,
+    pub w_ori: f32,
+    pub w_coll: f32,
+    pub o_q: u32,
+    pub o_qd: u32,
+    pub o_qd_pinv: u32,
+    pub o_tpos: u32,
+    pub o_tquat: u32,
+    pub o_ep_return: u32,
+    pub o_reward: u32,
+    pub o_end_distance: u32,
+    pub o_end_speed: u32,
+    pub o_end_angle: u32,
+    pub o_end_return: u32,
+    pub o_obs: u32,
+    pub o_end_obs: u32,
+    pub u_t: u32,
+    pub u_clock: u32,
+    pub u_term: u32,
+    pub u_trunc: u32,
+    pub u_end_len: u32,
+    pub pad0: u32,
+    pub pad1: u32,
+}
+
+impl Params {
+    /// The uniform for `n` environments of `chain` under `env`, with offsets into the packed
+    /// float (`fs`) and integer (`us`) state buffers; returns it with the two buffers' lengths.
+    pub fn new(chain: &Chain, env: &EnvParams, n: usize, seed: u32, n_reset: usize) -> (Self, usize, usize) {
+        let dof = chain.dof();
+        let layout = ObsLayout::new(dof, env);
+        let dim = layout.dim();
+        let mut next = 0usize;
+        let mut take = |len: usize| {
+            let o = next;
+            next += len;
+            o as u32
+        };
+        let w = &env.reward;
+        let p = Params {
+            n_envs: n as u32,
+            dof: dof as u32,
+            obs_dim: dim as u32,
+            task: (env.task == Task::Pose) as u32,
+            control: match env.control {
+                Control::Pure => 0,
+                Control::Hybrid => 1,
+                Control::Pinv => 2,
+            },
+            episode_len: env.episode_len,
+            seed,
+            n_reset: n_reset as u32,
+            collisions: env.collisions as u32,
+            with_pinv: layout.with_pinv as u32,
+            with_orientation: layout.with_orientation as u32,
+            point_stride: (dof + 7) as u32,
+            dt: env.dt,
+            damping: env.damping,
+            gain: env.gain,
+            success_radius: env.success_radius,
+            w_pos: w.position,
+            w_vel: w.velocity,
+            w_ori: w.orientation,
+            w_coll: w.collision,
+            o_q: take(dof * n),
+            o_qd: take(dof * n),
+            o_qd_pinv: take(dof * n),
+            o_tpos: take(3 * n),
+            o_tquat: take(4 * n),
+            o_ep_return: take(n),
+            o_reward: take(n),
+            o_end_distance: take(n),
+            o_end_speed: take(n),
+            o_end_angle: take(n),
+            o_end_return: take(n),
+            o_obs: take(dim * n),
+            o_end_obs: take(dim * n),
+            ..Default::default()
+        };
+        let fs_len = next;
+        let mut p = p;
+        p.u_t = 0;
+        p.u_clock = n as u32;
+        p.u_term = 2 * n as u32;
+        p.u_trunc = 3 * n as u32;
+        p.u_end_len = 4 * n as u32;
+        (p, fs_len, 5 * n)
+    }
+}
+
+/// The chain table: per joint origin (rotation columns, translation), kind, limits, velocity;
+/// then the end-effector offset at `MAX_DOF * JOINT_FLOATS`.
+pub fn chain_table(chain: &Chain) -> Vec<f32> {
+    let mut t = vec![0.0; MAX_DOF * JOINT_FLOATS + 12];
+    let put = |dst: &mut [f32], iso: &crate::math::Iso| {
+        let m = iso.matrix3;
+        for (k, col) in [m.x_axis, m.y_axis, m.z_axis, iso.translation].iter().enumerate() {
+            dst[3 * k..3 * k + 3].copy_from_slice(&col.to_array());
+        }
+    };
+    for (i, (o, j)) in chain.origins.iter().zip(&chain.joints).enumerate() {
+        let row = &mut t[i * JOINT_FLOATS..(i + 1) * JOINT_FLOATS];
+        put(row, o);
+        row[12] = match j.kind {
+            JointKind::Revolute => 0.0,
+            JointKind::Continuous => 1.0,
+            JointKind::Prismatic => 2.0,
+        };
+        row[13] = j.lower;
+        row[14] = j.upper;
+        row[15] = j.velocity;
+    }
+    put(&mut t[MAX_DOF * JOINT_FLOATS..], &chain.ee_offset);
+    t
+}
+
+/// The workspace table: per point q (dof), position (3), quaternion x, y, z, w (4).
+pub fn point_table(ws: &Workspace) -> Vec<f32> {
+    let mut t = Vec::with_capacity(ws.len() * (ws.dof + 7));
+    for i in 0..ws.len() {
+        t.extend_from_slice(ws.joints(i));
+        t.extend_from_slice(&ws.pos[i]);
+        t.extend_from_slice(&ws.quat[i]);
+    }
+    t
+}
+
+/// The bind-group layout: uniform Params, then the storage buffers in binding order.
+pub fn bind_group_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    let storage = |binding: u32, read_only: bool| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    };
+    let uniform = wgpu::BindGroupLayoutEntry {
+        binding: 0,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    };
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("env_step"),
+        entries: &[
+            uniform,
+            storage(1, true),
+            storage(2, true),
+            storage(3, true),
+            storage(4, true),
+            storage(5, false),
+            storage(6, false),
+            storage(7, true),
+        ],
+    })
+}
+
+/// The three entry points: `step`, `reset` and `reset_to`.
+pub struct Pipelines {
+    /// One control step.
+    pub step: wgpu::ComputePipeline,
+    /// Random restart from the reset points.
+    pub reset: wgpu::ComputePipeline,
+    /// Restart at explicit (start, target) points.
+    pub reset_to: wgpu::ComputePipeline,
+}
+
+impl Pipelines {
+    /// Compiles the kernel for `layout`.
+    pub fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("env_step.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(SHADER.into()),
+        });
+        let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("env_step"),
+            bind_group_layouts: &[Some(layout)],
+            immediate_size: 0,
+        });
+        let make = |entry: &str| {
+            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(entry),
+                layout: Some(&pl),
+                module: &module,
+                entry_point: Some(entry),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+        };
+        Pipelines { step: make("step"), reset: make("reset"), reset_to: make("reset_to") }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn params_mirror_has_the_wgsl_size_and_offsets() {
+        assert_eq!(std::mem::size_of::<Params>(), 160);
+        assert_eq!(std::mem::offset_of!(Params, dt), 48);
+        assert_eq!(std::mem::offset_of!(Params, o_q), 80);
+        assert_eq!(std::mem::offset_of!(Params, u_t), 132);
+        assert_eq!(std::mem::offset_of!(Params, pad1), 156);
+    }
+
+    #[test]
+    fn shader_validates() {
+        let module = naga::front::wgsl::parse_str(SHADER).expect("WGSL parses");
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+            .validate(&module)
+            .expect("WGSL validates");
+    }
+}

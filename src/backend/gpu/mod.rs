@@ -1,0 +1,315 @@
+//! The GPU backend: the batched environment step in a WGSL compute kernel over the same
+//! struct-of-arrays layout as the CPU reference, through wgpu (Vulkan, Metal, DX12).
+//!
+//! `step` uploads the actions, dispatches one invocation per environment and reads the outputs
+//! back; `run_steps` advances many steps with no round trip in between.
+
+pub mod device;
+pub mod env_step;
+
+use std::sync::Arc;
+
+use wgpu::util::DeviceExt;
+
+use super::layout::{EnvState, StepOutputs};
+use super::EnvBackend;
+use crate::env::{EnvParams, ObsLayout};
+use crate::math::Real;
+use crate::robot::Chain;
+use crate::workspace::Workspace;
+pub use device::{AdapterChoice, GpuContext};
+use env_step::{bind_group_layout, chain_table, point_table, Params, Pipelines};
+
+const WORKGROUP: u32 = 64;
+
+/// N environments on a GPU.
+pub struct GpuBackend {
+    ctx: Arc<GpuContext>,
+    params: Params,
+    layout: ObsLayout,
+    n: usize,
+    dof: usize,
+    fs_len: usize,
+    us_len: usize,
+    bgl: wgpu::BindGroupLayout,
+    pipelines: Pipelines,
+    uniform: wgpu::Buffer,
+    chain: wgpu::Buffer,
+    points: wgpu::Buffer,
+    reset_points: wgpu::Buffer,
+    actions: wgpu::Buffer,
+    fs: wgpu::Buffer,
+    us: wgpu::Buffer,
+    start_target: wgpu::Buffer,
+    read_fs: wgpu::Buffer,
+    read_us: wgpu::Buffer,
+    bind: wgpu::BindGroup,
+    out: StepOutputs,
+    state: EnvState,
+}
+
+fn storage(device: &wgpu::Device, label: &str, bytes: &[u8], extra: wgpu::BufferUsages) -> wgpu::Buffer {
+    // Storage bindings must not be empty.
+    let data: &[u8] = if bytes.is_empty() { &[0; 4] } else { bytes };
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents: data,
+        usage: wgpu::BufferUsages::STORAGE | extra,
+    })
+}
+
+impl GpuBackend {
+    /// `n_envs` environments of `chain` under `params`, resetting from all points of `ws`.
+    pub fn new(
+        ctx: Arc<GpuContext>,
+        chain: &Chain,
+        params: EnvParams,
+        ws: &Workspace,
+        n_envs: usize,
+        seed: u32,
+    ) -> Self {
+        let d = &ctx.device;
+        let (p, fs_len, us_len) = Params::new(chain, &params, n_envs, seed, ws.len());
+        let layout = ObsLayout::new(chain.dof(), &params);
+        let bgl = bind_group_layout(d);
+        let pipelines = Pipelines::new(d, &bgl);
+        let uniform = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("params"),
+            contents: bytemuck::bytes_of(&p),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        let copy = wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
+        let chain_buf = storage(d, "chain", bytemuck::cast_slice(&chain_table(chain)), wgpu::BufferUsages::empty());
+        let points = storage(d, "points", bytemuck::cast_slice(&point_table(ws)), wgpu::BufferUsages::empty());
+        let all: Vec<u32> = (0..ws.len() as u32).collect();
+        let reset_points = storage(d, "reset_points", bytemuck::cast_slice(&all), wgpu::BufferUsages::COPY_DST);
+        let actions = storage(d, "actions", &vec![0u8; 4 * n_envs * chain.dof()], copy);
+        let fs = storage(d, "fs", &vec![0u8; 4 * fs_len], copy);
+        let us = storage(d, "us", &vec![0u8; 4 * us_len], copy);
+        let start_target = storage(d, "start_target", &vec![0u8; 8 * n_envs], copy);
+        let readback = |label, len: usize| {
+            d.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: (4 * len.max(1)) as u64,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        let read_fs = readback("read_fs", fs_len);
+        let read_us = readback("read_us", us_len);
+        let bind = Self::bind_group(
+            d,
+            &bgl,
+            [&uniform, &chain_buf, &points, &reset_points, &actions, &fs, &us, &start_target],
+        );
+        GpuBackend {
+            params: p,
+            layout,
+            n: n_envs,
+            dof: chain.dof(),
+            fs_len,
+            us_len,
+            bgl,
+            pipelines,
+            uniform,
+            chain: chain_buf,
+            points,
+            reset_points,
+            actions,
+            fs,
+            us,
+            start_target,
+            read_fs,
+            read_us,
+            bind,
+            out: StepOutputs::zeros(n_envs, layout.dim()),
+            state: EnvState::zeros(n_envs, chain.dof()),
+            ctx,
+        }
+    }
+
+    fn bind_group(d: &wgpu::Device, bgl: &wgpu::BindGroupLayout, buffers: [&wgpu::Buffer; 8]) -> wgpu::BindGroup {
+        let entries: Vec<wgpu::BindGroupEntry> = buffers
+            .iter()
+            .enumerate()
+            .map(|(i, b)| wgpu::BindGroupEntry { binding: i as u32, resource: b.as_entire_binding() })
+            .collect();
+        d.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("env_step"), layout: bgl, entries: &entries })
+    }
+
+    fn rebind(&mut self) {
+        self.bind = Self::bind_group(
+            &self.ctx.device,
+            &self.bgl,
+            [
+                &self.uniform,
+                &self.chain,
+                &self.points,
+                &self.reset_points,
+                &self.actions,
+                &self.fs,
+                &self.us,
+                &self.start_target,
+            ],
+        );
+    }
+
+    /// Device memory per environment (bytes): the state, output and action buffers; the
+    /// workspace tables are shared by all environments and not counted.
+    pub fn bytes_per_env(&self) -> usize {
+        4 * (self.fs_len + self.us_len + self.n * self.dof + 2 * self.n) / self.n.max(1)
+    }
+
+    /// The adapter in use.
+    pub fn adapter(&self) -> &str {
+        &self.ctx.adapter
+    }
+
+    /// Dispatches `pipeline` `times` times in one submission.
+    fn dispatch(&self, pipeline: &wgpu::ComputePipeline, times: u32) {
+        let mut enc = self.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("env") });
+        {
+            let mut pass =
+                enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("env"), timestamp_writes: None });
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &self.bind, &[]);
+            for _ in 0..times {
+                pass.dispatch_workgroups((self.n as u32).div_ceil(WORKGROUP), 1, 1);
+            }
+        }
+        self.ctx.queue.submit([enc.finish()]);
+    }
+
+    /// Advances `steps` control steps with zero actions and no readback in between (the
+    /// environment-kernel throughput); waits for completion.
+    pub fn run_steps(&mut self, steps: u32) {
+        self.dispatch(&self.pipelines.step, steps);
+        let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
+    }
+
+    /// Copies the device state into the host mirrors (`outputs`, `state`).
+    pub fn read_back(&mut self) {
+        let mut enc =
+            self.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
+        enc.copy_buffer_to_buffer(&self.fs, 0, &self.read_fs, 0, Some((4 * self.fs_len) as u64));
+        enc.copy_buffer_to_buffer(&self.us, 0, &self.read_us, 0, Some((4 * self.us_len) as u64));
+        self.ctx.queue.submit([enc.finish()]);
+        let f: Vec<f32> = read_buffer(&self.ctx, &self.read_fs);
+        let u: Vec<u32> = read_buffer(&self.ctx, &self.read_us);
+        let (p, n, dof, dim) = (&self.params, self.n, self.dof, self.layout.dim());
+        let fsl = |o: u32, len: usize| f[o as usize..o as usize + len].to_vec();
+        let usl = |o: u32, len: usize| u[o as usize..o as usize + len].to_vec();
+        self.state = EnvState {
+            q: fsl(p.o_q, dof * n),
+            qd: fsl(p.o_qd, dof * n),
+            qd_pinv: fsl(p.o_qd_pinv, dof * n),
+            target_pos: fsl(p.o_tpos, 3 * n),
+            target_quat: fsl(p.o_tquat, 4 * n),
+            t: usl(p.u_t, n),
+            clock: usl(p.u_clock, n),
+            ep_return: fsl(p.o_ep_return, n),
+        };
+        let o = &mut self.out;
+        o.obs = fsl(p.o_obs, dim * n);
+        o.reward = fsl(p.o_reward, n);
+        o.terminated = u[p.u_term as usize..p.u_term as usize + n].iter().map(|&v| v as u8).collect();
+        o.truncated = u[p.u_trunc as usize..p.u_trunc as usize + n].iter().map(|&v| v as u8).collect();
+        o.ends.distance = fsl(p.o_end_distance, n);
+        o.ends.joint_speed = fsl(p.o_end_speed, n);
+        o.ends.angle = fsl(p.o_end_angle, n);
+        o.ends.ret = fsl(p.o_end_return, n);
+        o.ends.length = usl(p.u_end_len, n);
+        o.ends.obs = fsl(p.o_end_obs, dim * n);
+    }
+
+    /// The current state (host mirror, as of the last readback).
+    pub fn state(&self) -> &EnvState {
+        &self.state
+    }
+}
+
+/// Maps `buf`, copies it out as `T`s, unmaps.
+fn read_buffer<T: bytemuck::Pod>(ctx: &GpuContext, buf: &wgpu::Buffer) -> Vec<T> {
+    let slice = buf.slice(..);
+    slice.map_async(wgpu::MapMode::Read, |r| {
+        if let Err(e) = r {
+            eprintln!("GPU readback failed: {e}");
+        }
+    });
+    let _ = ctx.device.poll(wgpu::PollType::wait_indefinitely());
+    let data = match slice.get_mapped_range() {
+        Ok(view) => bytemuck::cast_slice(&view).to_vec(),
+        Err(e) => panic!("GPU buffer could not be mapped after a completed readback: {e}"),
+    };
+    buf.unmap();
+    data
+}
+
+impl EnvBackend for GpuBackend {
+    fn n_envs(&self) -> usize {
+        self.n
+    }
+
+    fn layout(&self) -> ObsLayout {
+        self.layout
+    }
+
+    fn set_reset_points(&mut self, indices: &[u32]) {
+        assert!(!indices.is_empty(), "reset point set must not be empty");
+        self.reset_points =
+            storage(&self.ctx.device, "reset_points", bytemuck::cast_slice(indices), wgpu::BufferUsages::COPY_DST);
+        self.params.n_reset = indices.len() as u32;
+        self.ctx.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&self.params));
+        self.rebind();
+    }
+
+    fn reset(&mut self) {
+        self.dispatch(&self.pipelines.reset, 1);
+        self.read_back();
+    }
+
+    fn reset_to(&mut self, starts: &[u32], targets: &[u32]) {
+        assert_eq!(starts.len(), self.n);
+        assert_eq!(targets.len(), self.n);
+        let st: Vec<u32> = starts.iter().chain(targets).copied().collect();
+        self.ctx.queue.write_buffer(&self.start_target, 0, bytemuck::cast_slice(&st));
+        self.dispatch(&self.pipelines.reset_to, 1);
+        self.read_back();
+    }
+
+    fn step(&mut self, actions: &[Real]) {
+        if !actions.is_empty() {
+            assert_eq!(actions.len(), self.n * self.dof, "actions must be (n_envs, dof)");
+            self.ctx.queue.write_buffer(&self.actions, 0, bytemuck::cast_slice(actions));
+        }
+        self.dispatch(&self.pipelines.step, 1);
+        self.read_back();
+    }
+
+    fn outputs(&self) -> &StepOutputs {
+        &self.out
+    }
+
+    fn snapshot(&self) -> (EnvState, Vec<Real>) {
+        (self.state.clone(), self.out.obs.clone())
+    }
+
+    fn restore(&mut self, state: EnvState, obs: Vec<Real>) {
+        let p = &self.params;
+        let mut f = vec![0.0f32; self.fs_len];
+        let mut u = vec![0u32; self.us_len];
+        let mut put = |o: u32, v: &[f32]| f[o as usize..o as usize + v.len()].copy_from_slice(v);
+        put(p.o_q, &state.q);
+        put(p.o_qd, &state.qd);
+        put(p.o_qd_pinv, &state.qd_pinv);
+        put(p.o_tpos, &state.target_pos);
+        put(p.o_tquat, &state.target_quat);
+        put(p.o_ep_return, &state.ep_return);
+        put(p.o_obs, &obs);
+        u[p.u_t as usize..p.u_t as usize + self.n].copy_from_slice(&state.t);
+        u[p.u_clock as usize..p.u_clock as usize + self.n].copy_from_slice(&state.clock);
+        self.ctx.queue.write_buffer(&self.fs, 0, bytemuck::cast_slice(&f));
+        self.ctx.queue.write_buffer(&self.us, 0, bytemuck::cast_slice(&u));
+        self.read_back();
+    }
+}

@@ -1,0 +1,63 @@
+//! `--backend cpu|gpu|gpu-software|auto`: which implementation of [`EnvBackend`] runs.
+
+use std::sync::{Arc, OnceLock};
+
+use super::gpu::{AdapterChoice, GpuBackend, GpuContext};
+use super::{CpuBackend, EnvBackend};
+use crate::env::EnvParams;
+use crate::error::{Error, Result};
+use crate::robot::Chain;
+use crate::workspace::Workspace;
+
+/// The backend a command runs on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BackendKind {
+    /// The CPU reference, threaded over environments.
+    Cpu,
+    /// A hardware GPU (Vulkan, Metal or DX12); an error if there is none.
+    Gpu,
+    /// A software GPU adapter such as Mesa's llvmpipe: the WGSL kernels on the CPU.
+    GpuSoftware,
+    /// A hardware GPU if one exists, else the CPU.
+    Auto,
+}
+
+/// Devices are opened once per process and shared.
+fn context(choice: AdapterChoice) -> Result<Arc<GpuContext>> {
+    static HARDWARE: OnceLock<std::result::Result<Arc<GpuContext>, String>> = OnceLock::new();
+    static SOFTWARE: OnceLock<std::result::Result<Arc<GpuContext>, String>> = OnceLock::new();
+    let cell = if choice == AdapterChoice::Software { &SOFTWARE } else { &HARDWARE };
+    cell.get_or_init(|| GpuContext::new(choice).map(Arc::new).map_err(|e| e.to_string()))
+        .clone()
+        .map_err(|message| Error::Gpu { message: message.trim_start_matches("GPU: ").to_owned() })
+}
+
+/// Builds `n` environments on the chosen backend; returns them with a description of the device.
+pub fn make_backend(
+    kind: BackendKind,
+    chain: &Chain,
+    params: EnvParams,
+    ws: Arc<Workspace>,
+    n: usize,
+    seed: u32,
+    threads: usize,
+) -> Result<(Box<dyn EnvBackend>, String)> {
+    let gpu = |choice| -> Result<(Box<dyn EnvBackend>, String)> {
+        let ctx = context(choice)?;
+        let name = format!("gpu: {}", ctx.adapter);
+        Ok((Box::new(GpuBackend::new(ctx, chain, params, &ws, n, seed)), name))
+    };
+    let cpu = || -> (Box<dyn EnvBackend>, String) {
+        (
+            Box::new(CpuBackend::new(chain.clone(), params, ws.clone(), n, seed, threads)),
+            format!("cpu: {threads} threads"),
+        )
+    };
+    match kind {
+        BackendKind::Cpu => Ok(cpu()),
+        BackendKind::Gpu => gpu(AdapterChoice::Hardware),
+        BackendKind::GpuSoftware => gpu(AdapterChoice::Software),
+        BackendKind::Auto => gpu(AdapterChoice::Hardware).or_else(|_| Ok(cpu())),
+    }
+}

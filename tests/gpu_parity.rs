@@ -1,0 +1,82 @@
+//! The WGSL environment kernel against the CPU reference: same seed, same actions, same
+//! trajectories within a stated tolerance (measured on llvmpipe: |Δq| ≤ 8e-6 rad, |Δobs| ≤ 3e-4,
+//! |Δreward| ≤ 1e-5 over 200 steps with resets; asserted: 1e-4, 5e-3, 1e-4). Runs on any adapter; in CI (CI=true) a missing adapter
+//! is a failure (CI installs Mesa's software Vulkan driver), elsewhere the test says why it skips.
+
+use std::sync::Arc;
+
+use reachrl::backend::gpu::{AdapterChoice, GpuBackend, GpuContext};
+use reachrl::backend::{CpuBackend, EnvBackend};
+use reachrl::env::{Control, EnvParams, Task};
+use reachrl::rng::KeyedRng;
+use reachrl::robot::load_robot;
+use reachrl::workspace::{Workspace, WorkspaceSpec};
+
+fn context() -> Option<Arc<GpuContext>> {
+    match GpuContext::new(AdapterChoice::Any) {
+        Ok(c) => {
+            eprintln!("adapter: {}", c.adapter);
+            Some(Arc::new(c))
+        }
+        Err(e) if std::env::var("CI").is_err() => {
+            eprintln!("skipping GPU parity: {e}");
+            None
+        }
+        Err(e) => panic!("CI must provide a GPU adapter: {e}"),
+    }
+}
+
+fn max_abs(a: &[f32], b: &[f32]) -> f32 {
+    assert_eq!(a.len(), b.len());
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max)
+}
+
+#[test]
+fn gpu_rollout_matches_cpu() {
+    let Some(ctx) = context() else { return };
+    for (robot, task, control) in [
+        ("panda", Task::Reach, Control::Hybrid),
+        ("panda", Task::Pose, Control::Hybrid),
+        ("jaco7", Task::Pose, Control::Pure),
+        ("ur5", Task::Reach, Control::Pinv),
+    ] {
+        let r = load_robot(robot).unwrap();
+        let z = r.config.workspace_z;
+        let mut spec = WorkspaceSpec::new([z[0] as f32, z[1] as f32]);
+        spec.samples = 20_000;
+        let ws = Arc::new(Workspace::sample(&r.chain, &spec));
+        let mut p = EnvParams::new(task, control);
+        p.episode_len = 60;
+        let n = 64;
+        let mut cpu = CpuBackend::new(r.chain.clone(), p, ws.clone(), n, 9, 2);
+        let mut gpu = GpuBackend::new(ctx.clone(), &r.chain, p, &ws, n, 9);
+        let region = ws.region_indices(3);
+        cpu.set_reset_points(&region);
+        gpu.set_reset_points(&region);
+        cpu.reset();
+        gpu.reset();
+        assert!(max_abs(&cpu.outputs().obs, &gpu.outputs().obs) < 1e-4, "{robot}: reset observations");
+        let rng = KeyedRng { seed: 2 };
+        let dof = r.chain.dof();
+        let (mut worst_q, mut worst_obs, mut worst_r) = (0.0f32, 0.0f32, 0.0f32);
+        for t in 0..200 {
+            let actions: Vec<f32> = if control == Control::Pinv {
+                Vec::new()
+            } else {
+                (0..n * dof).map(|i| 0.2 * rng.normals(i as u32, t, 0)[0]).collect()
+            };
+            cpu.step(&actions);
+            gpu.step(&actions);
+            let (c, g) = (cpu.outputs(), gpu.outputs());
+            assert_eq!(c.truncated, g.truncated, "{robot} step {t}: truncation flags");
+            assert_eq!(cpu.state().clock, gpu.state().clock);
+            worst_q = worst_q.max(max_abs(&cpu.state().q, &gpu.state().q));
+            worst_obs = worst_obs.max(max_abs(&c.obs, &g.obs));
+            worst_r = worst_r.max(max_abs(&c.reward, &g.reward));
+        }
+        eprintln!("{robot} {task:?} {control:?}: max |Δq| {worst_q:.2e} rad, max |Δobs| {worst_obs:.2e}, max |Δreward| {worst_r:.2e}");
+        assert!(worst_q < 1e-4, "{robot}: joint positions diverge by {worst_q}");
+        assert!(worst_obs < 5e-3, "{robot}: observations diverge by {worst_obs}");
+        assert!(worst_r < 1e-4, "{robot}: rewards diverge by {worst_r}");
+    }
+}
