@@ -15,6 +15,7 @@ pub mod config;
 pub mod env;
 pub mod error;
 pub mod eval;
+pub mod ik;
 pub mod io;
 pub mod kinematics;
 pub mod math;

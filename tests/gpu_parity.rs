@@ -80,3 +80,30 @@ fn gpu_rollout_matches_cpu() {
         assert!(worst_r < 1e-4, "{robot}: rewards diverge by {worst_r}");
     }
 }
+
+#[test]
+fn gpu_ik_matches_cpu() {
+    use reachrl::ik::{ik_params, solve, IkOptions, IkTarget};
+    let Some(ctx) = context() else { return };
+    let r = load_robot("jaco7").unwrap();
+    let mut spec = WorkspaceSpec::new([-0.1, 0.9]);
+    spec.samples = 20_000;
+    let ws = Arc::new(Workspace::sample(&r.chain, &spec));
+    let n = 128;
+    let targets: Vec<IkTarget> =
+        (0..n).map(|i| IkTarget { pos: ws.pos[i * 13], quat: Some(ws.quat[i * 13]) }).collect();
+    let starts: Vec<f32> = (0..n).flat_map(|i| ws.joints(i * 13 + 5).to_vec()).collect();
+    let opts = IkOptions::default();
+    let params = ik_params(true, &opts);
+    let mut cpu = CpuBackend::new(r.chain.clone(), params, ws.clone(), n, 0, 2);
+    let mut gpu = GpuBackend::new(ctx, &r.chain, params, &ws, n, 0);
+    let a = solve(&mut cpu, &r.chain, &starts, &targets, &opts);
+    let b = solve(&mut gpu, &r.chain, &starts, &targets, &opts);
+    let agree = a.iter().zip(&b).filter(|(x, y)| x.success == y.success).count();
+    assert!(agree >= n - 2, "success flags agree on {agree}/{n}");
+    for (x, y) in a.iter().zip(&b) {
+        if x.success && y.success {
+            assert!(x.pos_err < opts.tol_pos && y.pos_err < opts.tol_pos);
+        }
+    }
+}

@@ -33,6 +33,13 @@ pub trait EnvBackend {
     fn step(&mut self, actions: &[Real]);
     /// The outputs of the last `reset`/`step`.
     fn outputs(&self) -> &StepOutputs;
+    /// Advances `steps` steps without actions (pinv control) when only the state after them
+    /// matters; a GPU backend skips the readbacks in between.
+    fn advance(&mut self, steps: u32) {
+        for _ in 0..steps {
+            self.step(&[]);
+        }
+    }
     /// A copy of the state and the current observations `(n_envs, obs_dim)`, for checkpoints.
     fn snapshot(&self) -> (EnvState, Vec<Real>);
     /// Restores a snapshot taken from a backend of the same size and robot.

@@ -4,6 +4,7 @@ mod bench;
 mod common;
 mod eval;
 mod fk;
+mod ik;
 mod robot;
 mod train;
 mod workspace;
@@ -33,6 +34,8 @@ enum Command {
     Train(train::Args),
     /// Evaluate an agent on the fixed test episodes.
     Eval(eval::Args),
+    /// Batched inverse kinematics for many targets at once.
+    Ik(ik::Args),
     /// Measure kinematics and environment-step throughput.
     Bench(bench::Args),
 }
@@ -46,6 +49,7 @@ impl Cli {
             Command::Workspace(a) => workspace::run(a),
             Command::Train(a) => train::run(a),
             Command::Eval(a) => eval::run(a),
+            Command::Ik(a) => ik::run(a),
             Command::Bench(a) => bench::run(a),
         }
     }

@@ -290,6 +290,11 @@ impl EnvBackend for GpuBackend {
         &self.out
     }
 
+    fn advance(&mut self, steps: u32) {
+        self.run_steps(steps);
+        self.read_back();
+    }
+
     fn snapshot(&self) -> (EnvState, Vec<Real>) {
         (self.state.clone(), self.out.obs.clone())
     }
