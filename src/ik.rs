@@ -110,7 +110,7 @@ pub fn solve(
     // The DLS velocity of the start is computed by the first step (the observation is unused).
     let dim = backend.layout().dim();
     backend.restore(s, vec![0.0; n * dim]);
-    let mut solved: Vec<Option<(Vec<Real>, Real, Real, u32)>> = vec![None; n];
+    let mut solved: Vec<Option<IkSolution>> = vec![None; n];
     let mut it = 0;
     let mut last_q = vec![0.0; n * dof];
     while it < opts.max_iters && solved.iter().any(Option::is_none) {
@@ -126,13 +126,13 @@ pub fn solve(
             let q: Vec<Real> = (0..dof).map(|k| state.q[k * n + e]).collect();
             let (pe, re) = errors(chain, &q, &targets[e]);
             if pe < opts.tol_pos && (targets[e].quat.is_none() || re < opts.tol_rot) {
-                solved[e] = Some((q, pe, re, it));
+                solved[e] = Some(IkSolution { q, pos_err: pe, rot_err: re, success: true, iterations: it });
             }
         }
     }
     (0..n)
         .map(|e| match solved[e].take() {
-            Some((q, pos_err, rot_err, iterations)) => IkSolution { q, pos_err, rot_err, success: true, iterations },
+            Some(s) => s,
             None => {
                 let q: Vec<Real> = (0..dof).map(|k| last_q[k * n + e]).collect();
                 let (pos_err, rot_err) = errors(chain, &q, &targets[e]);
