@@ -127,20 +127,7 @@ fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
     let e = t.final_eval_with(a.episodes, a.switching);
     let pose = t.cfg.task == Task::Pose;
     let agent = u8::from(t.cfg.agent);
-    let mut rows = vec![EvalRow {
-        robot: e.robot.clone(),
-        agent: agent.to_string(),
-        metrics: e.policy,
-        thesis: thesis_row(&e.robot, pose, agent, false),
-    }];
-    if let Some(m) = e.switching {
-        rows.push(EvalRow {
-            robot: e.robot.clone(),
-            agent: format!("{agent}/Sw"),
-            metrics: m,
-            thesis: thesis_row(&e.robot, pose, agent, true),
-        });
-    }
+    let rows = e.rows(pose, agent);
     println!(
         "{}: {} test episodes, task {:?}, agent {agent}, {} training steps",
         e.run, a.episodes, t.cfg.task, e.env_steps

@@ -7,8 +7,7 @@ use crate::config::TrainConfig;
 use crate::env::Task;
 use crate::error::{Error, Result};
 use crate::report::curve::{plot_panels, Panel};
-use crate::report::eval_table::{eval_table, EvalRow};
-use crate::thesis::thesis_row;
+use crate::report::eval_table::eval_table;
 use crate::train::Trainer;
 
 /// Arguments of `reachrl train`.
@@ -121,20 +120,7 @@ pub fn run(a: Args) -> Result<()> {
     let e = t.final_eval();
     let pose = t.cfg.task == Task::Pose;
     let agent = u8::from(t.cfg.agent);
-    let mut rows = vec![EvalRow {
-        robot: e.robot.clone(),
-        agent: agent.to_string(),
-        metrics: e.policy,
-        thesis: thesis_row(&e.robot, pose, agent, false),
-    }];
-    if let Some(m) = e.switching {
-        rows.push(EvalRow {
-            robot: e.robot.clone(),
-            agent: format!("{agent}/Sw"),
-            metrics: m,
-            thesis: thesis_row(&e.robot, pose, agent, true),
-        });
-    }
+    let rows = e.rows(pose, agent);
     println!("final evaluation on {} test episodes:", t.cfg.eval.episodes);
     print!("{}", eval_table(&rows, pose));
     crate::io::json::write_json(&t.run_dir.join("eval.json"), &e)?;

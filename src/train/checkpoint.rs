@@ -172,14 +172,7 @@ pub fn load(
     obs_dim: usize,
     normalized: bool,
 ) -> Result<Checkpoint> {
-    let root = checkpoints_dir(run_dir);
-    let latest = root.join("latest");
-    let name = std::fs::read_to_string(&latest).map_err(|e| Error::reading(&latest, e))?;
-    let dir = root.join(name.trim());
-    let json_path = dir.join("trainer.json");
-    let text = std::fs::read_to_string(&json_path).map_err(|e| Error::reading(&json_path, e))?;
-    let j: TrainerJson =
-        serde_json::from_str(&text).map_err(|e| Error::BadData { path: json_path.clone(), message: e.to_string() })?;
+    let (dir, json_path, j) = newest(run_dir)?;
     let mismatch = |what: &str, got: usize, want: usize| Error::BadData {
         path: json_path.clone(),
         message: format!(
@@ -231,6 +224,19 @@ pub fn load(
     })
 }
 
+/// The newest checkpoint's folder, the path of its `trainer.json` and its contents.
+fn newest(run_dir: &Path) -> Result<(PathBuf, PathBuf, TrainerJson)> {
+    let root = checkpoints_dir(run_dir);
+    let latest = root.join("latest");
+    let name = std::fs::read_to_string(&latest).map_err(|e| Error::reading(&latest, e))?;
+    let dir = root.join(name.trim());
+    let json_path = dir.join("trainer.json");
+    let text = std::fs::read_to_string(&json_path).map_err(|e| Error::reading(&json_path, e))?;
+    let j: TrainerJson =
+        serde_json::from_str(&text).map_err(|e| Error::BadData { path: json_path.clone(), message: e.to_string() })?;
+    Ok((dir, json_path, j))
+}
+
 fn read_norm(model: &TensorFile, obs_dim: usize) -> Result<ObsNorm> {
     Ok(ObsNorm {
         mean: model.f64("obs_norm.mean", &[obs_dim])?,
@@ -249,14 +255,7 @@ pub fn load_params(
     obs_dim: usize,
     normalized: bool,
 ) -> Result<(Vec<f32>, Option<ObsNorm>, TrainerState, PathBuf)> {
-    let root = checkpoints_dir(run_dir);
-    let latest = root.join("latest");
-    let name = std::fs::read_to_string(&latest).map_err(|e| Error::reading(&latest, e))?;
-    let dir = root.join(name.trim());
-    let json_path = dir.join("trainer.json");
-    let text = std::fs::read_to_string(&json_path).map_err(|e| Error::reading(&json_path, e))?;
-    let j: TrainerJson =
-        serde_json::from_str(&text).map_err(|e| Error::BadData { path: json_path.clone(), message: e.to_string() })?;
+    let (dir, _, j) = newest(run_dir)?;
     let model = TensorFile::read(&dir.join("model.safetensors"))?;
     let norm = if normalized { Some(read_norm(&model, obs_dim)?) } else { None };
     Ok((model.f32("params", &[n_params])?, norm, j.state, dir))

@@ -23,8 +23,10 @@ use crate::policy::normalize::{ObsNorm, CLIP};
 use crate::policy::{ActorCritic, Adam, MlpCache};
 use crate::ppo::loss::Coefs;
 use crate::ppo::{act, compute_returns, update, RolloutBuffer, Updater};
+use crate::report::eval_table::EvalRow;
 use crate::rng::{index, KeyedRng, Stream};
 use crate::robot::{load_robot, Robot};
+use crate::thesis::thesis_row;
 use crate::workspace::cache::load_or_sample;
 use crate::workspace::{Workspace, WorkspaceSpec};
 
@@ -77,6 +79,23 @@ pub struct FinalEval {
     pub policy: Metrics,
     /// With switching (hybrid agents).
     pub switching: Option<Metrics>,
+}
+
+impl FinalEval {
+    /// The table rows: the policy, and with switching, each beside the thesis's row.
+    pub fn rows(&self, pose: bool, agent: u8) -> Vec<EvalRow> {
+        let row = |label: String, metrics: Metrics, sw: bool| EvalRow {
+            robot: self.robot.clone(),
+            agent: label,
+            metrics,
+            thesis: thesis_row(&self.robot, pose, agent, sw),
+        };
+        let mut rows = vec![row(agent.to_string(), self.policy, false)];
+        if let Some(m) = self.switching {
+            rows.push(row(format!("{agent}/Sw"), m, true));
+        }
+        rows
+    }
 }
 
 fn rollout_stats(ends: &[(f32, f32, u32)]) -> (f64, f64, f64, f64, f64) {
