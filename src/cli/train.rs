@@ -23,10 +23,10 @@ pub struct Args {
     #[arg(long, default_value = "runs")]
     runs_dir: PathBuf,
     /// Override the config's total environment steps (quick trials).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "resume")]
     steps: Option<u64>,
     /// Override the run name (the run directory's name).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "resume")]
     name: Option<String>,
     /// Stop after this many iterations in this call (checkpointed; continue with --resume).
     #[arg(long)]
