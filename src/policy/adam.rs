@@ -29,17 +29,35 @@ impl Adam {
 
     /// One update of `params` with gradient `g`.
     pub fn step(&mut self, params: &mut [f32], g: &[f32]) {
+        self.step_scaled(params, g, 1.0);
+    }
+
+    /// One update with gradient `scale · g` (gradient clipping folds in here), in parallel over
+    /// fixed blocks of parameters on the current rayon pool; every element is independent, so
+    /// the result does not depend on the thread count.
+    pub fn step_scaled(&mut self, params: &mut [f32], g: &[f32], scale: f32) {
+        use rayon::prelude::*;
         self.t += 1;
         let bc1 = 1.0 - (self.beta1 as f64).powi(self.t as i32);
         let bc2 = 1.0 - (self.beta2 as f64).powi(self.t as i32);
         let step = (self.lr as f64 / bc1) as f32;
         let sqrt_bc2 = bc2.sqrt() as f32;
-        for i in 0..params.len() {
-            self.m[i] = self.beta1 * self.m[i] + (1.0 - self.beta1) * g[i];
-            self.v[i] = self.beta2 * self.v[i] + (1.0 - self.beta2) * g[i] * g[i];
-            let denom = self.v[i].sqrt() / sqrt_bc2 + self.eps;
-            params[i] -= step * self.m[i] / denom;
-        }
+        let (b1, b2, eps) = (self.beta1, self.beta2, self.eps);
+        const BLOCK: usize = 16_384;
+        params
+            .par_chunks_mut(BLOCK)
+            .zip(self.m.par_chunks_mut(BLOCK))
+            .zip(self.v.par_chunks_mut(BLOCK))
+            .zip(g.par_chunks(BLOCK))
+            .for_each(|(((p, m), v), g)| {
+                for i in 0..p.len() {
+                    let gi = g[i] * scale;
+                    m[i] = b1 * m[i] + (1.0 - b1) * gi;
+                    v[i] = b2 * v[i] + (1.0 - b2) * gi * gi;
+                    let denom = v[i].sqrt() / sqrt_bc2 + eps;
+                    p[i] -= step * m[i] / denom;
+                }
+            });
     }
 }
 

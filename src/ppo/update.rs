@@ -1,6 +1,7 @@
 //! `update`: epochs × minibatches of the PPO loss with per-minibatch advantage normalisation,
 //! global gradient-norm clipping and Adam. Minibatch chunks run in parallel and their gradients
-//! are summed in a fixed order, so the result does not depend on the thread count.
+//! are summed in a fixed order (in parallel over fixed parameter blocks), so the result does not
+//! depend on the thread count.
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -12,7 +13,10 @@ use crate::policy::{ActorCritic, Adam};
 use crate::rng::{index, KeyedRng, Stream};
 
 /// Rows per parallel chunk of a minibatch.
-const CHUNK: usize = 1024;
+const CHUNK: usize = 256;
+
+/// Parameters per parallel block of the gradient reduction and the optimiser step.
+const PARAM_BLOCK: usize = 16_384;
 
 /// Statistics of one update (means over its minibatches), logged under fixed names.
 #[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]
@@ -127,12 +131,22 @@ pub fn update(
                     .zip(chunks.par_iter())
                     .for_each(|(w, idx)| chunk_gradient(model, buf, idx, mean, std, mb.len(), coefs, w))
             });
-            u.grads.clear();
+            let works = &u.works[..chunks.len()];
             u.grads.resize(ac.params.len(), 0.0);
-            for w in &u.works[..chunks.len()] {
-                for (g, c) in u.grads.iter_mut().zip(&w.grads) {
-                    *g += c;
-                }
+            // Sum the chunks' gradients and their squared norm over fixed parameter blocks, in
+            // parallel; each element is summed in chunk order, so the result is deterministic.
+            pool.install(|| {
+                u.grads.par_chunks_mut(PARAM_BLOCK).enumerate().for_each(|(b, g)| {
+                    let (off, n) = (b * PARAM_BLOCK, g.len());
+                    g.copy_from_slice(&works[0].grads[off..off + n]);
+                    for w in &works[1..] {
+                        for (x, c) in g.iter_mut().zip(&w.grads[off..off + n]) {
+                            *x += c;
+                        }
+                    }
+                })
+            });
+            for w in works {
                 stats.policy_loss += w.sums.policy / len;
                 stats.value_loss += w.sums.value / len;
                 stats.approx_kl += w.sums.approx_kl / len;
@@ -142,14 +156,20 @@ pub fn update(
                 *g -= u.ent_coef;
             }
             stats.entropy += entropy(ac.log_std()) as f64;
-            let norm = u.grads.iter().map(|g| (*g as f64).powi(2)).sum::<f64>().sqrt();
+            let norm: f64 = pool
+                .install(|| {
+                    u.grads
+                        .par_chunks(PARAM_BLOCK)
+                        .map(|g| g.iter().map(|v| (*v as f64) * (*v as f64)).sum::<f64>())
+                        .collect::<Vec<f64>>()
+                })
+                .iter()
+                .sum::<f64>()
+                .sqrt();
             stats.grad_norm += norm;
             let max = u.max_grad_norm as f64;
-            if norm > max {
-                let scale = (max / (norm + 1e-6)) as f32;
-                u.grads.iter_mut().for_each(|g| *g *= scale);
-            }
-            adam.step(&mut ac.params, &u.grads);
+            let scale = if norm > max { (max / (norm + 1e-6)) as f32 } else { 1.0 };
+            pool.install(|| adam.step_scaled(&mut ac.params, &u.grads, scale));
             minibatches += 1;
         }
         u.perm = perm;
