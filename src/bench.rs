@@ -151,6 +151,11 @@ impl UpdateBench {
         UpdateBench { buf, ac, adam, updater, rng, pool }
     }
 
+    /// The network parameters (after the updates run so far).
+    pub fn params(&self) -> &[f32] {
+        &self.ac.params
+    }
+
     /// One update; returns its statistics.
     pub fn run(&mut self) -> crate::ppo::LossStats {
         crate::ppo::update(&mut self.updater, &mut self.ac, &mut self.adam, &self.buf, &self.rng, 0, &self.pool)

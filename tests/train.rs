@@ -98,3 +98,13 @@ fn damaged_or_foreign_checkpoints_are_refused() {
     let e = Trainer::resume(&run, Some(&cache_dir)).err().expect("refused").to_string();
     assert!(e.contains("model.safetensors"), "{e}");
 }
+
+#[test]
+fn update_does_not_depend_on_thread_count() {
+    use reachrl::bench::UpdateBench;
+    let mut one = UpdateBench::new(4, 300, 2, 256, 1);
+    let mut two = UpdateBench::new(4, 300, 2, 256, 2);
+    let (a, b) = (one.run(), two.run());
+    assert!(one.params() == two.params(), "weights differ between 1 and 2 threads");
+    assert_eq!(a, b);
+}
