@@ -107,3 +107,29 @@ fn gpu_ik_matches_cpu() {
         }
     }
 }
+
+#[test]
+fn training_on_the_gpu_backend_matches_the_cpu() {
+    use reachrl::config::TrainConfig;
+    use reachrl::train::Trainer;
+    if context().is_none() {
+        return;
+    }
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let runs = tempfile::tempdir().unwrap();
+    let cache = runs.path().join("cache");
+    let mut weights = Vec::new();
+    for backend in ["cpu", "gpu-software"] {
+        let text = format!(
+            "name = \"{backend}\"\nrobot = \"{}\"\ntask = \"reach\"\nagent = 1\ntotal_steps = 2400\nthreads = 2\nbackend = \"{backend}\"\n[env]\nepisode_len = 30\n[ppo]\nn_envs = 16\nn_steps = 50\nbatch_size = 200\nepochs = 2\n[workspace]\nsamples = 5000\n[eval]\nepisodes = 8\n",
+            root.join("robots/planar2").display()
+        );
+        let cfg = TrainConfig::parse(&text, std::path::Path::new("gpu.toml")).unwrap();
+        let mut t = Trainer::create(cfg, runs.path(), Some(&cache)).unwrap();
+        assert!(t.run(None, false).unwrap().finished);
+        weights.push(t.ac.params.clone());
+    }
+    let worst = max_abs(&weights[0], &weights[1]);
+    eprintln!("max |Δweight| after 3 iterations, CPU vs GPU environments: {worst:.2e}");
+    assert!(worst < 1e-3, "weights diverge by {worst}");
+}

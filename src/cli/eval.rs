@@ -124,7 +124,7 @@ pub fn run(a: Args) -> Result<()> {
 /// Evaluates a trained run's newest checkpoint.
 fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
     let t = Trainer::open(dir, a.ws.cache_dir.as_ref())?;
-    let e = t.final_eval_with(a.episodes, a.switching);
+    let e = t.final_eval_with(a.episodes, a.switching)?;
     let pose = t.cfg.task == Task::Pose;
     let agent = u8::from(t.cfg.agent);
     let rows = e.rows(pose, agent);

@@ -30,7 +30,7 @@ enum Command {
     Fk(fk::Args),
     /// Sample a robot's workspace, print its regions and draw them.
     Workspace(workspace::Args),
-    /// Train an agent (PPO, on the CPU) from a config, or resume a run.
+    /// Train an agent (PPO; update on the CPU, environments on --backend) from a config, or resume a run.
     Train(train::Args),
     /// Evaluate an agent on the fixed test episodes.
     Eval(eval::Args),

@@ -28,6 +28,9 @@ pub struct Args {
     /// Override the run name (the run directory's name).
     #[arg(long, conflicts_with = "resume")]
     name: Option<String>,
+    /// Where the environments run (overrides the config's `backend`); a resumed run keeps its own.
+    #[arg(long, value_enum, conflicts_with = "resume")]
+    backend: Option<crate::backend::BackendKind>,
     /// Stop after this many iterations in this call (checkpointed; continue with --resume).
     #[arg(long)]
     iterations: Option<u32>,
@@ -77,6 +80,9 @@ pub fn run(a: Args) -> Result<()> {
             if let Some(n) = &a.name {
                 cfg.name = n.clone();
             }
+            if let Some(b) = a.backend {
+                cfg.backend = b;
+            }
             Trainer::create(cfg, &a.runs_dir, a.cache_dir.as_ref())?
         }
         (None, None) => unreachable!("clap requires --config or --resume"),
@@ -117,7 +123,7 @@ pub fn run(a: Args) -> Result<()> {
         eprintln!("stopped before the end; continue with: reachrl train --resume {}", t.run_dir.display());
         return Ok(());
     }
-    let e = t.final_eval();
+    let e = t.final_eval()?;
     let pose = t.cfg.task == Task::Pose;
     let agent = u8::from(t.cfg.agent);
     let rows = e.rows(pose, agent);

@@ -245,6 +245,10 @@ pub struct TrainConfig {
     /// Worker threads.
     #[serde(default = "default_threads")]
     pub threads: usize,
+    /// Where the environments run (`cpu`, `gpu`, `gpu-software`, `auto`); the policy and the
+    /// PPO update run on the CPU.
+    #[serde(default = "default_backend")]
+    pub backend: crate::backend::BackendKind,
     /// Task numbers.
     #[serde(default)]
     pub env: EnvSection,
@@ -263,6 +267,10 @@ pub struct TrainConfig {
     /// Final evaluation.
     #[serde(default)]
     pub eval: EvalSection,
+}
+
+fn default_backend() -> crate::backend::BackendKind {
+    crate::backend::BackendKind::Cpu
 }
 
 fn default_threads() -> usize {

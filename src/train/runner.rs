@@ -11,7 +11,7 @@ use serde::Serialize;
 use super::checkpoint::{self, TrainerState};
 use super::curriculum::Curriculum;
 use super::log::{IterationLog, MetricsLog};
-use crate::backend::{CpuBackend, EnvBackend};
+use crate::backend::{make_backend, EnvBackend};
 use crate::config::TrainConfig;
 use crate::env::{EnvParams, ObsLayout};
 use crate::error::{Error, Result};
@@ -40,7 +40,7 @@ pub struct Trainer {
     pub robot: Robot,
     ws: Arc<Workspace>,
     params: EnvParams,
-    env: CpuBackend,
+    env: Box<dyn EnvBackend>,
     /// The networks.
     pub ac: ActorCritic,
     adam: Adam,
@@ -176,7 +176,10 @@ impl Trainer {
         let n = cfg.ppo.n_envs;
         let curriculum = Curriculum::new(cfg.agent.curriculum(), &cfg.curriculum, cfg.collisions);
         let region = ws.checked_region(&robot.chain.name, curriculum.region, 2)?;
-        let mut env = CpuBackend::new(robot.chain.clone(), params, ws.clone(), n, cfg.seed, cfg.threads);
+        let (mut env, device) = make_backend(cfg.backend, &robot.chain, params, ws.clone(), n, cfg.seed, cfg.threads)?;
+        if log_from != u32::MAX {
+            eprintln!("environments on {device}");
+        }
         env.set_reset_points(&region);
         env.reset();
         let ac = ActorCritic::new(layout.dim(), robot.chain.dof(), &cfg.ppo.hidden, cfg.ppo.log_std_init, cfg.seed);
@@ -398,25 +401,32 @@ impl Trainer {
     }
 
     /// Evaluates the deterministic policy on `starts`/`targets` (point indices).
-    fn evaluate_on(&self, starts: &[u32], targets: &[u32], switching: Option<f32>) -> Metrics {
+    fn evaluate_on(&self, starts: &[u32], targets: &[u32], switching: Option<f32>) -> Result<Metrics> {
         let n = starts.len();
-        let mut env =
-            CpuBackend::new(self.robot.chain.clone(), self.params, self.ws.clone(), n, self.cfg.seed, self.cfg.threads);
+        let (mut env, _) = make_backend(
+            self.cfg.backend,
+            &self.robot.chain,
+            self.params,
+            self.ws.clone(),
+            n,
+            self.cfg.seed,
+            self.cfg.threads,
+        )?;
         let layout = env.layout();
         let mut cache = MlpCache::default();
         let mut input = Vec::new();
-        let f = evaluate(&mut env, starts, targets, self.params.episode_len, |obs, actions| {
+        let f = evaluate(env.as_mut(), starts, targets, self.params.episode_len, |obs, actions| {
             self.network_input(obs, &mut input);
             policy_actions(&self.ac, &input, obs, n, layout, &self.limits, switching, &mut cache, actions)
         });
-        Metrics::from_finals(
+        Ok(Metrics::from_finals(
             &f.distance,
             &f.speed,
             &f.angle,
             &f.collided,
             self.params.task == crate::env::Task::Pose,
             self.params.collisions,
-        )
+        ))
     }
 
     fn curriculum_check(&mut self) -> Result<()> {
@@ -430,7 +440,7 @@ impl Trainer {
                 (region[index(w[0], len) as usize], region[index(w[1], len) as usize])
             })
             .unzip();
-        let m = self.evaluate_on(&starts, &targets, None);
+        let m = self.evaluate_on(&starts, &targets, None)?;
         let moved = self.state.curriculum.check(
             self.state.env_steps,
             &self.cfg.curriculum,
@@ -454,22 +464,25 @@ impl Trainer {
     }
 
     /// The final evaluation: the fixed test episodes, without and (hybrid agents) with switching.
-    pub fn final_eval(&self) -> FinalEval {
+    pub fn final_eval(&self) -> Result<FinalEval> {
         self.final_eval_with(self.cfg.eval.episodes, self.cfg.agent.hybrid())
     }
 
     /// The first `episodes` test episodes, without and (if `switching`) with switching.
-    pub fn final_eval_with(&self, episodes: usize, switching: bool) -> FinalEval {
+    pub fn final_eval_with(&self, episodes: usize, switching: bool) -> Result<FinalEval> {
         let (starts, targets) = test_episodes(&self.ws, episodes);
-        let policy = self.evaluate_on(&starts, &targets, None);
-        let switching = switching.then(|| self.evaluate_on(&starts, &targets, Some(self.cfg.eval.switching_radius)));
-        FinalEval {
+        let policy = self.evaluate_on(&starts, &targets, None)?;
+        let switching = match switching {
+            true => Some(self.evaluate_on(&starts, &targets, Some(self.cfg.eval.switching_radius))?),
+            false => None,
+        };
+        Ok(FinalEval {
             robot: self.robot.chain.name.clone(),
             run: self.cfg.name.clone(),
             env_steps: self.state.env_steps,
             policy,
             switching,
-        }
+        })
     }
 
     /// A finished or interrupted run opened for evaluation: its newest weights, nothing written.
