@@ -197,3 +197,31 @@ pub fn training_throughput(
     let out = out?;
     Ok((steps / out.wall_s, Duration::from_secs_f64(out.wall_s)))
 }
+
+/// Rollout throughput with the policy (env steps per second, actor and critic forward and
+/// sampling included): one `n_steps`-step rollout of `n_envs` Panda reach environments (agent 3)
+/// on `backend` — on a GPU backend the lockstep rollout, one readback at the end.
+pub fn rollout_throughput(
+    backend: crate::backend::BackendKind,
+    n_envs: usize,
+    n_steps: usize,
+    threads: usize,
+    cache: Option<&std::path::PathBuf>,
+) -> crate::Result<f64> {
+    use crate::config::TrainConfig;
+    use crate::train::Trainer;
+    let kind = serde_json::to_value(backend).ok().and_then(|v| v.as_str().map(str::to_owned)).unwrap_or_default();
+    let text = format!(
+        "name = \"bench\"\nrobot = \"panda\"\ntask = \"reach\"\nagent = 3\nthreads = {threads}\nbackend = \"{kind}\"\n[ppo]\nn_envs = {n_envs}\nn_steps = {n_steps}\nbatch_size = 2\n"
+    );
+    let cfg = TrainConfig::parse(&text, std::path::Path::new("<bench>"))?;
+    let dir = std::env::temp_dir().join(format!("reachrl-bench-rollout-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut t = Trainer::create(cfg, &dir, cache)?;
+    t.sample_rollout(); // warm-up: pipelines, buffers
+    let start = Instant::now();
+    t.sample_rollout();
+    let secs = start.elapsed().as_secs_f64();
+    let _ = std::fs::remove_dir_all(&dir);
+    Ok((n_envs * n_steps) as f64 / secs)
+}

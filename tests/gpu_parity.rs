@@ -109,27 +109,35 @@ fn gpu_ik_matches_cpu() {
 }
 
 #[test]
-fn training_on_the_gpu_backend_matches_the_cpu() {
+fn lockstep_gpu_rollout_matches_the_cpu_rollout() {
     use reachrl::config::TrainConfig;
     use reachrl::train::Trainer;
     if context().is_none() {
         return;
     }
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let runs = tempfile::tempdir().unwrap();
     let cache = runs.path().join("cache");
-    let mut weights = Vec::new();
+    let mut buffers = Vec::new();
     for backend in ["cpu", "gpu-software"] {
+        // Panda pose, hybrid: every observation part, the 6×n DLS and the truncation bootstrap.
         let text = format!(
-            "name = \"{backend}\"\nrobot = \"{}\"\ntask = \"reach\"\nagent = 1\ntotal_steps = 2400\nthreads = 2\nbackend = \"{backend}\"\n[env]\nepisode_len = 30\n[ppo]\nn_envs = 16\nn_steps = 50\nbatch_size = 200\nepochs = 2\n[workspace]\nsamples = 5000\n[eval]\nepisodes = 8\n",
-            root.join("robots/planar2").display()
+            "name = \"{backend}\"\nrobot = \"panda\"\ntask = \"pose\"\nagent = 3\nthreads = 2\nbackend = \"{backend}\"\n[env]\nepisode_len = 30\n[ppo]\nn_envs = 16\nn_steps = 80\nbatch_size = 200\nepochs = 1\n[workspace]\nsamples = 5000\n"
         );
         let cfg = TrainConfig::parse(&text, std::path::Path::new("gpu.toml")).unwrap();
         let mut t = Trainer::create(cfg, runs.path(), Some(&cache)).unwrap();
-        assert!(t.run(None, false).unwrap().finished);
-        weights.push(t.ac.params.clone());
+        buffers.push(t.sample_rollout().clone());
     }
-    let worst = max_abs(&weights[0], &weights[1]);
-    eprintln!("max |Δweight| after 3 iterations, CPU vs GPU environments: {worst:.2e}");
-    assert!(worst < 1e-3, "weights diverge by {worst}");
+    let (c, g) = (&buffers[0], &buffers[1]);
+    assert_eq!(c.dones, g.dones, "episode ends");
+    let d = |a: &[f32], b: &[f32]| max_abs(a, b);
+    let (obs, act, logp, val, rew) = (
+        d(&c.obs, &g.obs),
+        d(&c.actions, &g.actions),
+        d(&c.log_probs, &g.log_probs),
+        d(&c.values, &g.values),
+        d(&c.rewards, &g.rewards),
+    );
+    eprintln!("rollout CPU vs GPU: |Δobs| {obs:.1e}, |Δaction| {act:.1e}, |Δlog π| {logp:.1e}, |Δvalue| {val:.1e}, |Δreward| {rew:.1e}");
+    // Measured on llvmpipe: 4.1e-4, 4.5e-6, 1.9e-6, 1.5e-5, 9.9e-6.
+    assert!(obs < 5e-3 && act < 1e-4 && logp < 1e-4 && val < 1e-3 && rew < 1e-4);
 }

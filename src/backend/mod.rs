@@ -40,6 +40,10 @@ pub trait EnvBackend {
             self.step(&[]);
         }
     }
+    /// The GPU backend behind this interface, if it is one (for the lockstep rollout).
+    fn as_gpu(&mut self) -> Option<&mut gpu::GpuBackend> {
+        None
+    }
     /// A copy of the state and the current observations `(n_envs, obs_dim)`, for checkpoints.
     fn snapshot(&self) -> (EnvState, Vec<Real>);
     /// Restores a snapshot taken from a backend of the same size and robot.

@@ -9,8 +9,8 @@ use super::common::{maybe_json, WorkspaceArgs};
 use crate::backend::gpu::{AdapterChoice, GpuContext};
 use crate::backend::BackendKind;
 use crate::bench::{
-    env_step_throughput, gpu_env_step_throughput, kinematics_throughput, ppo_update_throughput, training_throughput,
-    Throughput,
+    env_step_throughput, gpu_env_step_throughput, kinematics_throughput, ppo_update_throughput, rollout_throughput,
+    training_throughput, Throughput,
 };
 use crate::env::Task;
 use crate::error::{Error, Result};
@@ -35,6 +35,13 @@ pub struct Args {
     /// Measure the environment step on the GPU too: `gpu` (hardware) or `gpu-software` (llvmpipe).
     #[arg(long, value_enum)]
     backend: Option<BackendKind>,
+    /// Also measure rollout throughput with the policy (CPU, and the GPU lockstep rollout with
+    /// --backend) for these environment counts, over this many steps.
+    #[arg(long, value_delimiter = ',')]
+    rollout_envs: Vec<usize>,
+    /// Steps of the rollout measurement.
+    #[arg(long, default_value_t = 20)]
+    rollout_steps: usize,
     /// Also measure the PPO update (thesis sizes: 100 × 1000 samples, minibatch 2048, 10 epochs)
     /// and whole training (2 iterations of Panda reach, agent 3).
     #[arg(long)]
@@ -59,6 +66,7 @@ struct PpoBench {
 #[derive(serde::Serialize)]
 struct BenchJson {
     steps: Vec<Throughput>,
+    rollouts: Vec<(BackendKind, usize, f64)>,
     ppo: Option<PpoBench>,
 }
 
@@ -130,6 +138,23 @@ pub fn run(a: Args) -> Result<()> {
         ]);
     }
     print!("{}", t.markdown());
+    let mut rollouts = Vec::new();
+    if !a.rollout_envs.is_empty() {
+        let threads = *a.threads.iter().max().unwrap_or(&2);
+        let mut kinds = vec![BackendKind::Cpu];
+        kinds.extend(a.backend.filter(|k| *k != BackendKind::Cpu));
+        let mut r = Table::new(["rollout with policy", "envs", "steps", "env-steps/s"]);
+        for kind in kinds {
+            for &n in &a.rollout_envs {
+                let sps = rollout_throughput(kind, n, a.rollout_steps, threads, a.ws.cache_dir.as_ref())?;
+                let name =
+                    serde_json::to_value(kind).ok().and_then(|v| v.as_str().map(str::to_owned)).unwrap_or_default();
+                r.row([name, n.to_string(), a.rollout_steps.to_string(), format!("{sps:.0}")]);
+                rollouts.push((kind, n, sps));
+            }
+        }
+        print!("{}", r.markdown());
+    }
     let mut ppo = None;
     if a.ppo {
         let threads = *a.threads.iter().max().unwrap_or(&2);
@@ -151,5 +176,5 @@ pub fn run(a: Args) -> Result<()> {
         print!("{}", p.markdown());
         ppo = Some(PpoBench { threads, update_samples_epochs_per_s: update_sps, training_env_steps_per_s: train_sps });
     }
-    maybe_json(a.json.as_deref(), &BenchJson { steps: results, ppo })
+    maybe_json(a.json.as_deref(), &BenchJson { steps: results, rollouts, ppo })
 }

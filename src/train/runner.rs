@@ -11,6 +11,7 @@ use serde::Serialize;
 use super::checkpoint::{self, TrainerState};
 use super::curriculum::Curriculum;
 use super::log::{IterationLog, MetricsLog};
+use crate::backend::gpu::policy::GpuRollout;
 use crate::backend::{make_backend, EnvBackend};
 use crate::config::TrainConfig;
 use crate::env::{EnvParams, ObsLayout};
@@ -53,6 +54,7 @@ pub struct Trainer {
     limits: Vec<f32>,
     log: MetricsLog,
     obs_norm: Option<ObsNorm>,
+    gpu_rollout: Option<GpuRollout>,
 }
 
 /// How a call to [`Trainer::run`] ended.
@@ -218,6 +220,7 @@ impl Trainer {
             limits,
             log,
             obs_norm: cfg_norm.then(|| ObsNorm::new(layout.dim(), CLIP)),
+            gpu_rollout: None,
         })
     }
 
@@ -282,9 +285,14 @@ impl Trainer {
     /// One iteration: rollout, returns, update.
     fn iteration(&mut self) -> IterationLog {
         let t0 = Instant::now();
-        let ends = self.rollout();
+        let (ends, last_values) = match self.rollout_on_gpu() {
+            Some(r) => r,
+            None => {
+                let ends = self.rollout();
+                (ends, self.last_values())
+            }
+        };
         let t1 = Instant::now();
-        let last_values = self.last_values();
         let p = &self.cfg.ppo;
         let b = &mut self.buf;
         compute_returns(
@@ -346,6 +354,32 @@ impl Trainer {
                 out.extend_from_slice(raw);
             }
         }
+    }
+
+    /// Collects one rollout with the current policy, without updating it (inspection and
+    /// backend parity tests); the environments and counters advance as in training.
+    pub fn sample_rollout(&mut self) -> &RolloutBuffer {
+        if self.rollout_on_gpu().is_none() {
+            self.rollout();
+        }
+        &self.buf
+    }
+
+    /// The lockstep rollout, where the environments run on a GPU and observations are not
+    /// normalised: T steps of policy and environment kernels in one submission, one readback.
+    /// Returns the ended episodes and the last values, or `None` for the per-step path.
+    fn rollout_on_gpu(&mut self) -> Option<(Vec<(f32, f32, u32)>, Vec<f32>)> {
+        if self.obs_norm.is_some() {
+            return None;
+        }
+        let gpu = self.env.as_gpu()?;
+        let p = &self.cfg.ppo;
+        let r = self
+            .gpu_rollout
+            .get_or_insert_with(|| GpuRollout::new(gpu, &self.ac, p.n_steps, p.gamma, self.cfg.seed, &self.limits))
+            .collect(gpu, &self.ac.params, self.state.clock, &mut self.buf);
+        self.state.clock = self.state.clock.wrapping_add(p.n_steps as u32);
+        Some((r.ends, r.last_values))
     }
 
     /// Fills the rollout buffer; returns (final distance, return, length) of each episode that

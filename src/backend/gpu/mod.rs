@@ -6,6 +6,7 @@
 
 pub mod device;
 pub mod env_step;
+pub mod policy;
 
 use std::sync::Arc;
 
@@ -24,10 +25,10 @@ const WORKGROUP: u32 = 64;
 
 /// N environments on a GPU.
 pub struct GpuBackend {
-    ctx: Arc<GpuContext>,
-    params: Params,
+    pub(crate) ctx: Arc<GpuContext>,
+    pub(crate) params: Params,
     layout: ObsLayout,
-    n: usize,
+    pub(crate) n: usize,
     dof: usize,
     fs_len: usize,
     us_len: usize,
@@ -37,9 +38,9 @@ pub struct GpuBackend {
     chain: wgpu::Buffer,
     points: wgpu::Buffer,
     reset_points: wgpu::Buffer,
-    actions: wgpu::Buffer,
-    fs: wgpu::Buffer,
-    us: wgpu::Buffer,
+    pub(crate) actions: wgpu::Buffer,
+    pub(crate) fs: wgpu::Buffer,
+    pub(crate) us: wgpu::Buffer,
     start_target: wgpu::Buffer,
     read_fs: wgpu::Buffer,
     read_us: wgpu::Buffer,
@@ -165,6 +166,13 @@ impl GpuBackend {
         &self.ctx.adapter
     }
 
+    /// Records one environment step into an open compute pass (for the lockstep rollout).
+    pub(crate) fn encode_step(&self, pass: &mut wgpu::ComputePass<'_>) {
+        pass.set_pipeline(&self.pipelines.step);
+        pass.set_bind_group(0, &self.bind, &[]);
+        pass.dispatch_workgroups((self.n as u32).div_ceil(WORKGROUP), 1, 1);
+    }
+
     /// Dispatches `pipeline` `times` times in one submission.
     fn dispatch(&self, pipeline: &wgpu::ComputePipeline, times: u32) {
         let mut enc = self.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("env") });
@@ -229,7 +237,7 @@ impl GpuBackend {
 }
 
 /// Maps `buf`, copies it out as `T`s, unmaps.
-fn read_buffer<T: bytemuck::Pod>(ctx: &GpuContext, buf: &wgpu::Buffer) -> Vec<T> {
+pub(crate) fn read_buffer<T: bytemuck::Pod>(ctx: &GpuContext, buf: &wgpu::Buffer) -> Vec<T> {
     let slice = buf.slice(..);
     slice.map_async(wgpu::MapMode::Read, |r| {
         if let Err(e) = r {
@@ -293,6 +301,10 @@ impl EnvBackend for GpuBackend {
     fn advance(&mut self, steps: u32) {
         self.run_steps(steps);
         self.read_back();
+    }
+
+    fn as_gpu(&mut self) -> Option<&mut GpuBackend> {
+        Some(self)
     }
 
     fn snapshot(&self) -> (EnvState, Vec<Real>) {

@@ -1,0 +1,295 @@
+//! Rust twin of `shaders/policy.wgsl` and the lockstep rollout it drives: T steps × N envs of
+//! act → value → environment step → record, encoded in one submission, with one weight upload before and
+//! one readback of the rollout after.
+
+use bytemuck::{Pod, Zeroable};
+use wgpu::util::DeviceExt;
+
+use super::GpuBackend;
+use crate::policy::ActorCritic;
+use crate::ppo::RolloutBuffer;
+
+/// The kernel source.
+pub const SHADER: &str = include_str!("../../../shaders/policy.wgsl");
+
+/// Mirror of the WGSL `PolicyParams` uniform: 28 four-byte fields, then 16 layer widths
+/// (offset 112, 16-byte aligned); 176 bytes.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct PolicyParams {
+    pub n_envs: u32,
+    pub obs_dim: u32,
+    pub act_dim: u32,
+    pub n_layers: u32,
+    pub seed: u32,
+    pub critic_off: u32,
+    pub log_std_off: u32,
+    pub o_obs: u32,
+    pub o_end_obs: u32,
+    pub o_reward: u32,
+    pub u_term: u32,
+    pub u_trunc: u32,
+    pub o_end_distance: u32,
+    pub o_end_return: u32,
+    pub u_end_len: u32,
+    pub r_obs: u32,
+    pub r_act: u32,
+    pub r_logp: u32,
+    pub r_value: u32,
+    pub r_reward: u32,
+    pub r_done: u32,
+    pub r_end_dist: u32,
+    pub r_end_ret: u32,
+    pub r_end_len: u32,
+    pub r_last_value: u32,
+    pub gamma: f32,
+    pub pad0: u32,
+    pub pad1: u32,
+    pub widths: [u32; 16],
+}
+
+/// The policy kernels and the rollout buffers on the device.
+pub struct GpuRollout {
+    params: PolicyParams,
+    n_steps: usize,
+    len: usize,
+    weights: wgpu::Buffer,
+    rollout: wgpu::Buffer,
+    counter: wgpu::Buffer,
+    readback: wgpu::Buffer,
+    bind: wgpu::BindGroup,
+    act: wgpu::ComputePipeline,
+    value: wgpu::ComputePipeline,
+    record: wgpu::ComputePipeline,
+    tick: wgpu::ComputePipeline,
+    last_value: wgpu::ComputePipeline,
+}
+
+/// What one rollout produced besides the buffer: the critic's values after the last step and,
+/// for every episode that ended, (final distance, return, length).
+pub struct RolloutResult {
+    /// `(n_envs,)`.
+    pub last_values: Vec<f32>,
+    /// Ended episodes.
+    pub ends: Vec<(f32, f32, u32)>,
+}
+
+impl GpuRollout {
+    /// Kernels and buffers for `n_steps`-step rollouts of `env` with networks shaped like `ac`.
+    pub fn new(env: &GpuBackend, ac: &ActorCritic, n_steps: usize, gamma: f32, seed: u32, limits: &[f32]) -> Self {
+        let d = &env.ctx.device;
+        let (n, od, ad) = (env.n, ac.obs_dim, ac.act_dim);
+        let rows = n_steps * n;
+        let mut next = 0usize;
+        let mut take = |len: usize| {
+            let o = next;
+            next += len;
+            o as u32
+        };
+        let mut widths = [0u32; 16];
+        for (w, s) in widths.iter_mut().zip(&ac.actor.sizes) {
+            *w = *s as u32;
+        }
+        let ep = &env.params;
+        let params = PolicyParams {
+            n_envs: n as u32,
+            obs_dim: od as u32,
+            act_dim: ad as u32,
+            n_layers: ac.actor.layers() as u32,
+            seed,
+            critic_off: ac.critic_range().start as u32,
+            log_std_off: ac.log_std_range().start as u32,
+            o_obs: ep.o_obs,
+            o_end_obs: ep.o_end_obs,
+            o_reward: ep.o_reward,
+            u_term: ep.u_term,
+            u_trunc: ep.u_trunc,
+            o_end_distance: ep.o_end_distance,
+            o_end_return: ep.o_end_return,
+            u_end_len: ep.u_end_len,
+            r_obs: take(rows * od),
+            r_act: take(rows * ad),
+            r_logp: take(rows),
+            r_value: take(rows),
+            r_reward: take(rows),
+            r_done: take(rows),
+            r_end_dist: take(rows),
+            r_end_ret: take(rows),
+            r_end_len: take(rows),
+            r_last_value: take(n),
+            gamma,
+            widths,
+            ..Default::default()
+        };
+        let len = next;
+        let uniform = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("policy params"),
+            contents: bytemuck::bytes_of(&params),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let storage = |label, size: usize, usage| {
+            d.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: (4 * size.max(1)) as u64,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        let s = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
+        let weights = storage("weights", ac.params.len(), s);
+        let rollout = storage("rollout", len, s);
+        let counter = storage("counter", 2, s);
+        let readback = storage("rollout readback", len, wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST);
+        let limits = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("limits"),
+            contents: bytemuck::cast_slice(limits),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let entry = |binding: u32, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty,
+            count: None,
+        };
+        let buffer = |read_only| wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        };
+        let bgl = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("policy"),
+            entries: &[
+                entry(
+                    0,
+                    wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                ),
+                entry(1, buffer(true)),
+                entry(2, buffer(true)),
+                entry(3, buffer(true)),
+                entry(4, buffer(false)),
+                entry(5, buffer(true)),
+                entry(6, buffer(false)),
+                entry(7, buffer(false)),
+            ],
+        });
+        let buffers = [&uniform, &weights, &env.fs, &env.us, &env.actions, &limits, &rollout, &counter];
+        let entries: Vec<wgpu::BindGroupEntry> = buffers
+            .iter()
+            .enumerate()
+            .map(|(i, b)| wgpu::BindGroupEntry { binding: i as u32, resource: b.as_entire_binding() })
+            .collect();
+        let bind =
+            d.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("policy"), layout: &bgl, entries: &entries });
+        let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("policy.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(SHADER.into()),
+        });
+        let pl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("policy"),
+            bind_group_layouts: &[Some(&bgl)],
+            immediate_size: 0,
+        });
+        let make = |entry: &str| {
+            d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(entry),
+                layout: Some(&pl),
+                module: &module,
+                entry_point: Some(entry),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+        };
+        GpuRollout {
+            params,
+            n_steps,
+            len,
+            weights,
+            rollout,
+            counter,
+            readback,
+            bind,
+            act: make("act"),
+            value: make("value"),
+            record: make("record"),
+            tick: make("tick"),
+            last_value: make("last_value"),
+        }
+    }
+
+    /// Runs one rollout with weights `params` starting at noise clock `clock`, fills `buf` and
+    /// refreshes the environment's host mirror.
+    pub fn collect(
+        &mut self,
+        env: &mut GpuBackend,
+        params: &[f32],
+        clock: u32,
+        buf: &mut RolloutBuffer,
+    ) -> RolloutResult {
+        let ctx = env.ctx.clone();
+        ctx.queue.write_buffer(&self.weights, 0, bytemuck::cast_slice(params));
+        ctx.queue.write_buffer(&self.counter, 0, bytemuck::cast_slice(&[0u32, clock]));
+        let groups = (env.n as u32).div_ceil(64);
+        let mut enc = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("rollout") });
+        {
+            let mut pass =
+                enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("rollout"), timestamp_writes: None });
+            for _ in 0..self.n_steps {
+                pass.set_pipeline(&self.act);
+                pass.set_bind_group(0, &self.bind, &[]);
+                pass.dispatch_workgroups(groups, 1, 1);
+                pass.set_pipeline(&self.value);
+                pass.dispatch_workgroups(groups, 1, 1);
+                env.encode_step(&mut pass);
+                pass.set_pipeline(&self.record);
+                pass.set_bind_group(0, &self.bind, &[]);
+                pass.dispatch_workgroups(groups, 1, 1);
+                pass.set_pipeline(&self.tick);
+                pass.dispatch_workgroups(1, 1, 1);
+            }
+            pass.set_pipeline(&self.last_value);
+            pass.set_bind_group(0, &self.bind, &[]);
+            pass.dispatch_workgroups(groups, 1, 1);
+        }
+        enc.copy_buffer_to_buffer(&self.rollout, 0, &self.readback, 0, Some((4 * self.len) as u64));
+        ctx.queue.submit([enc.finish()]);
+        let r: Vec<f32> = super::read_buffer(&ctx, &self.readback);
+        env.read_back();
+        let p = &self.params;
+        let rows = self.n_steps * env.n;
+        let sl = |o: u32, len: usize| &r[o as usize..o as usize + len];
+        buf.obs.copy_from_slice(sl(p.r_obs, rows * buf.obs_dim));
+        buf.actions.copy_from_slice(sl(p.r_act, rows * buf.act_dim));
+        buf.log_probs.copy_from_slice(sl(p.r_logp, rows));
+        buf.values.copy_from_slice(sl(p.r_value, rows));
+        buf.rewards.copy_from_slice(sl(p.r_reward, rows));
+        buf.dones.copy_from_slice(sl(p.r_done, rows));
+        buf.len = self.n_steps;
+        let (dist, ret, len) = (sl(p.r_end_dist, rows), sl(p.r_end_ret, rows), sl(p.r_end_len, rows));
+        let ends = (0..rows).filter(|&i| buf.dones[i] != 0.0).map(|i| (dist[i], ret[i], len[i] as u32)).collect();
+        RolloutResult { last_values: sl(p.r_last_value, env.n).to_vec(), ends }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn params_mirror_has_the_wgsl_size_and_offsets() {
+        assert_eq!(std::mem::size_of::<PolicyParams>(), 176);
+        assert_eq!(std::mem::offset_of!(PolicyParams, gamma), 100);
+        assert_eq!(std::mem::offset_of!(PolicyParams, widths), 112);
+    }
+
+    #[test]
+    fn shader_validates() {
+        let module = naga::front::wgsl::parse_str(SHADER).expect("WGSL parses");
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+            .validate(&module)
+            .expect("WGSL validates");
+    }
+}
