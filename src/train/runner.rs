@@ -100,7 +100,10 @@ impl FinalEval {
     }
 }
 
-fn rollout_stats(ends: &[(f32, f32, u32)]) -> (f64, f64, f64, f64, f64) {
+/// (final distance, return, length) of an episode that ended during a rollout.
+type EndedEpisode = (f32, f32, u32);
+
+fn rollout_stats(ends: &[EndedEpisode]) -> (f64, f64, f64, f64, f64) {
     if ends.is_empty() {
         return (f64::NAN, f64::NAN, f64::NAN, f64::NAN, f64::NAN);
     }
@@ -368,7 +371,7 @@ impl Trainer {
     /// The lockstep rollout, where the environments run on a GPU and observations are not
     /// normalised: T steps of policy and environment kernels in one submission, one readback.
     /// Returns the ended episodes and the last values, or `None` for the per-step path.
-    fn rollout_on_gpu(&mut self) -> Option<(Vec<(f32, f32, u32)>, Vec<f32>)> {
+    fn rollout_on_gpu(&mut self) -> Option<(Vec<EndedEpisode>, Vec<f32>)> {
         if self.obs_norm.is_some() {
             return None;
         }
@@ -384,7 +387,7 @@ impl Trainer {
 
     /// Fills the rollout buffer; returns (final distance, return, length) of each episode that
     /// ended.
-    fn rollout(&mut self) -> Vec<(f32, f32, u32)> {
+    fn rollout(&mut self) -> Vec<EndedEpisode> {
         let n = self.cfg.ppo.n_envs;
         let dim = self.ac.obs_dim;
         let gamma = self.cfg.ppo.gamma;
