@@ -11,6 +11,7 @@
 pub mod backend;
 pub mod bench;
 pub mod cli;
+pub mod collision;
 pub mod config;
 pub mod env;
 pub mod error;

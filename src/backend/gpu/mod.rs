@@ -4,6 +4,7 @@
 //! `step` uploads the actions, dispatches one invocation per environment and reads the outputs
 //! back; `run_steps` advances many steps with no round trip in between.
 
+pub mod collision;
 pub mod device;
 pub mod env_step;
 pub mod policy;

@@ -1,0 +1,125 @@
+//! Rust twin of `shaders/collision.wgsl`: the sphere-pair self-collision test for a batch of
+//! configurations on the GPU, with the link and sphere tables it reads.
+
+use std::sync::Arc;
+
+use bytemuck::{Pod, Zeroable};
+use wgpu::util::DeviceExt;
+
+use super::device::GpuContext;
+use super::env_step::chain_table;
+use crate::collision::SphereModel;
+use crate::robot::Chain;
+
+/// The kernel source.
+pub const SHADER: &str = include_str!("../../../shaders/collision.wgsl");
+
+/// Links the kernel holds frames for.
+pub const MAX_LINKS: usize = 48;
+
+/// Mirror of the WGSL `CollisionParams` uniform (16 bytes).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct CollisionParams {
+    pub n: u32,
+    pub dof: u32,
+    pub n_links: u32,
+    pub n_pairs: u32,
+}
+
+/// Per link: the joint it follows (−1 for the base), then its offset (12 floats).
+pub fn link_table(chain: &Chain) -> Vec<f32> {
+    let mut t = Vec::with_capacity(chain.links.len() * 13);
+    for l in &chain.links {
+        t.push(l.after_joint.map_or(-1.0, |j| j as f32));
+        let m = l.offset.matrix3;
+        for col in [m.x_axis, m.y_axis, m.z_axis, l.offset.translation] {
+            t.extend_from_slice(&col.to_array());
+        }
+    }
+    t
+}
+
+/// Smallest signed sphere-pair distance of each configuration of `qs` `(n, dof)` (negative:
+/// collision), computed on the GPU.
+pub fn min_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, qs: &[f32]) -> Vec<f32> {
+    assert!(chain.links.len() <= MAX_LINKS, "the collision kernel holds {MAX_LINKS} link frames");
+    let d = &ctx.device;
+    let n = qs.len() / chain.dof();
+    let params = CollisionParams {
+        n: n as u32,
+        dof: chain.dof() as u32,
+        n_links: chain.links.len() as u32,
+        n_pairs: model.pairs.len() as u32,
+    };
+    let spheres: Vec<f32> =
+        model.spheres.iter().flat_map(|s| [s.link as f32, s.center[0], s.center[1], s.center[2], s.radius]).collect();
+    let pairs: Vec<u32> = model.pairs.iter().flatten().copied().collect();
+    let init = |label, bytes: &[u8], usage| {
+        let data: &[u8] = if bytes.is_empty() { &[0; 4] } else { bytes };
+        d.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents: data, usage })
+    };
+    let ro = wgpu::BufferUsages::STORAGE;
+    let buffers = [
+        init("collision params", bytemuck::bytes_of(&params), wgpu::BufferUsages::UNIFORM),
+        init("chain", bytemuck::cast_slice(&chain_table(chain)), ro),
+        init("links", bytemuck::cast_slice(&link_table(chain)), ro),
+        init("spheres", bytemuck::cast_slice(&spheres), ro),
+        init("pairs", bytemuck::cast_slice(&pairs), ro),
+        init("qs", bytemuck::cast_slice(qs), ro),
+        init("distances", &vec![0u8; 4 * n], ro | wgpu::BufferUsages::COPY_SRC),
+    ];
+    let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("collision.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(SHADER.into()),
+    });
+    let pipeline = d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("collision"),
+        layout: None,
+        module: &module,
+        entry_point: Some("check"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let layout = pipeline.get_bind_group_layout(0);
+    let entries: Vec<wgpu::BindGroupEntry> = buffers
+        .iter()
+        .enumerate()
+        .map(|(i, b)| wgpu::BindGroupEntry { binding: i as u32, resource: b.as_entire_binding() })
+        .collect();
+    let bind = d.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("collision"),
+        layout: &layout,
+        entries: &entries,
+    });
+    let readback = d.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("distances readback"),
+        size: (4 * n.max(1)) as u64,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut enc = d.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("collision") });
+    {
+        let mut pass =
+            enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("collision"), timestamp_writes: None });
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bind, &[]);
+        pass.dispatch_workgroups((n as u32).div_ceil(64), 1, 1);
+    }
+    enc.copy_buffer_to_buffer(&buffers[6], 0, &readback, 0, Some((4 * n) as u64));
+    ctx.queue.submit([enc.finish()]);
+    super::read_buffer(ctx, &readback)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shader_validates() {
+        let module = naga::front::wgsl::parse_str(SHADER).expect("WGSL parses");
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+            .validate(&module)
+            .expect("WGSL validates");
+    }
+}
