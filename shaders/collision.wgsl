@@ -1,7 +1,7 @@
 // The self-collision test on the GPU: for each configuration, the link frames (as
 // src/kinematics/fk.rs `link_poses`), the sphere centres, and the smallest signed distance over
 // the model's sphere pairs (as src/collision/spheres.rs `min_distance`); negative = collision.
-// Rust twin: src/backend/gpu/collision.rs.
+// Rust twin: src/backend/gpu/collision.rs. Compiled after frames.wgsl.
 
 const MAX_DOF: u32 = 12u;
 const MAX_LINKS: u32 = 48u;
@@ -20,10 +20,6 @@ struct CollisionParams { n: u32, dof: u32, n_links: u32, n_pairs: u32 };
 // Configurations (n × dof, row-major) and the result per configuration.
 @group(0) @binding(5) var<storage, read> qs: array<f32>;
 @group(0) @binding(6) var<storage, read_write> out: array<f32>;
-
-struct Iso { r: mat3x3<f32>, t: vec3<f32> };
-
-fn iso_mul(a: Iso, b: Iso) -> Iso { return Iso(a.r * b.r, a.r * b.t + a.t); }
 
 fn read_iso(buf_chain: bool, c: u32) -> Iso {
     var v: array<f32, 12>;
@@ -47,18 +43,10 @@ fn sphere_center(s: u32) -> vec3<f32> {
 fn check(@builtin(global_invocation_id) gid: vec3<u32>) {
     let e = gid.x;
     if (e >= cp.n) { return; }
-    var t = Iso(mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0)), vec3<f32>(0.0));
+    var t = iso_identity();
     for (var i = 0u; i < cp.dof; i++) {
         t = iso_mul(t, read_iso(true, i * 16u));
-        let v = qs[e * cp.dof + i];
-        if (u32(chain[i * 16u + 12u]) == 2u) {
-            t.t = t.t + t.r[2] * v;
-        } else {
-            let s = sin(v); let c = cos(v);
-            let x = t.r[0]; let y = t.r[1];
-            t.r[0] = x * c + y * s;
-            t.r[1] = y * c - x * s;
-        }
+        t = move_along_z(t, u32(chain[i * 16u + 12u]), qs[e * cp.dof + i]);
         moving[i] = t;
     }
     for (var l = 0u; l < cp.n_links; l++) {

@@ -2,6 +2,7 @@
 // per-environment functions as the CPU reference (src/env/, src/kinematics/, src/rng.rs),
 // line by line: command → integrate → FK → Jacobian → DLS → reward → auto-reset → observation.
 // Its Rust twin, src/backend/gpu/env_step.rs, owns the bind-group layout and the Params mirror.
+// Compiled after rng.wgsl and frames.wgsl.
 
 const MAX_DOF: u32 = 12u;
 const PI: f32 = 3.14159265358979;
@@ -33,12 +34,6 @@ struct Params {
 // Explicit (start, target) point indices for reset_to: starts at [0, n), targets at [n, 2n).
 @group(0) @binding(7) var<storage, read> start_target: array<u32>;
 
-struct Iso { r: mat3x3<f32>, t: vec3<f32> };
-
-fn iso_mul(a: Iso, b: Iso) -> Iso {
-    return Iso(a.r * b.r, a.r * b.t + a.t);
-}
-
 fn chain_iso(base: u32) -> Iso {
     let c = base;
     return Iso(
@@ -52,37 +47,6 @@ fn joint_kind(i: u32) -> u32 { return u32(chain[i * 16u + 12u]); }
 fn joint_lower(i: u32) -> f32 { return chain[i * 16u + 13u]; }
 fn joint_upper(i: u32) -> f32 { return chain[i * 16u + 14u]; }
 fn joint_velocity(i: u32) -> f32 { return chain[i * 16u + 15u]; }
-
-// ---- rng.rs ----
-fn pcg_mix(v: vec4<u32>) -> vec4<u32> {
-    var r = v;
-    r.x = r.x + r.y * r.w;
-    r.y = r.y + r.z * r.x;
-    r.z = r.z + r.x * r.y;
-    r.w = r.w + r.y * r.z;
-    return r;
-}
-
-fn pcg4d(a: u32, b: u32, c: u32, d: u32) -> vec4<u32> {
-    var v = vec4<u32>(a, b, c, d) * 1664525u + vec4<u32>(1013904223u);
-    v = pcg_mix(v);
-    v = v ^ (v >> vec4<u32>(16u));
-    return pcg_mix(v);
-}
-
-// High 32 bits of a 32×32-bit product (WGSL has no 64-bit integers).
-fn mul_hi(a: u32, b: u32) -> u32 {
-    let a_lo = a & 0xffffu; let a_hi = a >> 16u;
-    let b_lo = b & 0xffffu; let b_hi = b >> 16u;
-    let lo_lo = a_lo * b_lo;
-    let hi_lo = a_hi * b_lo;
-    let lo_hi = a_lo * b_hi;
-    let hi_hi = a_hi * b_hi;
-    let cross = (lo_lo >> 16u) + (hi_lo & 0xffffu) + (lo_hi & 0xffffu);
-    return hi_hi + (hi_lo >> 16u) + (lo_hi >> 16u) + (cross >> 16u);
-}
-
-fn rng_index(word: u32, len: u32) -> u32 { return mul_hi(word, len); }
 
 // ---- math.rs ----
 fn wrap_angle(a: f32) -> f32 {
@@ -160,21 +124,8 @@ var<private> cmd: array<f32, MAX_DOF>;
 var<private> a: array<f32, 36>;
 var<private> b: array<f32, 6>;
 
-fn move_along_z(t: Iso, kind: u32, v: f32) -> Iso {
-    var o = t;
-    if (kind == 2u) {
-        o.t = t.t + t.r[2] * v;
-    } else {
-        let s = sin(v); let c = cos(v);
-        let x = t.r[0]; let y = t.r[1];
-        o.r[0] = x * c + y * s;
-        o.r[1] = y * c - x * s;
-    }
-    return o;
-}
-
 fn forward() -> Iso {
-    var t = Iso(mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0)), vec3<f32>(0.0));
+    var t = iso_identity();
     for (var i = 0u; i < p.dof; i++) {
         t = iso_mul(t, chain_iso(i * 16u));
         jpos[i] = t.t;

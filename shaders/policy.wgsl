@@ -2,6 +2,7 @@
 // hidden layers, linear heads) and Gaussian action sampling with the counter-based RNG, one
 // invocation per environment. Mirrors src/policy/mlp.rs, src/ppo/act.rs, src/rng.rs and the
 // time-limit bootstrap of src/train/runner.rs. Rust twin: src/backend/gpu/policy.rs.
+// Compiled after rng.wgsl.
 
 const MAX_WIDTH: u32 = 256u;
 const STREAM_ACTION: u32 = 16u;
@@ -54,32 +55,6 @@ fn mlp(base: u32, obs: u32, out_dim: u32) {
         for (var o = 0u; o < n_out; o++) { h0[o] = h1[o]; }
         off = b + n_out;
     }
-}
-
-fn pcg_mix(v: vec4<u32>) -> vec4<u32> {
-    var r = v;
-    r.x = r.x + r.y * r.w;
-    r.y = r.y + r.z * r.x;
-    r.z = r.z + r.x * r.y;
-    r.w = r.w + r.y * r.z;
-    return r;
-}
-
-fn pcg4d(a: u32, b: u32, c: u32, d: u32) -> vec4<u32> {
-    var v = vec4<u32>(a, b, c, d) * 1664525u + vec4<u32>(1013904223u);
-    v = pcg_mix(v);
-    v = v ^ (v >> vec4<u32>(16u));
-    return pcg_mix(v);
-}
-
-fn unit_f32(w: u32) -> f32 { return f32(w >> 8u) * (1.0 / 16777216.0); }
-
-fn box_muller(w0: u32, w1: u32) -> vec2<f32> {
-    let u1 = 1.0 - unit_f32(w0);
-    let u2 = unit_f32(w1);
-    let r = sqrt(-2.0 * log(u1));
-    let a = 2.0 * 3.14159265358979 * u2;
-    return vec2<f32>(r * cos(a), r * sin(a));
 }
 
 fn normal(e: u32, clock: u32, k: u32) -> f32 {

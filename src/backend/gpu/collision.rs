@@ -11,8 +11,9 @@ use super::env_step::chain_table;
 use crate::collision::SphereModel;
 use crate::robot::Chain;
 
-/// The kernel source.
-pub const SHADER: &str = include_str!("../../../shaders/collision.wgsl");
+/// The kernel source, after the shared WGSL it uses.
+pub const SHADER: &str =
+    concat!(include_str!("../../../shaders/frames.wgsl"), include_str!("../../../shaders/collision.wgsl"));
 
 /// Links the kernel holds frames for.
 pub const MAX_LINKS: usize = 48;
@@ -69,18 +70,7 @@ pub fn min_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, 
         init("qs", bytemuck::cast_slice(qs), ro),
         init("distances", &vec![0u8; 4 * n], ro | wgpu::BufferUsages::COPY_SRC),
     ];
-    let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("collision.wgsl"),
-        source: wgpu::ShaderSource::Wgsl(SHADER.into()),
-    });
-    let pipeline = d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some("collision"),
-        layout: None,
-        module: &module,
-        entry_point: Some("check"),
-        compilation_options: Default::default(),
-        cache: None,
-    });
+    let [pipeline] = super::compute_pipelines(d, "collision.wgsl", SHADER, None, ["check"]);
     let layout = pipeline.get_bind_group_layout(0);
     let entries: Vec<wgpu::BindGroupEntry> = buffers
         .iter()
@@ -117,9 +107,6 @@ mod tests {
 
     #[test]
     fn shader_validates() {
-        let module = naga::front::wgsl::parse_str(SHADER).expect("WGSL parses");
-        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
-            .validate(&module)
-            .expect("WGSL validates");
+        super::super::validate_wgsl(SHADER);
     }
 }

@@ -8,8 +8,12 @@ use crate::math::MAX_DOF;
 use crate::robot::{Chain, JointKind};
 use crate::workspace::Workspace;
 
-/// The kernel source.
-pub const SHADER: &str = include_str!("../../../shaders/env_step.wgsl");
+/// The kernel source, after the shared WGSL it uses.
+pub const SHADER: &str = concat!(
+    include_str!("../../../shaders/rng.wgsl"),
+    include_str!("../../../shaders/frames.wgsl"),
+    include_str!("../../../shaders/env_step.wgsl")
+);
 
 /// Floats per joint in the chain table (origin 12, kind, lower, upper, velocity).
 pub const JOINT_FLOATS: usize = 16;
@@ -212,26 +216,14 @@ pub struct Pipelines {
 impl Pipelines {
     /// Compiles the kernel for `layout`.
     pub fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout) -> Self {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("env_step.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(SHADER.into()),
-        });
         let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("env_step"),
             bind_group_layouts: &[Some(layout)],
             immediate_size: 0,
         });
-        let make = |entry: &str| {
-            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(entry),
-                layout: Some(&pl),
-                module: &module,
-                entry_point: Some(entry),
-                compilation_options: Default::default(),
-                cache: None,
-            })
-        };
-        Pipelines { step: make("step"), reset: make("reset"), reset_to: make("reset_to") }
+        let [step, reset, reset_to] =
+            super::compute_pipelines(device, "env_step.wgsl", SHADER, Some(&pl), ["step", "reset", "reset_to"]);
+        Pipelines { step, reset, reset_to }
     }
 }
 
@@ -250,9 +242,6 @@ mod tests {
 
     #[test]
     fn shader_validates() {
-        let module = naga::front::wgsl::parse_str(SHADER).expect("WGSL parses");
-        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
-            .validate(&module)
-            .expect("WGSL validates");
+        super::super::validate_wgsl(SHADER);
     }
 }

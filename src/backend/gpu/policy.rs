@@ -9,8 +9,9 @@ use super::GpuBackend;
 use crate::policy::ActorCritic;
 use crate::ppo::RolloutBuffer;
 
-/// The kernel source.
-pub const SHADER: &str = include_str!("../../../shaders/policy.wgsl");
+/// The kernel source, after the shared WGSL it uses.
+pub const SHADER: &str =
+    concat!(include_str!("../../../shaders/rng.wgsl"), include_str!("../../../shaders/policy.wgsl"));
 
 /// Mirror of the WGSL `PolicyParams` uniform: 28 four-byte fields, then 16 layer widths
 /// (offset 112, 16-byte aligned); 176 bytes.
@@ -184,25 +185,18 @@ impl GpuRollout {
             .collect();
         let bind =
             d.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("policy"), layout: &bgl, entries: &entries });
-        let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("policy.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(SHADER.into()),
-        });
         let pl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("policy"),
             bind_group_layouts: &[Some(&bgl)],
             immediate_size: 0,
         });
-        let make = |entry: &str| {
-            d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(entry),
-                layout: Some(&pl),
-                module: &module,
-                entry_point: Some(entry),
-                compilation_options: Default::default(),
-                cache: None,
-            })
-        };
+        let [act, value, record, tick, last_value] = super::compute_pipelines(
+            d,
+            "policy.wgsl",
+            SHADER,
+            Some(&pl),
+            ["act", "value", "record", "tick", "last_value"],
+        );
         GpuRollout {
             params,
             n_steps,
@@ -212,11 +206,11 @@ impl GpuRollout {
             counter,
             readback,
             bind,
-            act: make("act"),
-            value: make("value"),
-            record: make("record"),
-            tick: make("tick"),
-            last_value: make("last_value"),
+            act,
+            value,
+            record,
+            tick,
+            last_value,
         }
     }
 
@@ -287,9 +281,6 @@ mod tests {
 
     #[test]
     fn shader_validates() {
-        let module = naga::front::wgsl::parse_str(SHADER).expect("WGSL parses");
-        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
-            .validate(&module)
-            .expect("WGSL validates");
+        super::super::validate_wgsl(SHADER);
     }
 }

@@ -1,0 +1,26 @@
+// Rigid transforms and the canonical joint motion (about or along local z), the twin of
+// src/kinematics/fk.rs. Prepended to every kernel that computes frames.
+
+struct Iso { r: mat3x3<f32>, t: vec3<f32> };
+
+fn iso_mul(a: Iso, b: Iso) -> Iso {
+    return Iso(a.r * b.r, a.r * b.t + a.t);
+}
+
+fn iso_identity() -> Iso {
+    return Iso(mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0)), vec3<f32>(0.0));
+}
+
+// Joint motion v applied to frame t: kind 2 = prismatic (along z), else rotation about z.
+fn move_along_z(t: Iso, kind: u32, v: f32) -> Iso {
+    var o = t;
+    if (kind == 2u) {
+        o.t = t.t + t.r[2] * v;
+    } else {
+        let s = sin(v); let c = cos(v);
+        let x = t.r[0]; let y = t.r[1];
+        o.r[0] = x * c + y * s;
+        o.r[1] = y * c - x * s;
+    }
+    return o;
+}
