@@ -58,18 +58,4 @@ impl ObsLayout {
             out[o + 3] = m.dq.z;
         }
     }
-
-    /// Names of each entry, for logs and exported models.
-    pub fn names(&self, joints: &[String]) -> Vec<String> {
-        let mut v: Vec<String> = joints.iter().map(|j| format!("q/{j}")).collect();
-        v.extend(joints.iter().map(|j| format!("qd/{j}")));
-        v.extend(["dx/x", "dx/y", "dx/z", "success"].map(String::from));
-        if self.with_pinv {
-            v.extend(joints.iter().map(|j| format!("qd_pinv/{j}")));
-        }
-        if self.with_orientation {
-            v.extend(["dq/w", "dq/x", "dq/y", "dq/z"].map(String::from));
-        }
-        v
-    }
 }

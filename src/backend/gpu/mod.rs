@@ -162,11 +162,6 @@ impl GpuBackend {
         4 * (self.fs_len + self.us_len + self.n * self.dof + 2 * self.n) / self.n.max(1)
     }
 
-    /// The adapter in use.
-    pub fn adapter(&self) -> &str {
-        &self.ctx.adapter
-    }
-
     /// Records one environment step into an open compute pass (for the lockstep rollout).
     pub(crate) fn encode_step(&self, pass: &mut wgpu::ComputePass<'_>) {
         pass.set_pipeline(&self.pipelines.step);
