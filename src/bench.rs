@@ -177,6 +177,24 @@ pub fn ppo_update_throughput(
     (stats.samples as f64 / elapsed.as_secs_f64(), elapsed)
 }
 
+/// A Panda reach agent-3 training run in a scratch directory, with `extra` TOML appended to its
+/// config; `f` measures it, then the directory is removed.
+fn with_scratch_trainer<T>(
+    extra: &str,
+    cache: Option<&std::path::PathBuf>,
+    f: impl FnOnce(&mut crate::train::Trainer) -> crate::Result<T>,
+) -> crate::Result<T> {
+    use crate::config::TrainConfig;
+    use crate::train::Trainer;
+    let text = format!("name = \"bench\"\nrobot = \"panda\"\ntask = \"reach\"\nagent = 3\n{extra}");
+    let cfg = TrainConfig::parse(&text, std::path::Path::new("<bench>"))?;
+    let dir = std::env::temp_dir().join(format!("reachrl-bench-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = Trainer::create(cfg, &dir, cache).and_then(|mut t| f(&mut t));
+    let _ = std::fs::remove_dir_all(&dir);
+    out
+}
+
 /// Whole-training throughput (env steps per second, rollout and update included) of the
 /// thesis's Panda reach agent-3 settings, over `iterations` iterations in a scratch directory.
 pub fn training_throughput(
@@ -184,18 +202,11 @@ pub fn training_throughput(
     threads: usize,
     cache: Option<&std::path::PathBuf>,
 ) -> crate::Result<(f64, Duration)> {
-    use crate::config::TrainConfig;
-    use crate::train::Trainer;
-    let text = format!("name = \"bench\"\nrobot = \"panda\"\ntask = \"reach\"\nagent = 3\nthreads = {threads}\n");
-    let cfg = TrainConfig::parse(&text, std::path::Path::new("<bench>"))?;
-    let steps = (iterations as usize * cfg.rollout_len()) as f64;
-    let dir = std::env::temp_dir().join(format!("reachrl-bench-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let mut t = Trainer::create(cfg, &dir, cache)?;
-    let out = t.run(Some(iterations), false);
-    let _ = std::fs::remove_dir_all(&dir);
-    let out = out?;
-    Ok((steps / out.wall_s, Duration::from_secs_f64(out.wall_s)))
+    with_scratch_trainer(&format!("threads = {threads}\n"), cache, |t| {
+        let steps = (iterations as usize * t.cfg.rollout_len()) as f64;
+        let out = t.run(Some(iterations), false)?;
+        Ok((steps / out.wall_s, Duration::from_secs_f64(out.wall_s)))
+    })
 }
 
 /// Rollout throughput with the policy (env steps per second, actor and critic forward and
@@ -208,20 +219,14 @@ pub fn rollout_throughput(
     threads: usize,
     cache: Option<&std::path::PathBuf>,
 ) -> crate::Result<f64> {
-    use crate::config::TrainConfig;
-    use crate::train::Trainer;
-    let kind = serde_json::to_value(backend).ok().and_then(|v| v.as_str().map(str::to_owned)).unwrap_or_default();
-    let text = format!(
-        "name = \"bench\"\nrobot = \"panda\"\ntask = \"reach\"\nagent = 3\nthreads = {threads}\nbackend = \"{kind}\"\n[ppo]\nn_envs = {n_envs}\nn_steps = {n_steps}\nbatch_size = 2\n"
+    let extra = format!(
+        "threads = {threads}\nbackend = \"{}\"\n[ppo]\nn_envs = {n_envs}\nn_steps = {n_steps}\nbatch_size = 2\n",
+        backend.name()
     );
-    let cfg = TrainConfig::parse(&text, std::path::Path::new("<bench>"))?;
-    let dir = std::env::temp_dir().join(format!("reachrl-bench-rollout-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let mut t = Trainer::create(cfg, &dir, cache)?;
-    t.sample_rollout(); // warm-up: pipelines, buffers
-    let start = Instant::now();
-    t.sample_rollout();
-    let secs = start.elapsed().as_secs_f64();
-    let _ = std::fs::remove_dir_all(&dir);
-    Ok((n_envs * n_steps) as f64 / secs)
+    with_scratch_trainer(&extra, cache, |t| {
+        t.sample_rollout(); // warm-up: pipelines, buffers
+        let start = Instant::now();
+        t.sample_rollout();
+        Ok((n_envs * n_steps) as f64 / start.elapsed().as_secs_f64())
+    })
 }

@@ -23,6 +23,18 @@ pub enum BackendKind {
     Auto,
 }
 
+impl BackendKind {
+    /// The name as the command line and configs spell it (`gpu-software`).
+    pub fn name(self) -> &'static str {
+        match self {
+            BackendKind::Cpu => "cpu",
+            BackendKind::Gpu => "gpu",
+            BackendKind::GpuSoftware => "gpu-software",
+            BackendKind::Auto => "auto",
+        }
+    }
+}
+
 /// Devices are opened once per process and shared.
 fn context(choice: AdapterChoice) -> Result<Arc<GpuContext>> {
     static HARDWARE: OnceLock<std::result::Result<Arc<GpuContext>, String>> = OnceLock::new();

@@ -34,11 +34,7 @@ pub struct WorkspaceArgs {
 impl WorkspaceArgs {
     /// The sampling spec for `robot`.
     pub fn spec(&self, robot: &Robot) -> WorkspaceSpec {
-        let z = robot.config.workspace_z;
-        let mut spec = WorkspaceSpec::new([z[0] as f32, z[1] as f32]);
-        spec.samples = self.samples;
-        spec.seed = self.workspace_seed;
-        spec
+        WorkspaceSpec::for_robot(&robot.config, self.samples, self.workspace_seed)
     }
 
     /// The workspace of `robot`, from the cache when possible.

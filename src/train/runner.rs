@@ -132,25 +132,30 @@ impl Trainer {
             });
         }
         crate::io::write_atomic(&run_dir.join("config.toml"), cfg.to_toml().as_bytes())?;
-        Self::build(cfg, run_dir, cache, 0)
+        let mut t = Self::build(cfg, run_dir, cache)?;
+        t.log = MetricsLog::open(&t.run_dir, 0)?;
+        Ok(t)
+    }
+
+    /// The resolved config a run directory holds.
+    fn read_config(run_dir: &Path) -> Result<TrainConfig> {
+        let cfg_path = run_dir.join("config.toml");
+        let text = std::fs::read_to_string(&cfg_path).map_err(|e| Error::reading(&cfg_path, e))?;
+        TrainConfig::parse(&text, &cfg_path)
     }
 
     /// Continues the run in `run_dir` from its newest checkpoint.
     pub fn resume(run_dir: &Path, cache: Option<&PathBuf>) -> Result<Self> {
-        let cfg_path = run_dir.join("config.toml");
-        let text = std::fs::read_to_string(&cfg_path).map_err(|e| Error::reading(&cfg_path, e))?;
-        let cfg = TrainConfig::parse(&text, &cfg_path)?;
-        let probe = Self::build(cfg.clone(), run_dir.to_owned(), cache, u32::MAX)?;
-        let dof = probe.robot.chain.dof();
+        let mut t = Self::build(Self::read_config(run_dir)?, run_dir.to_owned(), cache)?;
         let ck = checkpoint::load(
             run_dir,
-            probe.ac.params.len(),
-            cfg.ppo.n_envs,
-            dof,
-            probe.ac.obs_dim,
-            cfg.ppo.normalize_observations,
+            t.ac.params.len(),
+            t.cfg.ppo.n_envs,
+            t.robot.chain.dof(),
+            t.ac.obs_dim,
+            t.cfg.ppo.normalize_observations,
         )?;
-        let mut t = Self::build(cfg, run_dir.to_owned(), cache, ck.state.iteration)?;
+        t.log = MetricsLog::open(run_dir, ck.state.iteration)?;
         t.ac.params = ck.params;
         t.adam = ck.adam;
         t.env.restore(ck.env, ck.obs);
@@ -168,12 +173,11 @@ impl Trainer {
         Ok(t)
     }
 
-    fn build(cfg: TrainConfig, run_dir: PathBuf, cache: Option<&PathBuf>, log_from: u32) -> Result<Self> {
+    /// Everything a run needs, freshly initialised; the metrics log is not opened for writing
+    /// (`create` and `resume` do that).
+    fn build(cfg: TrainConfig, run_dir: PathBuf, cache: Option<&PathBuf>) -> Result<Self> {
         let robot = load_robot(&cfg.robot)?;
-        let z = robot.config.workspace_z;
-        let mut spec = WorkspaceSpec::new([z[0] as f32, z[1] as f32]);
-        spec.samples = cfg.workspace.samples;
-        spec.seed = cfg.workspace.seed;
+        let spec = WorkspaceSpec::for_robot(&robot.config, cfg.workspace.samples, cfg.workspace.seed);
         let (ws, _, _) = load_or_sample(&robot.chain, &spec, &cache_dir(cache))?;
         let ws = Arc::new(ws);
         let params = cfg.env_params();
@@ -182,9 +186,7 @@ impl Trainer {
         let curriculum = Curriculum::new(cfg.agent.curriculum(), &cfg.curriculum, cfg.collisions);
         let region = ws.checked_region(&robot.chain.name, curriculum.region, 2)?;
         let (mut env, device) = make_backend(cfg.backend, &robot.chain, params, ws.clone(), n, cfg.seed, cfg.threads)?;
-        if log_from != u32::MAX {
-            eprintln!("environments on {device}");
-        }
+        eprintln!("environments on {device}");
         env.set_reset_points(&region);
         env.reset();
         let ac = ActorCritic::new(layout.dim(), robot.chain.dof(), &cfg.ppo.hidden, cfg.ppo.log_std_init, cfg.seed);
@@ -201,11 +203,7 @@ impl Trainer {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(cfg.threads).build().expect("thread pool");
         let limits = robot.chain.joints.iter().map(|j| j.velocity).collect();
         let cfg_norm = cfg.ppo.normalize_observations;
-        let log = if log_from == u32::MAX {
-            MetricsLog::open_readonly(&run_dir)
-        } else {
-            MetricsLog::open(&run_dir, log_from)?
-        };
+        let log = MetricsLog::open_readonly(&run_dir);
         Ok(Trainer {
             rng: KeyedRng { seed: cfg.seed },
             state: TrainerState { iteration: 0, env_steps: 0, clock: 0, curriculum },
@@ -524,10 +522,7 @@ impl Trainer {
 
     /// A finished or interrupted run opened for evaluation: its newest weights, nothing written.
     pub fn open(run_dir: &Path, cache: Option<&PathBuf>) -> Result<Self> {
-        let cfg_path = run_dir.join("config.toml");
-        let text = std::fs::read_to_string(&cfg_path).map_err(|e| Error::reading(&cfg_path, e))?;
-        let cfg = TrainConfig::parse(&text, &cfg_path)?;
-        let mut t = Self::build(cfg, run_dir.to_owned(), cache, u32::MAX)?;
+        let mut t = Self::build(Self::read_config(run_dir)?, run_dir.to_owned(), cache)?;
         let (params, norm, state, dir) =
             checkpoint::load_params(run_dir, t.ac.params.len(), t.ac.obs_dim, t.cfg.ppo.normalize_observations)?;
         t.ac.params = params;

@@ -26,6 +26,12 @@ pub struct WorkspaceSpec {
 }
 
 impl WorkspaceSpec {
+    /// The spec for `robot`'s height range with `samples` draws from `seed`.
+    pub fn for_robot(robot: &crate::robot::RobotConfig, samples: u32, seed: u32) -> Self {
+        let z = robot.workspace_z;
+        WorkspaceSpec { samples, seed, ..Self::new([z[0] as f32, z[1] as f32]) }
+    }
+
     /// The defaults for a robot whose config gives `z_range`.
     pub fn new(z_range: [Real; 2]) -> Self {
         WorkspaceSpec { samples: 200_000, seed: 0, z_range, min_radius: 0.2, regions: RegionSpec::default() }

@@ -168,39 +168,8 @@ pub fn point_table(ws: &Workspace) -> Vec<f32> {
 
 /// The bind-group layout: uniform Params, then the storage buffers in binding order.
 pub fn bind_group_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
-    let storage = |binding: u32, read_only: bool| wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    };
-    let uniform = wgpu::BindGroupLayoutEntry {
-        binding: 0,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Uniform,
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    };
-    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("env_step"),
-        entries: &[
-            uniform,
-            storage(1, true),
-            storage(2, true),
-            storage(3, true),
-            storage(4, true),
-            storage(5, false),
-            storage(6, false),
-            storage(7, true),
-        ],
-    })
+    use super::Binding::{Read, ReadWrite, Uniform};
+    super::bind_group_layout(device, "env_step", &[Uniform, Read, Read, Read, Read, ReadWrite, ReadWrite, Read])
 }
 
 /// The three entry points: `step`, `reset` and `reset_to`.

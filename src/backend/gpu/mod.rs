@@ -20,7 +20,7 @@ use crate::math::Real;
 use crate::robot::Chain;
 use crate::workspace::Workspace;
 pub use device::{AdapterChoice, GpuContext};
-use env_step::{bind_group_layout, chain_table, point_table, Params, Pipelines};
+use env_step::{chain_table, point_table, Params, Pipelines};
 
 const WORKGROUP: u32 = 64;
 
@@ -73,7 +73,7 @@ impl GpuBackend {
         let d = &ctx.device;
         let (p, fs_len, us_len) = Params::new(chain, &params, n_envs, seed, ws.len());
         let layout = ObsLayout::new(chain.dof(), &params);
-        let bgl = bind_group_layout(d);
+        let bgl = env_step::bind_group_layout(d);
         let pipelines = Pipelines::new(d, &bgl);
         let uniform = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("params"),
@@ -99,10 +99,11 @@ impl GpuBackend {
         };
         let read_fs = readback("read_fs", fs_len);
         let read_us = readback("read_us", us_len);
-        let bind = Self::bind_group(
+        let bind = bind_group(
             d,
+            "env_step",
             &bgl,
-            [&uniform, &chain_buf, &points, &reset_points, &actions, &fs, &us, &start_target],
+            &[&uniform, &chain_buf, &points, &reset_points, &actions, &fs, &us, &start_target],
         );
         GpuBackend {
             params: p,
@@ -130,20 +131,12 @@ impl GpuBackend {
         }
     }
 
-    fn bind_group(d: &wgpu::Device, bgl: &wgpu::BindGroupLayout, buffers: [&wgpu::Buffer; 8]) -> wgpu::BindGroup {
-        let entries: Vec<wgpu::BindGroupEntry> = buffers
-            .iter()
-            .enumerate()
-            .map(|(i, b)| wgpu::BindGroupEntry { binding: i as u32, resource: b.as_entire_binding() })
-            .collect();
-        d.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("env_step"), layout: bgl, entries: &entries })
-    }
-
     fn rebind(&mut self) {
-        self.bind = Self::bind_group(
+        self.bind = bind_group(
             &self.ctx.device,
+            "env_step",
             &self.bgl,
-            [
+            &[
                 &self.uniform,
                 &self.chain,
                 &self.points,
@@ -230,6 +223,55 @@ impl GpuBackend {
     pub fn state(&self) -> &EnvState {
         &self.state
     }
+}
+
+/// How a kernel binds one buffer.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Binding {
+    /// A uniform block.
+    Uniform,
+    /// A read-only storage buffer.
+    Read,
+    /// A read-write storage buffer.
+    ReadWrite,
+}
+
+/// A compute bind-group layout with `bindings[i]` at binding i.
+pub(crate) fn bind_group_layout(device: &wgpu::Device, label: &str, bindings: &[Binding]) -> wgpu::BindGroupLayout {
+    let entries: Vec<wgpu::BindGroupLayoutEntry> = bindings
+        .iter()
+        .enumerate()
+        .map(|(i, b)| wgpu::BindGroupLayoutEntry {
+            binding: i as u32,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty: match b {
+                    Binding::Uniform => wgpu::BufferBindingType::Uniform,
+                    Binding::Read => wgpu::BufferBindingType::Storage { read_only: true },
+                    Binding::ReadWrite => wgpu::BufferBindingType::Storage { read_only: false },
+                },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        })
+        .collect();
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries: &entries })
+}
+
+/// A bind group binding `buffers[i]` whole at binding i.
+pub(crate) fn bind_group(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::BindGroupLayout,
+    buffers: &[&wgpu::Buffer],
+) -> wgpu::BindGroup {
+    let entries: Vec<wgpu::BindGroupEntry> = buffers
+        .iter()
+        .enumerate()
+        .map(|(i, b)| wgpu::BindGroupEntry { binding: i as u32, resource: b.as_entire_binding() })
+        .collect();
+    device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries: &entries })
 }
 
 /// Compiles `source` and makes one compute pipeline per entry point, with `layout` (or the

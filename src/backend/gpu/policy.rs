@@ -146,45 +146,15 @@ impl GpuRollout {
             contents: bytemuck::cast_slice(limits),
             usage: wgpu::BufferUsages::STORAGE,
         });
-        let entry = |binding: u32, ty| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty,
-            count: None,
-        };
-        let buffer = |read_only| wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        };
-        let bgl = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("policy"),
-            entries: &[
-                entry(
-                    0,
-                    wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                ),
-                entry(1, buffer(true)),
-                entry(2, buffer(true)),
-                entry(3, buffer(true)),
-                entry(4, buffer(false)),
-                entry(5, buffer(true)),
-                entry(6, buffer(false)),
-                entry(7, buffer(false)),
-            ],
-        });
-        let buffers = [&uniform, &weights, &env.fs, &env.us, &env.actions, &limits, &rollout, &counter];
-        let entries: Vec<wgpu::BindGroupEntry> = buffers
-            .iter()
-            .enumerate()
-            .map(|(i, b)| wgpu::BindGroupEntry { binding: i as u32, resource: b.as_entire_binding() })
-            .collect();
-        let bind =
-            d.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("policy"), layout: &bgl, entries: &entries });
+        use super::Binding::{Read, ReadWrite, Uniform};
+        let bgl =
+            super::bind_group_layout(d, "policy", &[Uniform, Read, Read, Read, ReadWrite, Read, ReadWrite, ReadWrite]);
+        let bind = super::bind_group(
+            d,
+            "policy",
+            &bgl,
+            &[&uniform, &weights, &env.fs, &env.us, &env.actions, &limits, &rollout, &counter],
+        );
         let pl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("policy"),
             bind_group_layouts: &[Some(&bgl)],
