@@ -146,6 +146,18 @@ pub enum Error {
         roots: String,
     },
 
+    /// A `<collision>` geometry that cannot be used: an unreadable or empty mesh, a zero-size or
+    /// non-finite primitive.
+    #[error("{path}: link '{link}': {what}")]
+    BadGeometry {
+        /// The URDF file.
+        path: PathBuf,
+        /// The link.
+        link: String,
+        /// What is wrong, naming the mesh file where there is one, and what would be valid.
+        what: String,
+    },
+
     /// A config file is not valid TOML or has a wrong, missing or unknown key.
     #[error("{path}: {message}")]
     Config {

@@ -146,39 +146,29 @@ fn lockstep_gpu_rollout_matches_the_cpu_rollout() {
 fn gpu_collision_test_matches_cpu() {
     use reachrl::backend::gpu::collision::min_distances;
     use reachrl::collision::spheres::min_distance;
-    use reachrl::collision::{Sphere, SphereModel};
+    use reachrl::collision::CollisionModel;
     let Some(ctx) = context() else { return };
-    for robot in ["panda", "jaco6"] {
-        let chain = load_robot(robot).unwrap().chain;
-        // A synthetic model: a 4 cm sphere by every link origin; links at most one joint apart
-        // may touch.
-        let after = |l: usize| chain.links[l].after_joint.map_or(-1, |j| j as i64);
-        let spheres: Vec<Sphere> =
-            (0..chain.links.len()).map(|l| Sphere { link: l as u32, center: [0.0, 0.0, 0.02], radius: 0.04 }).collect();
-        let mut allowed = Vec::new();
-        for a in 0..chain.links.len() {
-            for b in 0..chain.links.len() {
-                if (after(a) - after(b)).abs() <= 1 {
-                    allowed.push([a as u32, b as u32]);
-                }
-            }
-        }
-        let model = SphereModel::with_pairs(spheres, &allowed);
+    for name in ["panda", "jaco6"] {
+        let robot = load_robot(name).unwrap();
+        let chain = &robot.chain;
+        // The shipped model (fitted to the upstream meshes).
+        let model = CollisionModel::for_robot(&robot, std::path::Path::new("/nonexistent")).unwrap().spheres;
         assert!(!model.pairs.is_empty());
         let rng = KeyedRng { seed: 4 };
         let qs: Vec<f32> = (0..2000u32)
-            .flat_map(|i| reachrl::workspace::sample::draw_joints(&chain, &rng, i)[..chain.dof()].to_vec())
+            .flat_map(|i| reachrl::workspace::sample::draw_joints(chain, &rng, i)[..chain.dof()].to_vec())
             .collect();
-        let gpu = min_distances(&ctx, &chain, &model, &qs);
+        let gpu = min_distances(&ctx, chain, &model, &qs);
         let mut worst = 0.0f32;
         let mut colliding = 0;
         for (i, g) in gpu.iter().enumerate() {
-            let c = min_distance(&chain, &model, &qs[i * chain.dof()..(i + 1) * chain.dof()]);
+            let c = min_distance(chain, &model, &qs[i * chain.dof()..(i + 1) * chain.dof()]);
             worst = worst.max((c - g).abs());
             colliding += (c < 0.0) as usize;
+            assert_eq!(c < 0.0, *g < 0.0, "{name}: configuration {i}: CPU {c}, GPU {g}");
         }
-        eprintln!("{robot}: {colliding}/2000 configurations collide; max |Δdistance| {worst:.1e} m");
-        assert!(colliding > 0 && colliding < 2000, "the synthetic model should both collide and not");
-        assert!(worst < 1e-4, "{robot}: distances differ by {worst}");
+        eprintln!("{name}: {colliding}/2000 configurations collide; max |Δdistance| {worst:.1e} m");
+        assert!(colliding > 0 && colliding < 2000, "the model should both collide and not");
+        assert!(worst < 1e-4, "{name}: distances differ by {worst}");
     }
 }

@@ -89,8 +89,8 @@ fn upstream_urdfs_load_with_meshes_and_match_reference() {
         );
         std::fs::write(&cfg, text).unwrap();
         let robot = load_robot(cfg.to_str().unwrap()).unwrap();
-        assert!(!robot.collision_meshes.is_empty(), "{name}: meshes resolved");
-        assert!(robot.collision_meshes.iter().all(|(_, p)| p.is_file()));
+        assert!(robot.collision_meshes().count() > 0, "{name}: meshes resolved");
+        assert!(robot.collision_meshes().all(|(_, p)| p.is_file()));
         let (dp, dr) = reference_errors(&robot.chain, &reference(name));
         assert!(dp < 1e-5 && dr < 1e-4, "{name}: {dp} m, {dr} rad");
     }

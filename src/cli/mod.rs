@@ -1,6 +1,7 @@
 //! Command-line interface: one file per subcommand; `main.rs` only parses and dispatches.
 
 mod bench;
+mod collision;
 mod common;
 mod eval;
 mod fk;
@@ -34,6 +35,8 @@ enum Command {
     Train(train::Args),
     /// Evaluate an agent on the fixed test episodes.
     Eval(eval::Args),
+    /// Self-collision models: fit, check a configuration, validate against meshes, draw.
+    Collision(collision::Args),
     /// Batched inverse kinematics for many targets at once.
     Ik(ik::Args),
     /// Measure kinematics and environment-step throughput.
@@ -49,6 +52,7 @@ impl Cli {
             Command::Workspace(a) => workspace::run(a),
             Command::Train(a) => train::run(a),
             Command::Eval(a) => eval::run(a),
+            Command::Collision(a) => collision::run(a),
             Command::Ik(a) => ik::run(a),
             Command::Bench(a) => bench::run(a),
         }

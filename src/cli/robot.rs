@@ -63,7 +63,7 @@ pub fn run(a: Args) -> Result<()> {
         let held: Vec<String> = r.held_joints.iter().map(|(n, v)| format!("{n} = {v}")).collect();
         println!("joints off the chain, held at: {}", held.join(", "));
     }
-    println!("collision meshes: {}", r.collision_meshes.len());
+    println!("collision elements: {} ({} meshes)", r.collision.len(), r.collision_meshes().count());
     println!("workspace z range: [{}, {}] m", r.config.workspace_z[0], r.config.workspace_z[1]);
     maybe_json(
         a.json.as_deref(),
@@ -76,7 +76,7 @@ pub fn run(a: Args) -> Result<()> {
             joints: &c.joints,
             links: c.links.iter().map(|l| l.name.as_str()).collect(),
             held_joints: &r.held_joints,
-            collision_meshes: r.collision_meshes.iter().map(|(l, p)| (l.clone(), p.display().to_string())).collect(),
+            collision_meshes: r.collision_meshes().map(|(l, p)| (l.to_owned(), p.display().to_string())).collect(),
             workspace_z: r.config.workspace_z,
         },
     )

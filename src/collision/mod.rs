@@ -1,6 +1,18 @@
-//! Self-collision geometry for the batched environments: links approximated by spheres, tested
-//! pair by pair (the approach of GPU motion planners). The same model serves the CPU and GPU.
+//! Self-collision: exact per-link shapes from the URDF ([`geometry`], parry3d), the
+//! allowed-collision matrix ([`matrix`]), links approximated by fitted spheres ([`fit`],
+//! [`spheres`]) — the batched test of both backends — and the file that stores a robot's model
+//! ([`model_file`]).
 
+pub mod agreement;
+pub mod exact;
+pub mod fit;
+pub mod geometry;
+pub mod matrix;
+pub mod model;
+pub mod model_file;
+pub mod plot;
 pub mod spheres;
 
+pub use geometry::RobotGeometry;
+pub use model::CollisionModel;
 pub use spheres::{Sphere, SphereModel};

@@ -1,64 +1,139 @@
-//! The sphere model and its test: each sphere is fixed to one link frame of the chain; the model
-//! lists the sphere pairs to test (pairs of links that may collide, expanded to their spheres).
-//! A configuration collides when any listed pair overlaps.
+//! The sphere model and its test: spheres fixed to link frames, grouped by link, each group
+//! bounded by one sphere; the model lists the link pairs to test. A test first compares the
+//! bounding spheres of a pair and expands it to its sphere pairs only when they are close, so a
+//! stretched arm costs one comparison per pair. A configuration collides when any sphere pair of
+//! a tested link pair overlaps.
 
-use crate::kinematics::link_poses;
-use crate::math::{Real, Vec3};
+use crate::kinematics::link_frames;
+use crate::math::{Iso, Real, Vec3};
 use crate::robot::Chain;
 
 /// A sphere fixed to a link.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sphere {
-    /// Index into `chain.links`.
-    pub link: u32,
     /// Centre in the link frame (m).
     pub center: [Real; 3],
     /// Radius (m).
     pub radius: Real,
 }
 
-/// Spheres and the sphere pairs to test.
+/// The spheres of one link and the sphere bounding them all.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SphereGroup {
+    /// Index into `chain.links`.
+    pub link: u32,
+    /// The group's spheres are `spheres[first..first + count]`.
+    pub first: u32,
+    /// Number of spheres.
+    pub count: u32,
+    /// The bounding sphere (link frame).
+    pub bound: Sphere,
+}
+
+/// Spheres by link and the link pairs to test.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SphereModel {
-    /// All spheres.
+    /// All spheres, group after group.
     pub spheres: Vec<Sphere>,
-    /// Pairs of sphere indices to test.
+    /// One group per link that has spheres, in `chain.links` order.
+    pub groups: Vec<SphereGroup>,
+    /// Pairs of group indices to test.
     pub pairs: Vec<[u32; 2]>,
 }
 
+/// The smallest sphere around `spheres` found by bounding their centres' box (not minimal, but
+/// tight for the elongated links of an arm).
+fn bounding_sphere(spheres: &[Sphere]) -> Sphere {
+    let (lo, hi) = spheres.iter().fold((Vec3::splat(Real::MAX), Vec3::splat(Real::MIN)), |(lo, hi), s| {
+        (lo.min(Vec3::from_array(s.center)), hi.max(Vec3::from_array(s.center)))
+    });
+    let c = (lo + hi) * 0.5;
+    let radius = spheres.iter().map(|s| c.distance(Vec3::from_array(s.center)) + s.radius).fold(0.0, Real::max);
+    Sphere { center: c.to_array(), radius }
+}
+
 impl SphereModel {
-    /// A model testing every sphere pair whose links are not in `allowed` (link-index pairs
-    /// that may touch, e.g. adjacent links) and differ.
-    pub fn with_pairs(spheres: Vec<Sphere>, allowed: &[[u32; 2]]) -> Self {
-        let ok =
-            |a: u32, b: u32| a == b || allowed.iter().any(|p| (p[0] == a && p[1] == b) || (p[0] == b && p[1] == a));
-        let mut pairs = Vec::new();
-        for i in 0..spheres.len() {
-            for j in i + 1..spheres.len() {
-                if !ok(spheres[i].link, spheres[j].link) {
-                    pairs.push([i as u32, j as u32]);
+    /// A model from `(chain link, spheres)` per link and the chain-link pairs to test; links
+    /// without spheres and pairs naming them are dropped.
+    pub fn new(mut links: Vec<(u32, Vec<Sphere>)>, link_pairs: &[[u32; 2]]) -> Self {
+        links.retain(|(_, s)| !s.is_empty());
+        links.sort_by_key(|(l, _)| *l);
+        let mut m = SphereModel::default();
+        for (link, s) in links {
+            m.groups.push(SphereGroup {
+                link,
+                first: m.spheres.len() as u32,
+                count: s.len() as u32,
+                bound: bounding_sphere(&s),
+            });
+            m.spheres.extend(s);
+        }
+        let group = |l: u32| m.groups.iter().position(|g| g.link == l).map(|g| g as u32);
+        let mut pairs: Vec<[u32; 2]> = link_pairs
+            .iter()
+            .filter_map(|&[a, b]| Some([group(a)?, group(b)?]))
+            .filter(|[a, b]| a != b)
+            .map(|[a, b]| [a.min(b), a.max(b)])
+            .collect();
+        pairs.sort_unstable();
+        pairs.dedup();
+        m.pairs = pairs;
+        m
+    }
+
+    /// Smallest signed surface distance (m) over the sphere pairs of the link pairs `pairs` whose
+    /// bounding spheres are closer than `below`, with the link frames `frames`; returns `below`
+    /// when none is. With `first_only`, returns as soon as one pair is below `below`.
+    fn scan(&self, pairs: &[[u32; 2]], frames: &[Iso], below: Real, first_only: bool) -> Real {
+        let world = |link: u32, s: &Sphere| frames[link as usize].transform_point3a(Vec3::from_array(s.center));
+        let mut best = below;
+        for &[a, b] in pairs {
+            let (ga, gb) = (&self.groups[a as usize], &self.groups[b as usize]);
+            let bound_gap =
+                world(ga.link, &ga.bound).distance(world(gb.link, &gb.bound)) - ga.bound.radius - gb.bound.radius;
+            if bound_gap >= best {
+                continue;
+            }
+            for sa in &self.spheres[ga.first as usize..(ga.first + ga.count) as usize] {
+                let ca = world(ga.link, sa);
+                for sb in &self.spheres[gb.first as usize..(gb.first + gb.count) as usize] {
+                    let d = ca.distance(world(gb.link, sb)) - sa.radius - sb.radius;
+                    if d < best {
+                        best = d;
+                        if first_only {
+                            return best;
+                        }
+                    }
                 }
             }
         }
-        SphereModel { spheres, pairs }
+        best
+    }
+
+    /// Whether any tested pair overlaps with the link frames `frames` (indexed like
+    /// `chain.links`).
+    #[inline]
+    pub fn collides_at(&self, frames: &[Iso]) -> bool {
+        self.scan(&self.pairs, frames, 0.0, true) < 0.0
+    }
+
+    /// Smallest signed distance (m) between the surfaces of the tested sphere pairs at `frames`
+    /// (negative: overlap), or +∞ for a model with no pairs.
+    pub fn min_distance_at(&self, frames: &[Iso]) -> Real {
+        self.scan(&self.pairs, frames, Real::INFINITY, false)
+    }
+
+    /// Smallest signed distance of tested link pair `p` (an index into `pairs`) at `frames`.
+    pub fn pair_distance_at(&self, p: usize, frames: &[Iso]) -> Real {
+        self.scan(&self.pairs[p..p + 1], frames, Real::INFINITY, false)
     }
 }
 
-/// Smallest signed distance (m) between the surfaces of the tested sphere pairs at `q`
-/// (negative: overlap), or +∞ for a model with no pairs. The configuration collides when it is
-/// below zero.
+/// [`SphereModel::min_distance_at`] at joint values `q`.
 pub fn min_distance(chain: &Chain, model: &SphereModel, q: &[Real]) -> Real {
-    let poses = link_poses(chain, q);
-    let centers: Vec<Vec3> =
-        model.spheres.iter().map(|s| poses[s.link as usize].1.transform_point3a(Vec3::from_array(s.center))).collect();
-    model
-        .pairs
-        .iter()
-        .map(|&[a, b]| {
-            let (sa, sb) = (&model.spheres[a as usize], &model.spheres[b as usize]);
-            centers[a as usize].distance(centers[b as usize]) - sa.radius - sb.radius
-        })
-        .fold(Real::INFINITY, Real::min)
+    let mut frames = vec![Iso::IDENTITY; chain.links.len()];
+    link_frames(chain, q, &mut frames);
+    model.min_distance_at(&frames)
 }
 
 #[cfg(test)]
@@ -72,20 +147,39 @@ mod tests {
         let r = load_robot(&format!("{}/robots/planar2", env!("CARGO_MANIFEST_DIR"))).unwrap();
         let c = &r.chain;
         let idx = |name: &str| c.links.iter().position(|l| l.name == name).unwrap() as u32;
-        let spheres = vec![
-            Sphere { link: idx("link1"), center: [0.05, 0.0, 0.0], radius: 0.05 },
-            Sphere { link: idx("tool"), center: [0.0, 0.0, 0.0], radius: 0.05 },
-        ];
-        let model = SphereModel::with_pairs(spheres, &[]);
+        let (l1, tool) = (idx("link1"), idx("tool"));
+        let ball = |x: f32| vec![Sphere { center: [x, 0.0, 0.0], radius: 0.05 }];
+        let model = SphereModel::new(vec![(tool, ball(0.0)), (l1, ball(0.05))], &[[tool, l1]]);
         assert_eq!(model.pairs, vec![[0, 1]]);
+        assert_eq!(model.groups[0].link, l1, "groups follow chain order");
         // Stretched: tool at x = 0.7, sphere 0 at x = 0.05: gap 0.65 − 0.1 = 0.55.
         assert!((min_distance(c, &model, &[0.0, 0.0]) - 0.55).abs() < 1e-5);
         // Folded back by 2.6 rad: tool at 0.4 + 0.3·cos(2.6) = 0.1433, y = 0.3·sin(2.6) = 0.1547.
         let (x, y) = (0.4 + 0.3 * 2.6f32.cos(), 0.3 * 2.6f32.sin());
         let want = ((x - 0.05).powi(2) + y * y).sqrt() - 0.1;
         assert!((min_distance(c, &model, &[0.0, 2.6]) - want).abs() < 1e-5);
-        // Allowing the link pair removes the test.
-        let allowed = SphereModel::with_pairs(model.spheres.clone(), &[[idx("tool"), idx("link1")]]);
-        assert!(allowed.pairs.is_empty() && min_distance(c, &allowed, &[0.0, 2.6]).is_infinite());
+        // Folded fully (3.1 rad): the tool sphere sits on the base sphere.
+        let mut frames = vec![Iso::IDENTITY; c.links.len()];
+        link_frames(c, &[0.0, 3.1], &mut frames);
+        assert!(model.collides_at(&frames));
+        link_frames(c, &[0.0, 2.6], &mut frames);
+        assert!(!model.collides_at(&frames));
+        // Without the pair there is nothing to test.
+        let none = SphereModel::new(vec![(tool, ball(0.0)), (l1, ball(0.05))], &[]);
+        assert!(none.pairs.is_empty() && min_distance(c, &none, &[0.0, 3.1]).is_infinite());
+    }
+
+    #[test]
+    fn bounding_sphere_encloses_every_sphere() {
+        let s = [
+            Sphere { center: [0.0, 0.0, 0.0], radius: 0.1 },
+            Sphere { center: [0.3, 0.0, 0.0], radius: 0.05 },
+            Sphere { center: [0.1, 0.2, -0.1], radius: 0.02 },
+        ];
+        let b = bounding_sphere(&s);
+        for x in &s {
+            let d = Vec3::from_array(x.center).distance(Vec3::from_array(b.center)) + x.radius;
+            assert!(d <= b.radius + 1e-6);
+        }
     }
 }

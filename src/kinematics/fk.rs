@@ -48,22 +48,26 @@ pub fn forward(chain: &Chain, q: &[Real], frames: &mut JointFrames) -> Iso {
     t * chain.ee_offset
 }
 
-/// Poses of every link of the chain (and links rigidly attached to it) at `q`, in
-/// `chain.links` order.
-pub fn link_poses(chain: &Chain, q: &[Real]) -> Vec<(String, Iso)> {
-    let mut moving = Vec::with_capacity(chain.dof());
+/// Frames of every link of the chain (and links rigidly attached to it) at `q`, in
+/// `chain.links` order, written into `out[..chain.links.len()]` without allocating.
+#[inline]
+pub fn link_frames(chain: &Chain, q: &[Real], out: &mut [Iso]) {
+    let mut moving = [Iso::IDENTITY; MAX_DOF];
     let mut t = Iso::IDENTITY;
     for (i, (origin, joint)) in chain.origins.iter().zip(&chain.joints).enumerate() {
         t *= *origin;
         move_along_z(&mut t, joint.kind, q[i]);
-        moving.push(t);
+        moving[i] = t;
     }
-    chain
-        .links
-        .iter()
-        .map(|l| {
-            let parent = l.after_joint.map_or(Iso::IDENTITY, |i| moving[i]);
-            (l.name.clone(), parent * l.offset)
-        })
-        .collect()
+    for (l, o) in chain.links.iter().zip(out.iter_mut()) {
+        *o = l.after_joint.map_or(Iso::IDENTITY, |i| moving[i]) * l.offset;
+    }
+}
+
+/// Poses of every link of the chain (and links rigidly attached to it) at `q`, in
+/// `chain.links` order, with their names.
+pub fn link_poses(chain: &Chain, q: &[Real]) -> Vec<(String, Iso)> {
+    let mut frames = vec![Iso::IDENTITY; chain.links.len()];
+    link_frames(chain, q, &mut frames);
+    chain.links.iter().map(|l| l.name.clone()).zip(frames).collect()
 }

@@ -8,6 +8,6 @@ pub mod jacobian;
 pub mod rotation;
 
 pub use dls::{dls_pose, dls_position};
-pub use fk::{forward, link_poses, JointFrames};
+pub use fk::{forward, link_frames, link_poses, JointFrames};
 pub use jacobian::{jacobian, Jacobian};
 pub use rotation::{orientation_difference, rotation_angle, rotation_error};

@@ -30,6 +30,24 @@ pub struct RobotConfig {
     /// `package://NAME/...` roots: package name → directory (relative to the config file).
     #[serde(default)]
     pub package_roots: BTreeMap<String, PathBuf>,
+    /// The self-collision model and overrides of its allowed-collision matrix.
+    #[serde(default)]
+    pub collision: CollisionConfig,
+}
+
+/// The `[collision]` table of a robot config.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CollisionConfig {
+    /// The collision model file (relative to the config file), written by `reachrl collision
+    /// fit`; without one the model is fitted to the URDF's own collision geometry and cached.
+    pub model: Option<PathBuf>,
+    /// Link pairs never to test, on top of the model's allowed-collision matrix.
+    #[serde(default)]
+    pub allow: Vec<[String; 2]>,
+    /// Link pairs to test even though the model's matrix allows them.
+    #[serde(default)]
+    pub check: Vec<[String; 2]>,
 }
 
 impl RobotConfig {
@@ -66,6 +84,7 @@ impl RobotConfig {
             workspace_z: [-0.1, 0.9],
             fixed_joints: BTreeMap::new(),
             package_roots: BTreeMap::new(),
+            collision: CollisionConfig::default(),
         }
     }
 }

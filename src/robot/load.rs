@@ -3,14 +3,15 @@
 
 use std::path::{Path, PathBuf};
 
+use super::collision_element::{CollisionElement, CollisionGeometry};
 use super::config::RobotConfig;
 use super::mesh_path::MeshResolver;
 use super::shipped;
-use super::urdf_adapter::build_chain;
+use super::urdf_adapter::{build_chain, pose};
 use super::Chain;
 use crate::error::{Error, Result};
 
-/// A loaded robot: its config, its chain and the collision meshes its URDF references.
+/// A loaded robot: its config, its chain and the collision geometry of its URDF.
 #[derive(Clone, Debug)]
 pub struct Robot {
     /// The robot config (given or derived for a bare URDF).
@@ -21,8 +22,22 @@ pub struct Robot {
     pub urdf_path: PathBuf,
     /// Off-chain movable joints and their held values.
     pub held_joints: Vec<(String, f64)>,
-    /// (link, resolved file) for every collision mesh of the URDF.
-    pub collision_meshes: Vec<(String, PathBuf)>,
+    /// Every `<collision>` element of the URDF, mesh paths resolved.
+    pub collision: Vec<CollisionElement>,
+    /// The collision model file the config names, and its text.
+    pub collision_model: Option<(PathBuf, String)>,
+    /// The robot config file (`None` for a bare URDF).
+    pub config_path: Option<PathBuf>,
+}
+
+impl Robot {
+    /// (link, resolved file) for every collision mesh.
+    pub fn collision_meshes(&self) -> impl Iterator<Item = (&str, &Path)> {
+        self.collision.iter().filter_map(|c| match &c.geometry {
+            CollisionGeometry::Mesh { file, .. } => Some((c.link.as_str(), file.as_path())),
+            _ => None,
+        })
+    }
 }
 
 /// Loads the robot `spec` names (see the module doc).
@@ -30,8 +45,13 @@ pub fn load_robot(spec: &str) -> Result<Robot> {
     if let Some(r) = shipped::find(spec) {
         let cfg_path = PathBuf::from(format!("<embedded>/robots/{}/robot.toml", r.name));
         let cfg = RobotConfig::from_toml(r.config, &cfg_path)?;
-        let urdf_path = PathBuf::from(format!("<embedded>/robots/{}", r.name)).join(&cfg.urdf);
-        return from_urdf_text(r.urdf, &urdf_path, cfg, None);
+        let dir = PathBuf::from(format!("<embedded>/robots/{}", r.name));
+        let urdf_path = dir.join(&cfg.urdf);
+        let model = cfg.collision.model.as_ref().map(|m| (dir.join(m), r.collision.to_owned()));
+        let mut robot = from_urdf_text(r.urdf, &urdf_path, cfg, None)?;
+        robot.collision_model = model;
+        robot.config_path = Some(cfg_path);
+        return Ok(robot);
     }
     let p = Path::new(spec);
     if p.is_dir() {
@@ -59,7 +79,21 @@ fn from_config_file(cfg_path: &Path) -> Result<Robot> {
     let urdf_path = dir.join(&cfg.urdf);
     let text = read(&urdf_path)?;
     let roots = cfg.package_roots.clone();
-    from_urdf_text(&text, &urdf_path, cfg, Some(MeshResolver::new(&urdf_path, roots)))
+    let model = match &cfg.collision.model {
+        Some(m) => Some((dir.join(m), read(&dir.join(m))?)),
+        None => None,
+    };
+    let mut robot = from_urdf_text(&text, &urdf_path, cfg, Some(MeshResolver::new(&urdf_path, roots)))?;
+    robot.collision_model = model;
+    robot.config_path = Some(cfg_path.to_owned());
+    Ok(robot)
+}
+
+/// The `<collision>` elements of the URDF file `urdf`, mesh paths resolved against its
+/// directory and `ROS_PACKAGE_PATH`: the geometry `reachrl collision fit --geometry` fits.
+pub fn read_collision_elements(urdf: &Path) -> Result<Vec<CollisionElement>> {
+    let parsed = parse_urdf(&read(urdf)?, urdf)?;
+    collision_elements(&parsed, urdf, Some(&MeshResolver::new(urdf, Default::default())))
 }
 
 fn parse_urdf(text: &str, path: &Path) -> Result<urdf_rs::Robot> {
@@ -104,30 +138,54 @@ fn assemble(
     resolver: Option<MeshResolver>,
 ) -> Result<Robot> {
     let built = build_chain(&parsed, &cfg, urdf_path)?;
-    let mut collision_meshes = Vec::new();
+    let collision = collision_elements(&parsed, urdf_path, resolver.as_ref())?;
+    Ok(Robot {
+        config: cfg,
+        chain: built.chain,
+        urdf_path: urdf_path.to_owned(),
+        held_joints: built.held_joints,
+        collision,
+        collision_model: None,
+        config_path: None,
+    })
+}
+
+fn collision_elements(
+    parsed: &urdf_rs::Robot,
+    urdf_path: &Path,
+    resolver: Option<&MeshResolver>,
+) -> Result<Vec<CollisionElement>> {
+    let mut collision = Vec::new();
     for link in &parsed.links {
         for c in &link.collision {
-            if let urdf_rs::Geometry::Mesh { filename, .. } = &c.geometry {
-                match &resolver {
-                    Some(r) => collision_meshes.push((link.name.clone(), r.resolve(&link.name, filename)?)),
-                    None => {
+            let geometry = match &c.geometry {
+                urdf_rs::Geometry::Box { size } => CollisionGeometry::Box { size: size.0 },
+                urdf_rs::Geometry::Cylinder { radius, length } => {
+                    CollisionGeometry::Cylinder { radius: *radius, length: *length }
+                }
+                urdf_rs::Geometry::Capsule { radius, length } => {
+                    CollisionGeometry::Capsule { radius: *radius, length: *length }
+                }
+                urdf_rs::Geometry::Sphere { radius } => CollisionGeometry::Sphere { radius: *radius },
+                urdf_rs::Geometry::Mesh { filename, scale } => {
+                    let Some(r) = resolver else {
                         return Err(Error::Config {
                             path: urdf_path.to_owned(),
                             message: format!(
                                 "link '{}': embedded robots cannot reference mesh '{filename}'",
                                 link.name
                             ),
-                        })
+                        });
+                    };
+                    CollisionGeometry::Mesh {
+                        filename: filename.clone(),
+                        file: r.resolve(&link.name, filename)?,
+                        scale: scale.map_or([1.0; 3], |s| s.0),
                     }
                 }
-            }
+            };
+            collision.push(CollisionElement { link: link.name.clone(), origin: pose(&c.origin), geometry });
         }
     }
-    Ok(Robot {
-        config: cfg,
-        chain: built.chain,
-        urdf_path: urdf_path.to_owned(),
-        held_joints: built.held_joints,
-        collision_meshes,
-    })
+    Ok(collision)
 }

@@ -2,6 +2,7 @@
 //! resolution, and the robots shipped with the program.
 
 pub mod chain;
+pub mod collision_element;
 pub mod config;
 pub mod joint_values;
 pub mod load;
@@ -10,5 +11,6 @@ pub mod shipped;
 mod urdf_adapter;
 
 pub use chain::{Chain, Joint, JointKind, LinkFrame};
+pub use collision_element::{CollisionElement, CollisionGeometry};
 pub use config::RobotConfig;
-pub use load::{load_robot, Robot};
+pub use load::{load_robot, read_collision_elements, Robot};

@@ -9,6 +9,8 @@ pub struct ShippedRobot {
     pub config: &'static str,
     /// The URDF the config names.
     pub urdf: &'static str,
+    /// The collision model the config names (`collision.toml`).
+    pub collision: &'static str,
 }
 
 /// Every shipped robot, in the order tables list them (P7, J7, J6, U6).
@@ -17,21 +19,25 @@ pub const SHIPPED: [ShippedRobot; 4] = [
         name: "panda",
         config: include_str!("../../robots/panda/robot.toml"),
         urdf: include_str!("../../robots/panda/panda.urdf"),
+        collision: include_str!("../../robots/panda/collision.toml"),
     },
     ShippedRobot {
         name: "jaco7",
         config: include_str!("../../robots/jaco7/robot.toml"),
         urdf: include_str!("../../robots/jaco7/jaco7.urdf"),
+        collision: include_str!("../../robots/jaco7/collision.toml"),
     },
     ShippedRobot {
         name: "jaco6",
         config: include_str!("../../robots/jaco6/robot.toml"),
         urdf: include_str!("../../robots/jaco6/jaco6.urdf"),
+        collision: include_str!("../../robots/jaco6/collision.toml"),
     },
     ShippedRobot {
         name: "ur5",
         config: include_str!("../../robots/ur5/robot.toml"),
         urdf: include_str!("../../robots/ur5/ur5.urdf"),
+        collision: include_str!("../../robots/ur5/collision.toml"),
     },
 ];
 

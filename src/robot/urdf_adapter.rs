@@ -22,7 +22,8 @@ pub struct BuiltChain {
     pub held_joints: Vec<(String, f64)>,
 }
 
-fn pose(p: &urdf_rs::Pose) -> DAffine3 {
+/// A URDF `<origin>` as a transform.
+pub(super) fn pose(p: &urdf_rs::Pose) -> DAffine3 {
     let [r, pi, y] = p.rpy.0;
     DAffine3::from_rotation_translation(DQuat::from_euler(EulerRot::ZYX, y, pi, r), DVec3::from_array(p.xyz.0))
 }

@@ -54,7 +54,15 @@ pub fn min_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, 
         n_pairs: model.pairs.len() as u32,
     };
     let spheres: Vec<f32> =
-        model.spheres.iter().flat_map(|s| [s.link as f32, s.center[0], s.center[1], s.center[2], s.radius]).collect();
+        model.spheres.iter().flat_map(|s| [s.center[0], s.center[1], s.center[2], s.radius]).collect();
+    let groups: Vec<f32> = model
+        .groups
+        .iter()
+        .flat_map(|g| {
+            let b = g.bound;
+            [g.link as f32, g.first as f32, g.count as f32, 0.0, b.center[0], b.center[1], b.center[2], b.radius]
+        })
+        .collect();
     let pairs: Vec<u32> = model.pairs.iter().flatten().copied().collect();
     let init = |label, bytes: &[u8], usage| {
         let data: &[u8] = if bytes.is_empty() { &[0; 4] } else { bytes };
@@ -66,6 +74,7 @@ pub fn min_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, 
         init("chain", bytemuck::cast_slice(&chain_table(chain)), ro),
         init("links", bytemuck::cast_slice(&link_table(chain)), ro),
         init("spheres", bytemuck::cast_slice(&spheres), ro),
+        init("groups", bytemuck::cast_slice(&groups), ro),
         init("pairs", bytemuck::cast_slice(&pairs), ro),
         init("qs", bytemuck::cast_slice(qs), ro),
         init("distances", &vec![0u8; 4 * n], ro | wgpu::BufferUsages::COPY_SRC),
@@ -96,7 +105,7 @@ pub fn min_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, 
         pass.set_bind_group(0, &bind, &[]);
         pass.dispatch_workgroups((n as u32).div_ceil(64), 1, 1);
     }
-    enc.copy_buffer_to_buffer(&buffers[6], 0, &readback, 0, Some((4 * n) as u64));
+    enc.copy_buffer_to_buffer(&buffers[7], 0, &readback, 0, Some((4 * n) as u64));
     ctx.queue.submit([enc.finish()]);
     super::read_buffer(ctx, &readback)
 }
