@@ -16,7 +16,7 @@ fn kinematics(c: &mut Criterion) {
     let robot = load_robot("panda").unwrap();
     let mut spec = WorkspaceSpec::new([-0.1, 0.9]);
     spec.samples = 5_000;
-    let ws = Workspace::sample(&robot.chain, &spec);
+    let ws = Workspace::sample(&robot.chain, &spec, None);
     let mut g = c.benchmark_group("fk+jacobian+dls");
     g.throughput(Throughput::Elements(1));
     for task in [Task::Reach, Task::Pose] {
@@ -33,7 +33,7 @@ fn env_step(c: &mut Criterion) {
     let robot = load_robot("panda").unwrap();
     let mut spec = WorkspaceSpec::new([-0.1, 0.9]);
     spec.samples = 50_000;
-    let ws = Arc::new(Workspace::sample(&robot.chain, &spec));
+    let ws = Arc::new(Workspace::sample(&robot.chain, &spec, None));
     let n = 10_000;
     let mut g = c.benchmark_group("env step");
     g.throughput(Throughput::Elements(n as u64));

@@ -8,6 +8,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::backend::{CpuBackend, EnvBackend};
+use crate::collision::spheres::{collides, SphereModel};
 use crate::env::{measure, Control, EnvParams, Task};
 use crate::math::{Quat, Vec3};
 use crate::robot::Chain;
@@ -80,7 +81,8 @@ pub fn kinematics_throughput(
     finish("fk+jacobian+dls", task, n_envs, threads, steps, elapsed)
 }
 
-/// The whole batched env step (hybrid control, zero corrective action: no policy).
+/// The whole batched env step (hybrid control, zero corrective action: no policy); with a
+/// collision model, the collision-aware task (test, penalty, termination).
 pub fn env_step_throughput(
     chain: &Chain,
     ws: &Arc<Workspace>,
@@ -88,13 +90,41 @@ pub fn env_step_throughput(
     n_envs: usize,
     threads: usize,
     min_time: Duration,
+    collision: Option<Arc<SphereModel>>,
 ) -> Throughput {
-    let params = EnvParams::new(task, Control::Hybrid);
-    let mut env = CpuBackend::new(chain.clone(), params, ws.clone(), n_envs, 0, threads);
+    let mut params = EnvParams::new(task, Control::Hybrid);
+    params.collisions = collision.is_some();
+    let env = CpuBackend::new(chain.clone(), params, ws.clone(), n_envs, 0, threads);
+    let mut env = match collision {
+        Some(m) => env.with_collisions(m),
+        None => env,
+    };
     env.reset();
     let actions = vec![0.0; n_envs * chain.dof()];
     let (steps, elapsed) = time_loop(min_time, n_envs as u64, || env.step(&actions));
-    finish("env step", task, n_envs, threads, steps, elapsed)
+    let what = if params.collisions { "env step + collisions" } else { "env step" };
+    finish(what, task, n_envs, threads, steps, elapsed)
+}
+
+/// The self-collision test alone (link frames and sphere test) at `n_envs` workspace
+/// configurations.
+pub fn collision_throughput(
+    chain: &Chain,
+    model: &SphereModel,
+    ws: &Workspace,
+    n_envs: usize,
+    threads: usize,
+    min_time: Duration,
+) -> Throughput {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
+    let (steps, elapsed) = time_loop(min_time, n_envs as u64, || {
+        pool.install(|| {
+            (0..n_envs).into_par_iter().with_min_len(64).for_each(|e| {
+                std::hint::black_box(collides(chain, model, ws.joints(e * 7919 % ws.len())));
+            })
+        })
+    });
+    finish("collision test", Task::Reach, n_envs, threads, steps, elapsed)
 }
 
 /// The GPU environment kernel alone: `steps` control steps per submission, no readback between

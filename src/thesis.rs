@@ -26,7 +26,8 @@ pub fn workspace_row(robot: &str) -> Option<WorkspaceRow> {
     })
 }
 
-/// A row of thesis Tables 7.1 (reach) and 7.2 (pose), collisions ignored.
+/// A row of thesis Tables 7.1 (reach) and 7.2 (pose), collisions ignored, or 7.3 and 7.4,
+/// collisions on.
 #[derive(Clone, Copy, Debug, Default, serde::Serialize)]
 pub struct ThesisRow {
     /// Mean absolute error (cm); reach only.
@@ -41,6 +42,122 @@ pub struct ThesisRow {
     pub sr_10cm30: Option<f32>,
     /// SR 5 cm / 10°; pose only.
     pub sr_5cm10: Option<f32>,
+    /// Self-collision rate; collisions-on tables only.
+    pub collision_rate: Option<f32>,
+}
+
+/// Table 7.3 (reach, collisions on): (SR1, SR5, MJV, collision rate) for Pseudo, 3, 3/Sw, 4, 4/Sw.
+const REACH_COLLISIONS: [(&str, [[f32; 4]; 5]); 4] = [
+    (
+        "panda",
+        [
+            [0.771, 0.824, 0.004, 0.105],
+            [0.66, 0.898, 0.072, 0.07],
+            [0.87, 0.899, 0.004, 0.07],
+            [0.701, 0.9, 0.069, 0.07],
+            [0.87, 0.9, 0.005, 0.07],
+        ],
+    ),
+    (
+        "jaco7",
+        [
+            [0.674, 0.691, 0.0006, 0.309],
+            [0.46, 0.621, 0.04, 0.393],
+            [0.74, 0.75, 0.0001, 0.25],
+            [0.464, 0.75, 0.041, 0.25],
+            [0.74, 0.75, 0.0001, 0.25],
+        ],
+    ),
+    (
+        "jaco6",
+        [
+            [0.818, 0.859, 0.005, 0.02],
+            [0.807, 0.908, 0.047, 0.018],
+            [0.848, 0.91, 0.007, 0.016],
+            [0.78, 0.91, 0.042, 0.013],
+            [0.853, 0.91, 0.005, 0.012],
+        ],
+    ),
+    (
+        "ur5",
+        [
+            [0.646, 0.693, 0.003, 0.077],
+            [0.356, 0.768, 0.047, 0.039],
+            [0.68, 0.77, 0.011, 0.039],
+            [0.377, 0.77, 0.056, 0.04],
+            [0.68, 0.77, 0.013, 0.039],
+        ],
+    ),
+];
+
+/// Table 7.4 (pose, collisions on): (10cm30, 5cm10, MJV, collision rate), agents as Table 7.3.
+const POSE_COLLISIONS: [(&str, [[f32; 4]; 5]); 4] = [
+    (
+        "panda",
+        [
+            [0.391, 0.326, 0.189, 0.216],
+            [0.46, 0.333, 0.213, 0.14],
+            [0.459, 0.353, 0.2, 0.14],
+            [0.446, 0.321, 0.18, 0.156],
+            [0.439, 0.344, 0.18, 0.16],
+        ],
+    ),
+    (
+        "jaco7",
+        [
+            [0.523, 0.515, 0.009, 0.454],
+            [0.352, 0.348, 0.012, 0.642],
+            [0.538, 0.529, 0.004, 0.452],
+            [0.54, 0.535, 0.024, 0.439],
+            [0.54, 0.535, 0.009, 0.442],
+        ],
+    ),
+    (
+        "jaco6",
+        [
+            [0.399, 0.369, 0.61, 0.015],
+            [0.44, 0.382, 0.545, 0.015],
+            [0.44, 0.392, 0.56, 0.014],
+            [0.391, 0.346, 0.58, 0.013],
+            [0.39, 0.352, 0.592, 0.013],
+        ],
+    ),
+    (
+        "ur5",
+        [
+            [0.387, 0.327, 0.142, 0.142],
+            [0.399, 0.272, 0.149, 0.093],
+            [0.396, 0.298, 0.156, 0.093],
+            [0.41, 0.278, 0.136, 0.085],
+            [0.41, 0.31, 0.137, 0.085],
+        ],
+    ),
+];
+
+/// The thesis's collisions-on row (Tables 7.3, 7.4) for `robot`, task, agent (3, 4, or 5 for
+/// Pseudo) and switching.
+pub fn thesis_row_collisions(robot: &str, pose: bool, agent: u8, switching: bool) -> Option<ThesisRow> {
+    let col = match (agent, switching) {
+        (5, _) => 0,
+        (3, false) => 1,
+        (3, true) => 2,
+        (4, false) => 3,
+        (4, true) => 4,
+        _ => return None,
+    };
+    let table = if pose { &POSE_COLLISIONS } else { &REACH_COLLISIONS };
+    let r = table.iter().find(|(n, _)| *n == robot)?.1[col];
+    Some(if pose {
+        ThesisRow {
+            sr_10cm30: Some(r[0]),
+            sr_5cm10: Some(r[1]),
+            mjv: r[2],
+            collision_rate: Some(r[3]),
+            ..Default::default()
+        }
+    } else {
+        ThesisRow { sr1: Some(r[0]), sr5: Some(r[1]), mjv: r[2], collision_rate: Some(r[3]), ..Default::default() }
+    })
 }
 
 /// Reach rows: (MAE, SR1, SR5, MJV) for agents Pseudo, 1, 2, 3, 3/Sw, 4, 4/Sw.

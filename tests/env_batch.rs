@@ -15,7 +15,7 @@ fn setup(robot: &str) -> (Chain, Arc<Workspace>) {
     let z = r.config.workspace_z;
     let mut spec = WorkspaceSpec::new([z[0] as f32, z[1] as f32]);
     spec.samples = 20_000;
-    let ws = Workspace::sample(&r.chain, &spec);
+    let ws = Workspace::sample(&r.chain, &spec, None);
     (r.chain, Arc::new(ws))
 }
 

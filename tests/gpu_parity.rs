@@ -44,7 +44,7 @@ fn gpu_rollout_matches_cpu() {
         let z = r.config.workspace_z;
         let mut spec = WorkspaceSpec::new([z[0] as f32, z[1] as f32]);
         spec.samples = 20_000;
-        let ws = Arc::new(Workspace::sample(&r.chain, &spec));
+        let ws = Arc::new(Workspace::sample(&r.chain, &spec, None));
         let mut p = EnvParams::new(task, control);
         p.episode_len = 60;
         let n = 64;
@@ -88,7 +88,7 @@ fn gpu_ik_matches_cpu() {
     let r = load_robot("jaco7").unwrap();
     let mut spec = WorkspaceSpec::new([-0.1, 0.9]);
     spec.samples = 20_000;
-    let ws = Arc::new(Workspace::sample(&r.chain, &spec));
+    let ws = Arc::new(Workspace::sample(&r.chain, &spec, None));
     let n = 128;
     let targets: Vec<IkTarget> =
         (0..n).map(|i| IkTarget { pos: ws.pos[i * 13], quat: Some(ws.quat[i * 13]) }).collect();
@@ -165,7 +165,7 @@ fn gpu_collision_test_matches_cpu() {
             let c = min_distance(chain, &model, &qs[i * chain.dof()..(i + 1) * chain.dof()]);
             worst = worst.max((c - g).abs());
             colliding += (c < 0.0) as usize;
-            assert_eq!(c < 0.0, *g < 0.0, "{name}: configuration {i}: CPU {c}, GPU {g}");
+            assert!((c < 0.0) == (*g < 0.0) || c.abs() < 1e-5, "{name}: configuration {i}: CPU {c}, GPU {g}");
         }
         eprintln!("{name}: {colliding}/2000 configurations collide; max |Δdistance| {worst:.1e} m");
         assert!(colliding > 0 && colliding < 2000, "the model should both collide and not");

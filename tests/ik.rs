@@ -13,7 +13,7 @@ fn reachable_targets_are_solved_to_tolerance() {
     let r = load_robot("panda").unwrap();
     let mut spec = WorkspaceSpec::new([-0.1, 0.9]);
     spec.samples = 20_000;
-    let ws = Arc::new(Workspace::sample(&r.chain, &spec));
+    let ws = Arc::new(Workspace::sample(&r.chain, &spec, None));
     let n = 200;
     let targets: Vec<IkTarget> =
         (0..n).map(|i| IkTarget { pos: ws.pos[i * 37], quat: Some(ws.quat[i * 37]) }).collect();

@@ -13,7 +13,7 @@ fn spec(samples: u32) -> WorkspaceSpec {
 #[test]
 fn points_obey_the_filters_and_regions_nest() {
     let chain = load_robot("panda").unwrap().chain;
-    let ws = Workspace::sample(&chain, &spec(20_000));
+    let ws = Workspace::sample(&chain, &spec(20_000), None);
     assert!(ws.len() > 5_000, "kept {}", ws.len());
     let r = ws.rejected;
     assert_eq!(r.drawn, 20_000);
@@ -36,14 +36,14 @@ fn points_obey_the_filters_and_regions_nest() {
 fn cache_round_trips_and_is_keyed_on_the_spec() {
     let chain = load_robot("ur5").unwrap().chain;
     let dir = tempfile::tempdir().unwrap();
-    let (a, s1, path) = load_or_sample(&chain, &spec(5_000), dir.path()).unwrap();
+    let (a, s1, path) = load_or_sample(&chain, &spec(5_000), None, dir.path()).unwrap();
     assert_eq!(s1, CacheStatus::Written);
-    let (b, s2, _) = load_or_sample(&chain, &spec(5_000), dir.path()).unwrap();
+    let (b, s2, _) = load_or_sample(&chain, &spec(5_000), None, dir.path()).unwrap();
     assert_eq!(s2, CacheStatus::Hit);
     assert_eq!((a.q, a.pos, a.quat, a.region, a.rejected), (b.q, b.pos, b.quat, b.region, b.rejected));
-    assert_ne!(path, cache_path(dir.path(), &chain, &spec(5_001)));
+    assert_ne!(path, cache_path(dir.path(), &chain, &spec(5_001), None));
     // A damaged cache file is not trusted: it is sampled again and rewritten.
     std::fs::write(&path, b"not a safetensors file").unwrap();
-    let (_, s3, _) = load_or_sample(&chain, &spec(5_000), dir.path()).unwrap();
+    let (_, s3, _) = load_or_sample(&chain, &spec(5_000), None, dir.path()).unwrap();
     assert_eq!(s3, CacheStatus::Written);
 }

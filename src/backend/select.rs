@@ -4,6 +4,7 @@ use std::sync::{Arc, OnceLock};
 
 use super::gpu::{AdapterChoice, GpuBackend, GpuContext};
 use super::{CpuBackend, EnvBackend};
+use crate::collision::SphereModel;
 use crate::env::EnvParams;
 use crate::error::{Error, Result};
 use crate::robot::Chain;
@@ -46,23 +47,41 @@ fn context(choice: AdapterChoice) -> Result<Arc<GpuContext>> {
 }
 
 /// Builds `n` environments on the chosen backend; returns them with a description of the device.
+/// A collision-aware task (`params.collisions`) needs the robot's sphere model in `collision`.
+#[allow(clippy::too_many_arguments)]
 pub fn make_backend(
     kind: BackendKind,
     chain: &Chain,
     params: EnvParams,
     ws: Arc<Workspace>,
+    collision: Option<Arc<SphereModel>>,
     n: usize,
     seed: u32,
     threads: usize,
 ) -> Result<(Box<dyn EnvBackend>, String)> {
+    if params.collisions && collision.is_none() {
+        return Err(Error::InvalidValue {
+            what: "collisions".into(),
+            value: "true".into(),
+            valid: "a robot with a collision model".into(),
+        });
+    }
     let gpu = |choice| -> Result<(Box<dyn EnvBackend>, String)> {
+        if params.collisions {
+            return Err(Error::Gpu { message: "collision-aware tasks run on --backend cpu".into() });
+        }
         let ctx = context(choice)?;
         let name = format!("gpu: {}", ctx.adapter);
         Ok((Box::new(GpuBackend::new(ctx, chain, params, &ws, n, seed)), name))
     };
     let cpu = || -> (Box<dyn EnvBackend>, String) {
         (
-            Box::new(CpuBackend::new(chain.clone(), params, ws.clone(), n, seed, threads)),
+            Box::new(match &collision {
+                Some(m) => {
+                    CpuBackend::new(chain.clone(), params, ws.clone(), n, seed, threads).with_collisions(m.clone())
+                }
+                None => CpuBackend::new(chain.clone(), params, ws.clone(), n, seed, threads),
+            }),
             format!("cpu: {threads} threads"),
         )
     };

@@ -9,9 +9,10 @@ use super::common::{maybe_json, WorkspaceArgs};
 use crate::backend::gpu::{AdapterChoice, GpuContext};
 use crate::backend::BackendKind;
 use crate::bench::{
-    env_step_throughput, gpu_env_step_throughput, kinematics_throughput, ppo_update_throughput, rollout_throughput,
-    training_throughput, Throughput,
+    collision_throughput, env_step_throughput, gpu_env_step_throughput, kinematics_throughput, ppo_update_throughput,
+    rollout_throughput, training_throughput, Throughput,
 };
+use crate::collision::CollisionModel;
 use crate::env::Task;
 use crate::error::{Error, Result};
 use crate::report::table::Table;
@@ -46,6 +47,10 @@ pub struct Args {
     /// and whole training (2 iterations of Panda reach, agent 3).
     #[arg(long)]
     ppo: bool,
+    /// Also measure the self-collision test alone and the collision-aware env step (workspace
+    /// points filtered to collision-free ones for every row).
+    #[arg(long)]
+    collisions: bool,
     /// Seconds each cell runs for.
     #[arg(long, default_value_t = 1.0)]
     seconds: f64,
@@ -87,15 +92,26 @@ pub fn run(a: Args) -> Result<()> {
         });
     }
     let robot = load_robot(&a.robot)?;
-    let (ws, _, _) = a.ws.load(&robot)?;
+    let collision = match a.collisions {
+        true => Some(Arc::new(CollisionModel::for_robot(&robot, &a.ws.cache())?.spheres)),
+        false => None,
+    };
+    let (ws, _, _) = a.ws.load(&robot, collision.as_deref())?;
     let ws = Arc::new(ws);
     let min_time = Duration::from_secs_f64(a.seconds);
     let mut results: Vec<Throughput> = Vec::new();
+    let c = &robot.chain;
     for &task in &a.tasks {
         for &n in &a.envs {
             for &th in &a.threads {
-                results.push(kinematics_throughput(&robot.chain, &ws, task, n, th, min_time));
-                results.push(env_step_throughput(&robot.chain, &ws, task, n, th, min_time));
+                results.push(kinematics_throughput(c, &ws, task, n, th, min_time));
+                results.push(env_step_throughput(c, &ws, task, n, th, min_time, None));
+                if let Some(m) = &collision {
+                    results.push(env_step_throughput(c, &ws, task, n, th, min_time, Some(m.clone())));
+                    if task == a.tasks[0] {
+                        results.push(collision_throughput(c, m, &ws, n, th, min_time));
+                    }
+                }
             }
         }
     }

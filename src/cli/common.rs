@@ -2,6 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::collision::SphereModel;
 use crate::error::Result;
 use crate::io::cache_dir::cache_dir;
 use crate::robot::{load_robot, shipped, Robot};
@@ -37,9 +38,15 @@ impl WorkspaceArgs {
         WorkspaceSpec::for_robot(&robot.config, self.samples, self.workspace_seed)
     }
 
-    /// The workspace of `robot`, from the cache when possible.
-    pub fn load(&self, robot: &Robot) -> Result<(Workspace, CacheStatus, PathBuf)> {
-        load_or_sample(&robot.chain, &self.spec(robot), &cache_dir(self.cache_dir.as_ref()))
+    /// The workspace of `robot`, from the cache when possible; with a collision model, only
+    /// collision-free joint vectors are kept.
+    pub fn load(&self, robot: &Robot, collision: Option<&SphereModel>) -> Result<(Workspace, CacheStatus, PathBuf)> {
+        load_or_sample(&robot.chain, &self.spec(robot), collision, &self.cache())
+    }
+
+    /// The cache directory in force.
+    pub fn cache(&self) -> PathBuf {
+        cache_dir(self.cache_dir.as_ref())
     }
 }
 

@@ -7,12 +7,13 @@ use serde::Serialize;
 
 use super::common::{maybe_json, robots, WorkspaceArgs};
 use crate::backend::{make_backend, BackendKind};
+use crate::collision::CollisionModel;
 use crate::env::{Control, EnvParams, Task};
 use crate::error::{Error, Result};
 use crate::eval::episodes::N_TEST_EPISODES;
 use crate::eval::{evaluate, test_episodes, Metrics};
 use crate::report::eval_table::{eval_table, EvalRow};
-use crate::thesis::thesis_row;
+use crate::thesis::{thesis_row, thesis_row_collisions};
 use crate::train::Trainer;
 
 /// Agents `eval` can run without a checkpoint.
@@ -49,6 +50,10 @@ pub struct Args {
     /// Task-space gain K (1/s).
     #[arg(long, default_value_t = 1.0)]
     gain: f32,
+    /// Self-collisions end episodes (and count in `collision_rate`); test episodes come from
+    /// collision-free workspace points.
+    #[arg(long, conflicts_with = "checkpoint")]
+    collisions: bool,
     /// Worker threads (CPU backend).
     #[arg(long, default_value_t = 2)]
     threads: usize,
@@ -101,18 +106,34 @@ pub fn run(a: Args) -> Result<()> {
     let mut rows = Vec::new();
     let mut out = Vec::new();
     for robot in robots(&a.robot)? {
-        let (ws, _, _) = a.ws.load(&robot)?;
+        let collision = match a.collisions {
+            true => Some(Arc::new(CollisionModel::for_robot(&robot, &a.ws.cache())?.spheres)),
+            false => None,
+        };
+        let (ws, _, _) = a.ws.load(&robot, collision.as_deref())?;
+        if a.collisions {
+            let r = ws.rejected;
+            eprintln!(
+                "{}: {} of {} sampled joint vectors rejected as self-colliding ({:.1}%)",
+                robot.chain.name,
+                r.collision,
+                r.drawn,
+                100.0 * r.collision as f64 / r.drawn.max(1) as f64
+            );
+        }
         let ws = Arc::new(ws);
         let mut params = EnvParams::new(a.task, Control::Pinv);
         params.damping = a.damping;
         params.gain = a.gain;
+        params.collisions = a.collisions;
         let (starts, targets) = test_episodes(&ws, a.episodes);
-        let (mut env, device) = make_backend(a.backend, &robot.chain, params, ws, a.episodes, 0, a.threads)?;
+        let (mut env, device) = make_backend(a.backend, &robot.chain, params, ws, collision, a.episodes, 0, a.threads)?;
         eprintln!("{}: {device}", robot.chain.name);
         let f = evaluate(env.as_mut(), &starts, &targets, params.episode_len, |_, _| {});
         let m = Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, pose, params.collisions);
         let name = robot.chain.name.clone();
-        let th = thesis_row(&name, pose, 5, false);
+        let th =
+            if a.collisions { thesis_row_collisions(&name, pose, 5, false) } else { thesis_row(&name, pose, 5, false) };
         rows.push(EvalRow { robot: name.clone(), agent: "pinv".into(), metrics: m, thesis: th });
         out.push(EvalJson { robot: name, task: a.task, agent: "pinv", params, metrics: m, thesis: th });
     }

@@ -113,7 +113,7 @@ fn parse_targets(path: &Path) -> Result<Vec<IkTarget>> {
 pub fn run(a: Args) -> Result<()> {
     let robot = load_robot(&a.robot)?;
     let chain = &robot.chain;
-    let (ws, _, _) = a.ws.load(&robot)?;
+    let (ws, _, _) = a.ws.load(&robot, None)?;
     let ws = Arc::new(ws);
     let targets = match (&a.targets, a.random) {
         (Some(p), _) => parse_targets(p)?,
@@ -166,7 +166,8 @@ pub fn run(a: Args) -> Result<()> {
             expanded.push(*t);
         }
     }
-    let (mut env, device) = make_backend(a.backend, chain, ik_params(pose, &opts), ws, expanded.len(), 0, a.threads)?;
+    let (mut env, device) =
+        make_backend(a.backend, chain, ik_params(pose, &opts), ws, None, expanded.len(), 0, a.threads)?;
     eprintln!("{}: {} targets × {} starts on {device}", chain.name, targets.len(), a.restarts);
     let t0 = Instant::now();
     let sol = best_of(solve(env.as_mut(), chain, &starts, &expanded, &opts), a.restarts);

@@ -31,6 +31,10 @@ pub struct Args {
     /// Where the environments run (overrides the config's `backend`); a resumed run keeps its own.
     #[arg(long, value_enum, conflicts_with = "resume")]
     backend: Option<crate::backend::BackendKind>,
+    /// Collision-aware task (overrides the config's `collisions`): self-collisions are
+    /// penalised and end episodes, and starts and targets are collision-free.
+    #[arg(long, conflicts_with = "resume")]
+    collisions: bool,
     /// Stop after this many iterations in this call (checkpointed; continue with --resume).
     #[arg(long)]
     iterations: Option<u32>,
@@ -83,6 +87,7 @@ pub fn run(a: Args) -> Result<()> {
             if let Some(b) = a.backend {
                 cfg.backend = b;
             }
+            cfg.collisions |= a.collisions;
             Trainer::create(cfg, &a.runs_dir, a.cache_dir.as_ref())?
         }
         (None, None) => unreachable!("clap requires --config or --resume"),

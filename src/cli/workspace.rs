@@ -44,7 +44,7 @@ pub fn run(a: Args) -> Result<()> {
         "volume (m³) voxel / half-cyl.",
     ]);
     for robot in robots(&a.robot)? {
-        let (ws, status, path) = a.ws.load(&robot)?;
+        let (ws, status, path) = a.ws.load(&robot, None)?;
         let s = WorkspaceSummary::of(&robot.chain.name, &ws);
         let from = match status {
             CacheStatus::Hit => "cache",

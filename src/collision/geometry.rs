@@ -152,7 +152,7 @@ fn mesh_hull(
     if points.iter().any(|p| !p.is_finite()) {
         return Err(bad(urdf, el, format!("mesh '{filename}' ({}) has non-finite vertices", file.display())));
     }
-    ConvexPolyhedron::from_convex_hull(&points).ok_or_else(|| {
+    let flat = || {
         bad(
             urdf,
             el,
@@ -162,5 +162,16 @@ fn mesh_hull(
                 points.len()
             ),
         )
-    })
+    };
+    let hull = ConvexPolyhedron::from_convex_hull(&points).ok_or_else(flat)?;
+    if hull_volume(&hull) <= 1e-12 {
+        return Err(flat());
+    }
+    Ok(hull)
+}
+
+/// Volume of a convex hull (divergence theorem over its triangles).
+fn hull_volume(hull: &ConvexPolyhedron) -> f32 {
+    let (v, idx) = hull.to_trimesh();
+    idx.iter().map(|t| v[t[0] as usize].dot(v[t[1] as usize].cross(v[t[2] as usize]))).sum::<f32>().abs() / 6.0
 }

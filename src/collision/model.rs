@@ -9,7 +9,7 @@ use super::fit::FitOptions;
 use super::geometry::RobotGeometry;
 use super::matrix::{AllowedPair, MatrixOptions, Reason};
 use super::model_file::ModelFile;
-use super::spheres::{Sphere, SphereModel};
+use super::spheres::{Sphere, SphereModel, MAX_LINKS, MAX_SPHERES};
 use crate::error::{Error, Result};
 use crate::io::atomic::write_atomic;
 use crate::rng::fnv1a64;
@@ -79,6 +79,17 @@ impl CollisionModel {
                     pairs.push([index(&a.link, "the model", &path)?, index(&b.link, "the model", &path)?]);
                 }
             }
+        }
+        let total: usize = file.links.iter().map(|l| l.spheres.len()).sum();
+        if file.links.len() > MAX_LINKS || total > MAX_SPHERES || robot.chain.links.len() > MAX_LINKS {
+            return Err(Error::Config {
+                path: path.clone(),
+                message: format!(
+                    "the model has {} links with {total} spheres on a chain of {} links; at most {MAX_LINKS} links and {MAX_SPHERES} spheres are supported",
+                    file.links.len(),
+                    robot.chain.links.len()
+                ),
+            });
         }
         let spheres = SphereModel::new(groups, &pairs);
         Ok(CollisionModel { path, file, allowed, spheres })

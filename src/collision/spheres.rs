@@ -54,9 +54,12 @@ fn bounding_sphere(spheres: &[Sphere]) -> Sphere {
 
 impl SphereModel {
     /// A model from `(chain link, spheres)` per link and the chain-link pairs to test; links
-    /// without spheres and pairs naming them are dropped.
+    /// without spheres and pairs naming them are dropped. At most [`MAX_LINKS`] links and
+    /// [`MAX_SPHERES`] spheres (callers check; see [`crate::collision::CollisionModel`]).
     pub fn new(mut links: Vec<(u32, Vec<Sphere>)>, link_pairs: &[[u32; 2]]) -> Self {
         links.retain(|(_, s)| !s.is_empty());
+        assert!(links.len() <= MAX_LINKS, "at most {MAX_LINKS} links with spheres");
+        assert!(links.iter().map(|(_, s)| s.len()).sum::<usize>() <= MAX_SPHERES, "at most {MAX_SPHERES} spheres");
         links.sort_by_key(|(l, _)| *l);
         let mut m = SphereModel::default();
         for (link, s) in links {
@@ -81,23 +84,50 @@ impl SphereModel {
         m
     }
 
-    /// Smallest signed surface distance (m) over the sphere pairs of the link pairs `pairs` whose
-    /// bounding spheres are closer than `below`, with the link frames `frames`; returns `below`
-    /// when none is. With `first_only`, returns as soon as one pair is below `below`.
+    /// Smallest signed surface distance (m) over the sphere pairs of the link pairs `pairs`,
+    /// with the link frames `frames`, skipping what the bounding spheres show cannot go below
+    /// the best so far (which starts at `below`); returns `below` when nothing is below it. With
+    /// `first_only`, returns as soon as one pair is below `below`.
     fn scan(&self, pairs: &[[u32; 2]], frames: &[Iso], below: Real, first_only: bool) -> Real {
-        let world = |link: u32, s: &Sphere| frames[link as usize].transform_point3a(Vec3::from_array(s.center));
+        // World-frame sphere centres, transformed once per group when a pair first needs them.
+        let mut centres = [std::mem::MaybeUninit::<Vec3>::uninit(); MAX_SPHERES];
+        let mut bounds = [std::mem::MaybeUninit::<Vec3>::uninit(); MAX_LINKS];
+        let (mut have_bound, mut have_centres) = (0u64, 0u64);
         let mut best = below;
         for &[a, b] in pairs {
             let (ga, gb) = (&self.groups[a as usize], &self.groups[b as usize]);
-            let bound_gap =
-                world(ga.link, &ga.bound).distance(world(gb.link, &gb.bound)) - ga.bound.radius - gb.bound.radius;
-            if bound_gap >= best {
+            for (g, i) in [(ga, a), (gb, b)] {
+                if have_bound & (1 << i) == 0 {
+                    have_bound |= 1 << i;
+                    bounds[i as usize]
+                        .write(frames[g.link as usize].transform_point3a(Vec3::from_array(g.bound.center)));
+                }
+            }
+            // SAFETY: both bounds were written above.
+            let (ba, bb) = unsafe { (bounds[a as usize].assume_init(), bounds[b as usize].assume_init()) };
+            if ba.distance(bb) - ga.bound.radius - gb.bound.radius >= best {
                 continue;
             }
-            for sa in &self.spheres[ga.first as usize..(ga.first + ga.count) as usize] {
-                let ca = world(ga.link, sa);
-                for sb in &self.spheres[gb.first as usize..(gb.first + gb.count) as usize] {
-                    let d = ca.distance(world(gb.link, sb)) - sa.radius - sb.radius;
+            for (g, i) in [(ga, a), (gb, b)] {
+                if have_centres & (1 << i) == 0 {
+                    have_centres |= 1 << i;
+                    let f = &frames[g.link as usize];
+                    for k in g.first..g.first + g.count {
+                        let c = Vec3::from_array(self.spheres[k as usize].center);
+                        centres[k as usize].write(f.transform_point3a(c));
+                    }
+                }
+            }
+            for ka in ga.first..ga.first + ga.count {
+                let ra = self.spheres[ka as usize].radius;
+                // SAFETY: the centres of both groups were written above.
+                let ca = unsafe { centres[ka as usize].assume_init() };
+                if ca.distance(bb) - ra - gb.bound.radius >= best {
+                    continue;
+                }
+                for kb in gb.first..gb.first + gb.count {
+                    let cb = unsafe { centres[kb as usize].assume_init() };
+                    let d = ca.distance(cb) - ra - self.spheres[kb as usize].radius;
                     if d < best {
                         best = d;
                         if first_only {
@@ -108,6 +138,19 @@ impl SphereModel {
             }
         }
         best
+    }
+
+    /// A hash of every sphere, group and pair: keys caches of data filtered with the model.
+    pub fn fingerprint(&self) -> u64 {
+        let mut b = Vec::new();
+        for s in &self.spheres {
+            s.center.iter().chain([&s.radius]).for_each(|v| b.extend_from_slice(&v.to_le_bytes()));
+        }
+        for g in &self.groups {
+            [g.link, g.first, g.count].iter().for_each(|v| b.extend_from_slice(&v.to_le_bytes()));
+        }
+        self.pairs.iter().flatten().for_each(|v| b.extend_from_slice(&v.to_le_bytes()));
+        crate::rng::fnv1a64(&b)
     }
 
     /// Whether any tested pair overlaps with the link frames `frames` (indexed like
@@ -127,6 +170,21 @@ impl SphereModel {
     pub fn pair_distance_at(&self, p: usize, frames: &[Iso]) -> Real {
         self.scan(&self.pairs[p..p + 1], frames, Real::INFINITY, false)
     }
+}
+
+/// Link frames (and so sphere groups) the fixed-size buffers of the batched tests hold (CPU
+/// and GPU).
+pub const MAX_LINKS: usize = 48;
+
+/// Spheres a model may hold.
+pub const MAX_SPHERES: usize = 1024;
+
+/// Whether `model` reports a collision at joint values `q`, without allocating.
+#[inline]
+pub fn collides(chain: &Chain, model: &SphereModel, q: &[Real]) -> bool {
+    let mut frames = [Iso::IDENTITY; MAX_LINKS];
+    link_frames(chain, q, &mut frames[..chain.links.len()]);
+    model.collides_at(&frames[..chain.links.len()])
 }
 
 /// [`SphereModel::min_distance_at`] at joint values `q`.

@@ -422,9 +422,6 @@ impl TrainConfig {
         if self.total_steps == Some(0) {
             return fail("total_steps", "0".into(), "1 or more");
         }
-        if self.collisions {
-            return fail("collisions", "true".into(), "false (self-collision models are not part of this build)");
-        }
         Ok(())
     }
 

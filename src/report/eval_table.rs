@@ -1,4 +1,4 @@
-//! The evaluation table: this program's rows beside the thesis's (Tables 7.1, 7.2).
+//! The evaluation table: this program's rows beside the thesis's (Tables 7.1–7.4).
 
 use crate::eval::Metrics;
 use crate::report::table::Table;
@@ -75,7 +75,7 @@ pub fn eval_table(rows: &[EvalRow], pose: bool) -> String {
             } else {
                 cells.extend([g(th.mae_cm, 2), "–".into(), g(th.sr1, 3), g(th.sr5, 3)]);
             }
-            cells.extend([format!("{:.3}", th.mjv), "–".into()]);
+            cells.extend([format!("{:.3}", th.mjv), g(th.collision_rate, 3)]);
             t.row(cells);
         }
     }

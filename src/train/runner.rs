@@ -13,6 +13,7 @@ use super::curriculum::Curriculum;
 use super::log::{IterationLog, MetricsLog};
 use crate::backend::gpu::policy::GpuRollout;
 use crate::backend::{make_backend, EnvBackend};
+use crate::collision::{CollisionModel, SphereModel};
 use crate::config::TrainConfig;
 use crate::env::{EnvParams, ObsLayout};
 use crate::error::{Error, Result};
@@ -27,7 +28,7 @@ use crate::ppo::{act, compute_returns, update, RolloutBuffer, Updater};
 use crate::report::eval_table::EvalRow;
 use crate::rng::{index, KeyedRng, Stream};
 use crate::robot::{load_robot, Robot};
-use crate::thesis::thesis_row;
+use crate::thesis::{thesis_row, thesis_row_collisions};
 use crate::workspace::cache::load_or_sample;
 use crate::workspace::{Workspace, WorkspaceSpec};
 
@@ -40,6 +41,8 @@ pub struct Trainer {
     /// The robot.
     pub robot: Robot,
     ws: Arc<Workspace>,
+    /// The sphere model of collision-aware runs.
+    collision: Option<Arc<SphereModel>>,
     params: EnvParams,
     env: Box<dyn EnvBackend>,
     /// The networks.
@@ -90,7 +93,10 @@ impl FinalEval {
             robot: self.robot.clone(),
             agent: label,
             metrics,
-            thesis: thesis_row(&self.robot, pose, agent, sw),
+            thesis: match metrics.collision_rate {
+                Some(_) => thesis_row_collisions(&self.robot, pose, agent, sw),
+                None => thesis_row(&self.robot, pose, agent, sw),
+            },
         };
         let mut rows = vec![row(agent.to_string(), self.policy, false)];
         if let Some(m) = self.switching {
@@ -178,14 +184,19 @@ impl Trainer {
     fn build(cfg: TrainConfig, run_dir: PathBuf, cache: Option<&PathBuf>) -> Result<Self> {
         let robot = load_robot(&cfg.robot)?;
         let spec = WorkspaceSpec::for_robot(&robot.config, cfg.workspace.samples, cfg.workspace.seed);
-        let (ws, _, _) = load_or_sample(&robot.chain, &spec, &cache_dir(cache))?;
+        let collision = match cfg.collisions {
+            true => Some(Arc::new(CollisionModel::for_robot(&robot, &cache_dir(cache))?.spheres)),
+            false => None,
+        };
+        let (ws, _, _) = load_or_sample(&robot.chain, &spec, collision.as_deref(), &cache_dir(cache))?;
         let ws = Arc::new(ws);
         let params = cfg.env_params();
         let layout = ObsLayout::new(robot.chain.dof(), &params);
         let n = cfg.ppo.n_envs;
         let curriculum = Curriculum::new(cfg.agent.curriculum(), &cfg.curriculum, cfg.collisions);
         let region = ws.checked_region(&robot.chain.name, curriculum.region, 2)?;
-        let (mut env, device) = make_backend(cfg.backend, &robot.chain, params, ws.clone(), n, cfg.seed, cfg.threads)?;
+        let (mut env, device) =
+            make_backend(cfg.backend, &robot.chain, params, ws.clone(), collision.clone(), n, cfg.seed, cfg.threads)?;
         eprintln!("environments on {device}");
         env.set_reset_points(&region);
         env.reset();
@@ -211,6 +222,7 @@ impl Trainer {
             run_dir,
             robot,
             ws,
+            collision,
             params,
             env,
             ac,
@@ -443,6 +455,7 @@ impl Trainer {
             &self.robot.chain,
             self.params,
             self.ws.clone(),
+            self.collision.clone(),
             n,
             self.cfg.seed,
             self.cfg.threads,

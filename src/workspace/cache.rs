@@ -6,12 +6,13 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use super::sample::{Rejections, Workspace, WorkspaceSpec};
+use crate::collision::SphereModel;
 use crate::error::{Error, Result};
 use crate::io::tensors::{write_tensors, OwnedTensor, TensorFile};
 use crate::rng::fnv1a64;
 use crate::robot::Chain;
 
-const FORMAT: &str = "reachrl-workspace-1";
+const FORMAT: &str = "reachrl-workspace-2";
 
 /// Whether a workspace came from the cache or was sampled now.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -23,7 +24,7 @@ pub enum CacheStatus {
 }
 
 /// Hash of everything the sampled points depend on.
-pub fn cache_key(chain: &Chain, spec: &WorkspaceSpec) -> u64 {
+pub fn cache_key(chain: &Chain, spec: &WorkspaceSpec, collision: Option<&SphereModel>) -> u64 {
     let mut b: Vec<u8> = FORMAT.as_bytes().to_vec();
     let mut push = |v: f32| b.extend_from_slice(&v.to_le_bytes());
     for o in chain.origins.iter().chain(std::iter::once(&chain.ee_offset)) {
@@ -39,29 +40,39 @@ pub fn cache_key(chain: &Chain, spec: &WorkspaceSpec) -> u64 {
     spec.regions.angles_deg.iter().for_each(|&v| push(v));
     b.extend_from_slice(&spec.seed.to_le_bytes());
     b.extend_from_slice(&spec.samples.to_le_bytes());
+    if let Some(m) = collision {
+        b.extend_from_slice(&m.fingerprint().to_le_bytes());
+    }
     fnv1a64(&b)
 }
 
 /// The cache file for `chain` under `dir`.
-pub fn cache_path(dir: &Path, chain: &Chain, spec: &WorkspaceSpec) -> PathBuf {
-    dir.join("workspace").join(format!("{}-{:016x}.safetensors", chain.name, cache_key(chain, spec)))
+pub fn cache_path(dir: &Path, chain: &Chain, spec: &WorkspaceSpec, collision: Option<&SphereModel>) -> PathBuf {
+    let key = cache_key(chain, spec, collision);
+    dir.join("workspace").join(format!("{}-{key:016x}.safetensors", chain.name))
 }
 
 /// Reads the workspace from the cache, or samples and caches it.
-pub fn load_or_sample(chain: &Chain, spec: &WorkspaceSpec, dir: &Path) -> Result<(Workspace, CacheStatus, PathBuf)> {
-    let path = cache_path(dir, chain, spec);
+pub fn load_or_sample(
+    chain: &Chain,
+    spec: &WorkspaceSpec,
+    collision: Option<&SphereModel>,
+    dir: &Path,
+) -> Result<(Workspace, CacheStatus, PathBuf)> {
+    let path = cache_path(dir, chain, spec, collision);
+    let key = cache_key(chain, spec, collision);
     if path.is_file() {
-        match read(&path, chain, spec) {
+        match read(&path, chain, key) {
             Ok(ws) => return Ok((ws, CacheStatus::Hit, path)),
             Err(e) => eprintln!("warning: ignoring unusable workspace cache ({e}); sampling again"),
         }
     }
-    let ws = Workspace::sample(chain, spec);
-    write(&path, chain, spec, &ws)?;
+    let ws = Workspace::sample(chain, spec, collision);
+    write(&path, chain, spec, key, &ws)?;
     Ok((ws, CacheStatus::Written, path))
 }
 
-fn write(path: &Path, chain: &Chain, spec: &WorkspaceSpec, ws: &Workspace) -> Result<()> {
+fn write(path: &Path, chain: &Chain, spec: &WorkspaceSpec, key: u64, ws: &Workspace) -> Result<()> {
     let n = ws.len();
     let flat = |v: &[[f32; 3]]| v.iter().flatten().copied().collect::<Vec<f32>>();
     let quat: Vec<f32> = ws.quat.iter().flatten().copied().collect();
@@ -74,7 +85,7 @@ fn write(path: &Path, chain: &Chain, spec: &WorkspaceSpec, ws: &Workspace) -> Re
     let r = ws.rejected;
     let meta: HashMap<String, String> = [
         ("format", FORMAT.to_owned()),
-        ("key", format!("{:016x}", cache_key(chain, spec))),
+        ("key", format!("{key:016x}")),
         ("robot", chain.name.clone()),
         ("joints", chain.joint_names()),
         ("spec", serde_json::to_string(spec).unwrap_or_default()),
@@ -82,6 +93,7 @@ fn write(path: &Path, chain: &Chain, spec: &WorkspaceSpec, ws: &Workspace) -> Re
         ("rejected_height", r.height.to_string()),
         ("rejected_base_sphere", r.base_sphere.to_string()),
         ("rejected_behind", r.behind.to_string()),
+        ("rejected_collision", r.collision.to_string()),
     ]
     .into_iter()
     .map(|(k, v)| (k.to_owned(), v))
@@ -89,11 +101,11 @@ fn write(path: &Path, chain: &Chain, spec: &WorkspaceSpec, ws: &Workspace) -> Re
     write_tensors(path, &tensors, meta)
 }
 
-fn read(path: &Path, chain: &Chain, spec: &WorkspaceSpec) -> Result<Workspace> {
+fn read(path: &Path, chain: &Chain, key: u64) -> Result<Workspace> {
     let f = TensorFile::read(path)?;
     let meta = f.metadata()?;
     let bad = |message: String| Error::BadData { path: path.to_owned(), message };
-    let want = format!("{:016x}", cache_key(chain, spec));
+    let want = format!("{key:016x}");
     if meta.get("key") != Some(&want) {
         return Err(bad(format!("cache key {:?} does not match {want}", meta.get("key"))));
     }
@@ -115,6 +127,7 @@ fn read(path: &Path, chain: &Chain, spec: &WorkspaceSpec) -> Result<Workspace> {
             height: count("rejected_height")?,
             base_sphere: count("rejected_base_sphere")?,
             behind: count("rejected_behind")?,
+            collision: count("rejected_collision")?,
         },
     })
 }

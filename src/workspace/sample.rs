@@ -4,6 +4,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::regions::{RegionSpec, N_REGIONS};
+use crate::collision::spheres::{collides, SphereModel};
 use crate::error::{Error, Result};
 use crate::kinematics::{forward, JointFrames};
 use crate::math::{Quat, Real, MAX_DOF};
@@ -67,6 +68,9 @@ pub struct Rejections {
     pub base_sphere: u64,
     /// End-effector behind the robot (outside the largest region).
     pub behind: u64,
+    /// The joint vector is in self-collision (only when sampled with a collision model).
+    #[serde(default)]
+    pub collision: u64,
 }
 
 /// Outcome of one draw.
@@ -75,6 +79,7 @@ enum Draw {
     Height,
     BaseSphere,
     Behind,
+    Collision,
 }
 
 /// The joint vector of draw `i` (uniform within each joint's sampling range).
@@ -88,8 +93,11 @@ pub fn draw_joints(chain: &Chain, rng: &KeyedRng, i: u32) -> [Real; MAX_DOF] {
     q
 }
 
-fn draw(chain: &Chain, spec: &WorkspaceSpec, rng: &KeyedRng, i: u32) -> Draw {
+fn draw(chain: &Chain, spec: &WorkspaceSpec, collision: Option<&SphereModel>, rng: &KeyedRng, i: u32) -> Draw {
     let q = draw_joints(chain, rng, i);
+    if collision.is_some_and(|m| collides(chain, m, &q[..chain.dof()])) {
+        return Draw::Collision;
+    }
     let mut frames = JointFrames::default();
     let ee = forward(chain, &q[..chain.dof()], &mut frames);
     let p = ee.translation;
@@ -109,10 +117,12 @@ fn draw(chain: &Chain, spec: &WorkspaceSpec, rng: &KeyedRng, i: u32) -> Draw {
 }
 
 impl Workspace {
-    /// Samples the workspace of `chain` (deterministic in `spec`, whatever the thread count).
-    pub fn sample(chain: &Chain, spec: &WorkspaceSpec) -> Workspace {
+    /// Samples the workspace of `chain` (deterministic in `spec`, whatever the thread count);
+    /// with a collision model, joint vectors in self-collision are rejected.
+    pub fn sample(chain: &Chain, spec: &WorkspaceSpec, collision: Option<&SphereModel>) -> Workspace {
         let rng = KeyedRng { seed: spec.seed };
-        let draws: Vec<Draw> = (0..spec.samples).into_par_iter().map(|i| draw(chain, spec, &rng, i)).collect();
+        let draws: Vec<Draw> =
+            (0..spec.samples).into_par_iter().map(|i| draw(chain, spec, collision, &rng, i)).collect();
         let dof = chain.dof();
         let mut ws = Workspace {
             dof,
@@ -133,6 +143,7 @@ impl Workspace {
                 Draw::Height => ws.rejected.height += 1,
                 Draw::BaseSphere => ws.rejected.base_sphere += 1,
                 Draw::Behind => ws.rejected.behind += 1,
+                Draw::Collision => ws.rejected.collision += 1,
             }
         }
         ws

@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use super::par_slice::ParSlice;
 use crate::backend::layout::{EnvState, StepOutputs};
+use crate::collision::spheres::{collides, SphereModel};
 use crate::env::integrate::{command, integrate};
 use crate::env::reward::reward;
 use crate::env::{measure, EnvParams, Measure, ObsLayout};
@@ -13,9 +14,11 @@ use crate::rng::{index, KeyedRng, Stream};
 use crate::robot::Chain;
 use crate::workspace::Workspace;
 
-/// What every environment shares: the robot, the task, the random key and the point set.
+/// What every environment shares: the robot, the task, the random key, the point set and, for
+/// collision-aware tasks, the sphere model.
 pub struct EnvKernel {
     pub chain: Chain,
+    pub collision: Option<Arc<SphereModel>>,
     pub params: EnvParams,
     pub layout: ObsLayout,
     pub rng: KeyedRng,
@@ -164,7 +167,10 @@ impl EnvKernel {
         let m = measure(&self.chain, p, &q[..dof], tp, tq);
         let dist = m.dx.length();
         let speed = norm(&qd[..dof]);
-        let collided = false;
+        let collided = match &self.collision {
+            Some(model) if p.collisions => collides(&self.chain, model, &q[..dof]),
+            _ => false,
+        };
         let r = reward(p, dist, speed, m.beta, collided).total();
         let t = v.t.get(e) + 1;
         let ret = v.ep_return.get(e) + r;

@@ -11,6 +11,7 @@ use rayon::prelude::*;
 
 use super::layout::{EnvState, StepOutputs};
 use super::EnvBackend;
+use crate::collision::SphereModel;
 use crate::env::{EnvParams, ObsLayout};
 use crate::math::Real;
 use crate::rng::KeyedRng;
@@ -40,13 +41,20 @@ impl CpuBackend {
         let reset_points = (0..ws.len() as u32).collect();
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build().expect("thread pool");
         CpuBackend {
-            kernel: EnvKernel { chain, params, layout, rng: KeyedRng { seed }, ws },
+            kernel: EnvKernel { chain, collision: None, params, layout, rng: KeyedRng { seed }, ws },
             n: n_envs,
             state: EnvState::zeros(n_envs, dof),
             out: StepOutputs::zeros(n_envs, layout.dim()),
             reset_points,
             pool,
         }
+    }
+
+    /// Tests self-collisions with `model` (the task's `collisions` switch decides whether they
+    /// count).
+    pub fn with_collisions(mut self, model: Arc<SphereModel>) -> Self {
+        self.kernel.collision = Some(model);
+        self
     }
 
     /// The current state (for parity tests and inspection).
@@ -93,6 +101,8 @@ impl EnvBackend for CpuBackend {
     }
 
     fn step(&mut self, actions: &[Real]) {
+        let k = &self.kernel;
+        assert!(!k.params.collisions || k.collision.is_some(), "a collision-aware task needs a collision model");
         let dof = self.kernel.chain.dof();
         let uses_actions = self.kernel.params.control != crate::env::Control::Pinv;
         assert!(!uses_actions || actions.len() == self.n * dof, "actions must be (n_envs, dof)");

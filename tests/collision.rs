@@ -1,0 +1,314 @@
+//! Self-collision: geometry from URDF elements and mesh files, the exact test on hand-placed
+//! shapes, the sphere fit, the allowed-collision matrix and its overrides, the shipped models
+//! against the upstream meshes, collision-free workspace sampling, the collision-aware env step,
+//! and the errors for bad geometry.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use reachrl::backend::{CpuBackend, EnvBackend};
+use reachrl::collision::agreement::compare;
+use reachrl::collision::exact::links_intersect;
+use reachrl::collision::fit::{fit_link, FitOptions};
+use reachrl::collision::matrix::{compute, MatrixOptions, Reason};
+use reachrl::collision::spheres::{collides, Sphere, SphereModel};
+use reachrl::collision::{CollisionModel, RobotGeometry};
+use reachrl::env::{Control, EnvParams, Task};
+use reachrl::kinematics::link_frames;
+use reachrl::math::Iso;
+use reachrl::robot::load_robot;
+use reachrl::workspace::{Workspace, WorkspaceSpec};
+use reachrl::Error;
+
+/// A 3-link arm about z, joints 0.3 m apart at height 0.1 m: base (box below the arm's plane),
+/// link1 (an upright capsule 0.1 m out), link2 (a sphere 0.2 m out around a short cylinder),
+/// link3 (a mesh named by `mesh`).
+fn arm_urdf(mesh: &str, box_size: &str) -> String {
+    format!(
+        r#"<robot name="arm3">
+  <link name="base"><collision><origin xyz="0 0 -0.05"/><geometry><box size="{box_size}"/></geometry></collision></link>
+  <link name="link1"><collision><origin xyz="0.1 0 0"/><geometry><capsule radius="0.03" length="0.04"/></geometry></collision></link>
+  <link name="link2">
+    <collision><origin xyz="0.2 0 0"/><geometry><cylinder radius="0.02" length="0.06"/></geometry></collision>
+    <collision><origin xyz="0.2 0 0"/><geometry><sphere radius="0.05"/></geometry></collision>
+  </link>
+  <link name="link3"><collision><geometry><mesh filename="{mesh}" scale="1 1 1"/></geometry></collision></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="link1"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="link1"/><child link="link2"/><origin xyz="0.3 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" velocity="1"/></joint>
+  <joint name="j3" type="revolute"><parent link="link2"/><child link="link3"/><origin xyz="0.3 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" velocity="1"/></joint>
+</robot>"#
+    )
+}
+
+/// An ASCII STL of an axis-aligned box from (x0, -h, -h) to (x1, h, h).
+fn box_stl(x0: f32, x1: f32, h: f32) -> String {
+    let v =
+        |i: usize| [if i & 1 == 0 { x0 } else { x1 }, if i & 2 == 0 { -h } else { h }, if i & 4 == 0 { -h } else { h }];
+    let faces = [
+        [0, 1, 3],
+        [0, 3, 2],
+        [4, 6, 7],
+        [4, 7, 5],
+        [0, 4, 5],
+        [0, 5, 1],
+        [2, 3, 7],
+        [2, 7, 6],
+        [0, 2, 6],
+        [0, 6, 4],
+        [1, 5, 7],
+        [1, 7, 3],
+    ];
+    let mut s = String::from("solid box\n");
+    for f in faces {
+        s += "facet normal 0 0 0\nouter loop\n";
+        for i in f {
+            let p = v(i);
+            s += &format!("vertex {} {} {}\n", p[0], p[1], p[2]);
+        }
+        s += "endloop\nendfacet\n";
+    }
+    s + "endsolid box\n"
+}
+
+fn write_arm(dir: &Path, mesh_name: &str, mesh_text: &str, box_size: &str) -> String {
+    std::fs::write(dir.join(mesh_name), mesh_text).unwrap();
+    let urdf = dir.join("arm3.urdf");
+    std::fs::write(&urdf, arm_urdf(mesh_name, box_size)).unwrap();
+    urdf.display().to_string()
+}
+
+#[test]
+fn geometry_of_every_primitive_and_a_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = write_arm(dir.path(), "tip.stl", &box_stl(0.0, 0.1, 0.02), "0.2 0.2 0.1");
+    let robot = load_robot(&urdf).unwrap();
+    let (g, outside) = RobotGeometry::from_robot(&robot).unwrap();
+    assert!(outside.is_empty());
+    let parts: Vec<(&str, usize)> = g.links.iter().map(|l| (l.name.as_str(), l.parts.len())).collect();
+    assert_eq!(parts, [("base", 1), ("link1", 1), ("link2", 2), ("link3", 1)]);
+    // The mesh hull spans x ∈ [0, 0.1] in link3's frame.
+    let v = &g.links[3].parts[0].surface.0;
+    let (lo, hi) = v.iter().fold((f32::MAX, f32::MIN), |(a, b), p| (a.min(p.x), b.max(p.x)));
+    assert!(lo.abs() < 1e-6 && (hi - 0.1).abs() < 1e-6, "{lo} {hi}");
+
+    // Folding j2 by θ puts link2's sphere (r 0.05) at (0.3 + 0.2 cos θ, 0.2 sin θ), at
+    // d = √(0.08 (1 + cos θ)) from link1's capsule axis (r 0.03): contact when d < 0.08 m.
+    let c = &robot.chain;
+    let mut frames = vec![Iso::IDENTITY; c.links.len()];
+    let (l1, l2) = (&g.links[1], &g.links[2]);
+    for (theta, touch) in [(0.0, false), (2.7, false), (2.8, true), (-2.8, true)] {
+        link_frames(c, &[0.0, theta, 0.0], &mut frames);
+        let d = (0.08 * (1.0 + theta.cos())).sqrt();
+        assert_eq!(links_intersect(l1, l2, &frames), touch, "θ = {theta}: {:.1} mm apart", 1000.0 * (d - 0.08));
+        assert!(!links_intersect(&g.links[0], l2, &frames), "the base box stays below the arm");
+    }
+}
+
+#[test]
+fn fitted_spheres_cover_the_link_and_stay_within_the_margin() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = write_arm(dir.path(), "tip.stl", &box_stl(0.0, 0.1, 0.02), "0.2 0.2 0.1");
+    let robot = load_robot(&urdf).unwrap();
+    let (g, _) = RobotGeometry::from_robot(&robot).unwrap();
+    let opts = FitOptions::default();
+    for link in &g.links {
+        let (spheres, quality) = fit_link(link, &opts);
+        assert!(!spheres.is_empty() && spheres.len() <= opts.max_spheres);
+        // Box corners are the hardest to reach with inner spheres (the base box: 73%).
+        assert!(quality.covered > 0.7, "{}: {quality:?}", link.name);
+        // Every sphere centre lies inside a part and reaches at most `margin` past the parts:
+        // each sphere is within the margin-dilated geometry (checked at its farthest points).
+        for s in &spheres {
+            let c = glam::Vec3::new(s[0], s[1], s[2]);
+            for dir in [glam::Vec3::X, -glam::Vec3::X, glam::Vec3::Y, -glam::Vec3::Y, glam::Vec3::Z, -glam::Vec3::Z] {
+                let p = c + dir * s[3];
+                let outside = link
+                    .parts
+                    .iter()
+                    .map(|part| {
+                        use parry3d::query::PointQuery;
+                        part.shape.distance_to_point(&part.pose, p, true)
+                    })
+                    .fold(f32::MAX, f32::min);
+                assert!(outside <= opts.margin + 1e-4, "{}: sphere {s:?} reaches {outside} m out", link.name);
+            }
+        }
+    }
+}
+
+#[test]
+fn matrix_finds_adjacent_never_and_sometimes_pairs() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = write_arm(dir.path(), "tip.stl", &box_stl(0.0, 0.1, 0.02), "0.2 0.2 0.1");
+    let robot = load_robot(&urdf).unwrap();
+    let (g, _) = RobotGeometry::from_robot(&robot).unwrap();
+    let allowed = compute(&robot.chain, &g, &MatrixOptions { samples: 4000, ..Default::default() });
+    let reason = |a: &str, b: &str| allowed.iter().find(|p| p.links == [a.to_owned(), b.to_owned()]).map(|p| p.reason);
+    assert_eq!(reason("base", "link1"), Some(Reason::Adjacent));
+    assert_eq!(reason("link1", "link2"), Some(Reason::Adjacent));
+    assert_eq!(reason("link2", "link3"), Some(Reason::Adjacent));
+    // link1–link3 can fold onto each other (sometimes), so it stays tested; the base box sits
+    // below the plane every link moves in at z = 0.1 ± 0.04 m: never touches link2 or link3.
+    assert_eq!(reason("link1", "link3"), None, "{allowed:?}");
+    assert_eq!(reason("base", "link2"), Some(Reason::Never));
+    assert_eq!(reason("base", "link3"), Some(Reason::Never));
+}
+
+#[test]
+fn bad_geometry_names_the_link_and_file() {
+    let cases: [(&str, &str, &str, &str); 4] = [
+        ("tip.stl", "this is not a mesh", "0.2 0.2 0.1", "cannot be read"),
+        ("tip.stl", "solid empty\nendsolid empty\n", "0.2 0.2 0.1", "no vertices"),
+        ("tip.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "0.2 0.2 0.1", "flat or degenerate"),
+        ("tip.stl", &box_stl(0.0, 0.1, 0.02), "0.2 0 0.1", "box size"),
+    ];
+    for (name, text, box_size, want) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let urdf = write_arm(dir.path(), name, text, box_size);
+        let robot = load_robot(&urdf).unwrap();
+        let err = match RobotGeometry::from_robot(&robot) {
+            Err(e) => e,
+            Ok(_) => panic!("{name} / box {box_size}: accepted"),
+        };
+        let msg = err.to_string();
+        assert!(matches!(err, Error::BadGeometry { .. }), "{msg}");
+        assert!(msg.contains(want), "{msg}");
+        let link = if box_size.contains(" 0 ") { "base" } else { "link3" };
+        assert!(msg.contains(&format!("link '{link}'")), "{msg}");
+        if link == "link3" {
+            assert!(msg.contains(name), "{msg}");
+        }
+    }
+    // A missing mesh is refused when the robot loads.
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = dir.path().join("arm3.urdf");
+    std::fs::write(&urdf, arm_urdf("gone.stl", "0.2 0.2 0.1")).unwrap();
+    let msg = load_robot(urdf.to_str().unwrap()).unwrap_err().to_string();
+    assert!(msg.contains("link 'link3'") && msg.contains("gone.stl") && msg.contains("does not exist"), "{msg}");
+}
+
+#[test]
+fn model_fitted_on_the_fly_is_cached_and_config_overrides_apply() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = write_arm(dir.path(), "tip.stl", &box_stl(0.0, 0.1, 0.02), "0.2 0.2 0.1");
+    let cache = dir.path().join("cache");
+    let robot = load_robot(&urdf).unwrap();
+    let m = CollisionModel::for_robot(&robot, &cache).unwrap();
+    assert!(m.path.starts_with(&cache) && m.path.is_file());
+    assert_eq!(m.tested_pairs(&robot), [["link1".to_owned(), "link3".to_owned()]]);
+    let again = CollisionModel::for_robot(&robot, &cache).unwrap();
+    assert_eq!(again.file, m.file, "read back from the cache");
+
+    // A robot.toml can allow the pair away, force-test a matrix-allowed one, and must name real links.
+    let cfg = |extra: &str| {
+        let p = dir.path().join("robot.toml");
+        let text = format!("name = \"arm3\"\nurdf = \"arm3.urdf\"\nbase_link = \"base\"\nee_link = \"link3\"\nworkspace_z = [-0.5, 0.5]\n\n[collision]\n{extra}\n");
+        std::fs::write(&p, text).unwrap();
+        load_robot(p.to_str().unwrap()).unwrap()
+    };
+    let r = cfg(r#"allow = [["link3", "link1"]]"#);
+    assert!(CollisionModel::for_robot(&r, &cache).unwrap().tested_pairs(&r).is_empty());
+    let r = cfg(r#"check = [["base", "link2"]]"#);
+    assert_eq!(CollisionModel::for_robot(&r, &cache).unwrap().tested_pairs(&r).len(), 2);
+    let r = cfg(r#"allow = [["link1", "elbow"]]"#);
+    let msg = CollisionModel::for_robot(&r, &cache).unwrap_err().to_string();
+    assert!(msg.contains("robot.toml") && msg.contains("'elbow'") && msg.contains("link2"), "{msg}");
+}
+
+#[test]
+fn shipped_models_load_and_match_the_upstream_meshes() {
+    let root = std::env::var("REACHRL_REFERENCE_ROBOTS")
+        .unwrap_or_else(|_| format!("{}/../shared/reference-robots", env!("CARGO_MANIFEST_DIR")));
+    for name in ["panda", "jaco7", "jaco6", "ur5"] {
+        let robot = load_robot(name).unwrap();
+        let model = CollisionModel::for_robot(&robot, Path::new("/nonexistent")).unwrap();
+        assert!(model.spheres.groups.len() >= 7 && !model.spheres.pairs.is_empty(), "{name}");
+        let upstream = match name {
+            "panda" => format!("{root}/panda/panda_hand.urdf"),
+            _ => format!("{root}/{name}/{name}.urdf"),
+        };
+        if !Path::new(&upstream).is_file() {
+            eprintln!("skipping the mesh comparison: no {upstream} (set REACHRL_REFERENCE_ROBOTS)");
+            continue;
+        }
+        let mut exact = robot.clone();
+        exact.collision = reachrl::robot::read_collision_elements(Path::new(&upstream)).unwrap();
+        let (g, _) = RobotGeometry::from_robot(&exact).unwrap();
+        let c = compare(&robot, &g, &model, 5000, 11).unwrap().total;
+        let (missed, false_alarms) = (c.missed_rate(), c.false_alarm_rate());
+        eprintln!("{name}: {} exact collisions, missed {missed:.3}, false alarms {false_alarms:.3}", c.exact_colliding);
+        assert!(c.exact_colliding > 0);
+        // Measured on 100,000 configurations: panda .006/.035, jaco7 0/.005, jaco6 .001/.022,
+        // ur5 .038/.106 (docs/collision.md).
+        let (max_missed, max_false) = if name == "ur5" { (0.06, 0.14) } else { (0.015, 0.05) };
+        assert!(missed <= max_missed && false_alarms <= max_false, "{name}: {missed} {false_alarms}");
+    }
+}
+
+/// planar2 with a sphere (r 0.05) 0.3 m along link1 and one 0.15 m along link2: the distance
+/// |(0.1 + 0.15 cos θ, 0.15 sin θ)| drops below 0.1 m when the elbow folds past θ ≈ 2.42 rad
+/// (its limit is 2.6).
+fn planar_model() -> (reachrl::robot::Robot, Arc<SphereModel>) {
+    let robot = load_robot(&format!("{}/robots/planar2", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let idx = |n: &str| robot.chain.links.iter().position(|l| l.name == n).unwrap() as u32;
+    let ball = |x: f32| vec![Sphere { center: [x, 0.0, 0.0], radius: 0.05 }];
+    let model =
+        SphereModel::new(vec![(idx("link1"), ball(0.3)), (idx("link2"), ball(0.15))], &[[idx("link1"), idx("link2")]]);
+    (robot, Arc::new(model))
+}
+
+#[test]
+fn collision_free_workspace_rejects_colliding_draws() {
+    let (robot, model) = planar_model();
+    let mut spec = WorkspaceSpec::new([0.0, 0.2]);
+    spec.samples = 20_000;
+    spec.min_radius = 0.0;
+    let free = Workspace::sample(&robot.chain, &spec, Some(&model));
+    let all = Workspace::sample(&robot.chain, &spec, None);
+    assert!(free.rejected.collision > 0 && all.rejected.collision == 0);
+    assert_eq!(
+        free.len() as u64 + free.rejected.collision,
+        all.len() as u64 + all.rejected.height + all.rejected.base_sphere + all.rejected.behind
+            - (free.rejected.height + free.rejected.base_sphere + free.rejected.behind)
+    );
+    assert!((0..free.len()).all(|i| !collides(&robot.chain, &model, free.joints(i))));
+}
+
+#[test]
+fn collision_ends_the_episode_with_the_penalty() {
+    let (robot, model) = planar_model();
+    let mut spec = WorkspaceSpec::new([0.0, 0.2]);
+    spec.samples = 5000;
+    spec.min_radius = 0.0;
+    let ws = Arc::new(Workspace::sample(&robot.chain, &spec, Some(&model)));
+    // Start from the free point with the elbow folded furthest, and fold it further at full speed.
+    let start = (0..ws.len()).max_by(|&a, &b| ws.joints(a)[1].abs().total_cmp(&ws.joints(b)[1].abs())).unwrap();
+    let sign = ws.joints(start)[1].signum();
+    let mut p = EnvParams::new(Task::Reach, Control::Pure);
+    p.collisions = true;
+    let mut env = CpuBackend::new(robot.chain.clone(), p, ws.clone(), 1, 0, 1).with_collisions(model.clone());
+    env.reset_to(&[start as u32], &[0]);
+    let mut ended = None;
+    for t in 1..=200 {
+        env.step(&[0.0, sign * 2.0]);
+        let o = env.outputs();
+        if o.terminated[0] != 0 {
+            ended = Some((t, o.reward[0], o.ends.length[0]));
+            break;
+        }
+        assert_eq!(o.truncated[0], 0);
+    }
+    let (t, reward, length) = ended.expect("folding the elbow must end in a self-collision");
+    assert_eq!(length, t);
+    // r = exp(−100 d²) − 0.1·|qd|/(1 + d) − 10 ≤ 1 − 10.
+    assert!(reward < -8.9, "reward {reward}");
+    // Without the collision switch the same motion runs on (the elbow stops at its limit).
+    let mut p2 = p;
+    p2.collisions = false;
+    let mut env = CpuBackend::new(robot.chain.clone(), p2, ws, 1, 0, 1).with_collisions(model);
+    env.reset_to(&[start as u32], &[0]);
+    for _ in 0..200 {
+        env.step(&[0.0, sign * 2.0]);
+        assert_eq!(env.outputs().terminated[0], 0);
+    }
+}
