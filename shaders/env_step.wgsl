@@ -2,7 +2,7 @@
 // per-environment functions as the CPU reference (src/env/, src/kinematics/, src/rng.rs),
 // line by line: command → integrate → FK → Jacobian → DLS → reward → auto-reset → observation.
 // Its Rust twin, src/backend/gpu/env_step.rs, owns the bind-group layout and the Params mirror.
-// Compiled after rng.wgsl and frames.wgsl.
+// Compiled after rng.wgsl, frames.wgsl and spheres.wgsl.
 
 const MAX_DOF: u32 = 12u;
 const PI: f32 = 3.14159265358979;
@@ -18,12 +18,14 @@ struct Params {
     o_tquat: u32, o_ep_return: u32, o_reward: u32, o_end_distance: u32,
     o_end_speed: u32, o_end_angle: u32, o_end_return: u32, o_obs: u32,
     o_end_obs: u32, u_t: u32, u_clock: u32, u_term: u32,
-    u_trunc: u32, u_end_len: u32, pad0: u32, pad1: u32,
+    u_trunc: u32, u_end_len: u32, n_links: u32, n_pairs: u32,
+    c_links: u32, c_spheres: u32, c_groups: u32, c_pairs: u32,
 };
 
 @group(0) @binding(0) var<uniform> p: Params;
 // Per joint 16 floats: origin rotation columns x, y, z (9), translation (3), kind, lower, upper,
-// velocity; then the end-effector offset (12 floats) at MAX_DOF * 16.
+// velocity; then the end-effector offset (12 floats) at MAX_DOF * 16; then, for collision-aware
+// tasks, the collision table of spheres.wgsl at the c_* offsets.
 @group(0) @binding(1) var<storage, read> chain: array<f32>;
 // Workspace points, point_stride floats each: q (dof), position (3), quaternion x y z w (4).
 @group(0) @binding(2) var<storage, read> points: array<f32>;
@@ -33,15 +35,6 @@ struct Params {
 @group(0) @binding(6) var<storage, read_write> us: array<u32>;
 // Explicit (start, target) point indices for reset_to: starts at [0, n), targets at [n, 2n).
 @group(0) @binding(7) var<storage, read> start_target: array<u32>;
-
-fn chain_iso(base: u32) -> Iso {
-    let c = base;
-    return Iso(
-        mat3x3<f32>(vec3<f32>(chain[c], chain[c + 1u], chain[c + 2u]),
-                    vec3<f32>(chain[c + 3u], chain[c + 4u], chain[c + 5u]),
-                    vec3<f32>(chain[c + 6u], chain[c + 7u], chain[c + 8u])),
-        vec3<f32>(chain[c + 9u], chain[c + 10u], chain[c + 11u]));
-}
 
 fn joint_kind(i: u32) -> u32 { return u32(chain[i * 16u + 12u]); }
 fn joint_lower(i: u32) -> f32 { return chain[i * 16u + 13u]; }
@@ -329,7 +322,13 @@ fn step(@builtin(global_invocation_id) gid: vec3<u32>) {
     var s2 = 0.0;
     for (var k = 0u; k < p.dof; k++) { s2 += qd[k] * qd[k]; }
     let speed = sqrt(s2);
-    let collided = false;
+    var collided = false;
+    if (p.collisions != 0u) {
+        for (var k = 0u; k < p.dof; k++) { sq[k] = q[k]; }
+        let st = SphereTable(p.c_links, p.c_spheres, p.c_groups, p.c_pairs, p.n_links, p.n_pairs);
+        link_frames(p.dof, st);
+        collided = sphere_scan(st, 0.0, true) < 0.0;
+    }
     let r = reward(dist, speed, m.beta, collided);
     let t = us[p.u_t + e] + 1u;
     let ret = fs[p.o_ep_return + e] + r;

@@ -1,5 +1,6 @@
 // Rigid transforms and the canonical joint motion (about or along local z), the twin of
-// src/kinematics/fk.rs. Prepended to every kernel that computes frames.
+// src/kinematics/fk.rs. Prepended to every kernel that computes frames; the kernel declares
+// `chain`, its table of joint origins.
 
 struct Iso { r: mat3x3<f32>, t: vec3<f32> };
 
@@ -23,4 +24,14 @@ fn move_along_z(t: Iso, kind: u32, v: f32) -> Iso {
         o.r[1] = y * c - x * s;
     }
     return o;
+}
+
+// A rigid transform stored as 12 floats (rotation columns, translation) at `c` in the including
+// kernel's `chain` table.
+fn chain_iso(c: u32) -> Iso {
+    return Iso(
+        mat3x3<f32>(vec3<f32>(chain[c], chain[c + 1u], chain[c + 2u]),
+                    vec3<f32>(chain[c + 3u], chain[c + 4u], chain[c + 5u]),
+                    vec3<f32>(chain[c + 6u], chain[c + 7u], chain[c + 8u])),
+        vec3<f32>(chain[c + 9u], chain[c + 10u], chain[c + 11u]));
 }

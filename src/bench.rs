@@ -139,7 +139,7 @@ pub fn gpu_env_step_throughput(
 ) -> Throughput {
     use crate::backend::gpu::GpuBackend;
     let params = EnvParams::new(task, Control::Hybrid);
-    let mut env = GpuBackend::new(ctx, chain, params, ws, n_envs, 0);
+    let mut env = GpuBackend::new(ctx, chain, params, ws, None, n_envs, 0);
     eprintln!("gpu {task:?} {n_envs} envs: {} bytes of device memory per environment", env.bytes_per_env());
     env.reset();
     let batch = 50u32;

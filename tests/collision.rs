@@ -125,10 +125,7 @@ fn fitted_spheres_cover_the_link_and_stay_within_the_margin() {
                 let outside = link
                     .parts
                     .iter()
-                    .map(|part| {
-                        use parry3d::query::PointQuery;
-                        part.shape.distance_to_point(&part.pose, p, true)
-                    })
+                    .map(|part| part.shape.distance_to_point(&part.pose, p, true))
                     .fold(f32::MAX, f32::min);
                 assert!(outside <= opts.margin + 1e-4, "{}: sphere {s:?} reaches {outside} m out", link.name);
             }

@@ -49,7 +49,7 @@ fn gpu_rollout_matches_cpu() {
         p.episode_len = 60;
         let n = 64;
         let mut cpu = CpuBackend::new(r.chain.clone(), p, ws.clone(), n, 9, 2);
-        let mut gpu = GpuBackend::new(ctx.clone(), &r.chain, p, &ws, n, 9);
+        let mut gpu = GpuBackend::new(ctx.clone(), &r.chain, p, &ws, None, n, 9);
         let region = ws.region_indices(3);
         cpu.set_reset_points(&region);
         gpu.set_reset_points(&region);
@@ -82,6 +82,50 @@ fn gpu_rollout_matches_cpu() {
 }
 
 #[test]
+fn gpu_collision_aware_steps_match_cpu() {
+    use reachrl::collision::CollisionModel;
+    let Some(ctx) = context() else { return };
+    for robot in ["panda", "ur5"] {
+        let r = load_robot(robot).unwrap();
+        let model = Arc::new(CollisionModel::for_robot(&r, std::path::Path::new("/nonexistent")).unwrap().spheres);
+        let mut spec = WorkspaceSpec::new([-0.1, 0.9]);
+        spec.samples = 20_000;
+        let ws = Arc::new(Workspace::sample(&r.chain, &spec, Some(&model)));
+        let mut p = EnvParams::new(Task::Reach, Control::Pure);
+        p.collisions = true;
+        p.episode_len = 100;
+        let n = 64;
+        let mut cpu = CpuBackend::new(r.chain.clone(), p, ws.clone(), n, 5, 2).with_collisions(model.clone());
+        let mut gpu = GpuBackend::new(ctx.clone(), &r.chain, p, &ws, Some(&model), n, 5);
+        cpu.reset();
+        gpu.reset();
+        let rng = KeyedRng { seed: 3 };
+        let dof = r.chain.dof();
+        let (mut terminations, mut mismatches, mut worst_r) = (0, 0, 0.0f32);
+        for t in 0..150 {
+            // A fixed random direction per environment at speed: arms sweep into themselves or
+            // their limits within a few dozen steps.
+            let actions: Vec<f32> = (0..n * dof).map(|i| 2.0 * rng.normals(i as u32, t / 50, 0)[0]).collect();
+            cpu.step(&actions);
+            gpu.step(&actions);
+            let (c, g) = (cpu.outputs(), gpu.outputs());
+            terminations += c.terminated.iter().filter(|&&x| x != 0).count();
+            mismatches += c.terminated.iter().zip(&g.terminated).filter(|(a, b)| a != b).count();
+            if mismatches == 0 {
+                worst_r = worst_r.max(max_abs(&c.reward, &g.reward));
+            }
+        }
+        eprintln!(
+            "{robot}: {terminations} collision terminations, {mismatches} flag mismatches, max |Δreward| {worst_r:.1e}"
+        );
+        assert!(terminations > 10, "{robot}: the motion should end episodes in collisions");
+        // A contact decided by less than the kernels' rounding could flip one flag.
+        assert!(mismatches <= 1, "{robot}: {mismatches} termination flags differ");
+        assert!(worst_r < 1e-4, "{robot}: rewards differ by {worst_r}");
+    }
+}
+
+#[test]
 fn gpu_ik_matches_cpu() {
     use reachrl::ik::{ik_params, solve, IkOptions, IkTarget};
     let Some(ctx) = context() else { return };
@@ -96,7 +140,7 @@ fn gpu_ik_matches_cpu() {
     let opts = IkOptions::default();
     let params = ik_params(true, &opts);
     let mut cpu = CpuBackend::new(r.chain.clone(), params, ws.clone(), n, 0, 2);
-    let mut gpu = GpuBackend::new(ctx, &r.chain, params, &ws, n, 0);
+    let mut gpu = GpuBackend::new(ctx, &r.chain, params, &ws, None, n, 0);
     let a = solve(&mut cpu, &r.chain, &starts, &targets, &opts);
     let b = solve(&mut gpu, &r.chain, &starts, &targets, &opts);
     let agree = a.iter().zip(&b).filter(|(x, y)| x.success == y.success).count();

@@ -67,12 +67,9 @@ pub fn make_backend(
         });
     }
     let gpu = |choice| -> Result<(Box<dyn EnvBackend>, String)> {
-        if params.collisions {
-            return Err(Error::Gpu { message: "collision-aware tasks run on --backend cpu".into() });
-        }
         let ctx = context(choice)?;
         let name = format!("gpu: {}", ctx.adapter);
-        Ok((Box::new(GpuBackend::new(ctx, chain, params, &ws, n, seed)), name))
+        Ok((Box::new(GpuBackend::new(ctx, chain, params, &ws, collision.as_deref(), n, seed)), name))
     };
     let cpu = || -> (Box<dyn EnvBackend>, String) {
         (

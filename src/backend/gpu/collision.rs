@@ -1,5 +1,5 @@
-//! Rust twin of `shaders/collision.wgsl`: the sphere-pair self-collision test for a batch of
-//! configurations on the GPU, with the link and sphere tables it reads.
+//! Rust twin of `shaders/collision.wgsl` and `shaders/spheres.wgsl`: the collision table the
+//! sphere test reads (shared with the env step) and the batch test of many configurations.
 
 use std::sync::Arc;
 
@@ -12,25 +12,32 @@ use crate::collision::SphereModel;
 use crate::robot::Chain;
 
 /// The kernel source, after the shared WGSL it uses.
-pub const SHADER: &str =
-    concat!(include_str!("../../../shaders/frames.wgsl"), include_str!("../../../shaders/collision.wgsl"));
+pub const SHADER: &str = concat!(
+    include_str!("../../../shaders/frames.wgsl"),
+    include_str!("../../../shaders/spheres.wgsl"),
+    include_str!("../../../shaders/collision.wgsl")
+);
 
-/// Links the kernel holds frames for.
-pub const MAX_LINKS: usize = 48;
+/// Links the kernels hold frames for.
+pub const MAX_LINKS: usize = crate::collision::spheres::MAX_LINKS;
 
-/// Mirror of the WGSL `CollisionParams` uniform (16 bytes).
+/// Offsets (in floats) of the collision table's parts within the kernels' `chain` buffer, and
+/// the counts: the WGSL `SphereTable`.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
-pub struct CollisionParams {
-    pub n: u32,
-    pub dof: u32,
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
+pub struct SphereTable {
+    pub links: u32,
+    pub spheres: u32,
+    pub groups: u32,
+    pub pairs: u32,
     pub n_links: u32,
     pub n_pairs: u32,
 }
 
-/// Per link: the joint it follows (−1 for the base), then its offset (12 floats).
-pub fn link_table(chain: &Chain) -> Vec<f32> {
-    let mut t = Vec::with_capacity(chain.links.len() * 13);
+/// The chain table followed by the collision table of `model` (see `shaders/spheres.wgsl`).
+pub fn chain_with_spheres(chain: &Chain, model: &SphereModel) -> (Vec<f32>, SphereTable) {
+    let mut t = chain_table(chain);
+    let links = t.len() as u32;
     for l in &chain.links {
         t.push(l.after_joint.map_or(-1.0, |j| j as f32));
         let m = l.offset.matrix3;
@@ -38,7 +45,33 @@ pub fn link_table(chain: &Chain) -> Vec<f32> {
             t.extend_from_slice(&col.to_array());
         }
     }
-    t
+    let spheres = t.len() as u32;
+    t.extend(model.spheres.iter().flat_map(|s| [s.center[0], s.center[1], s.center[2], s.radius]));
+    let groups = t.len() as u32;
+    for g in &model.groups {
+        let b = g.bound;
+        t.extend([g.link as f32, g.first as f32, g.count as f32, 0.0, b.center[0], b.center[1], b.center[2], b.radius]);
+    }
+    let pairs = t.len() as u32;
+    t.extend(model.pairs.iter().flatten().map(|&g| g as f32));
+    let table = SphereTable {
+        links,
+        spheres,
+        groups,
+        pairs,
+        n_links: chain.links.len() as u32,
+        n_pairs: model.pairs.len() as u32,
+    };
+    (t, table)
+}
+
+/// Mirror of the WGSL `CollisionParams` uniform (32 bytes).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct CollisionParams {
+    pub n: u32,
+    pub dof: u32,
+    pub table: SphereTable,
 }
 
 /// Smallest signed sphere-pair distance of each configuration of `qs` `(n, dof)` (negative:
@@ -47,23 +80,8 @@ pub fn min_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, 
     assert!(chain.links.len() <= MAX_LINKS, "the collision kernel holds {MAX_LINKS} link frames");
     let d = &ctx.device;
     let n = qs.len() / chain.dof();
-    let params = CollisionParams {
-        n: n as u32,
-        dof: chain.dof() as u32,
-        n_links: chain.links.len() as u32,
-        n_pairs: model.pairs.len() as u32,
-    };
-    let spheres: Vec<f32> =
-        model.spheres.iter().flat_map(|s| [s.center[0], s.center[1], s.center[2], s.radius]).collect();
-    let groups: Vec<f32> = model
-        .groups
-        .iter()
-        .flat_map(|g| {
-            let b = g.bound;
-            [g.link as f32, g.first as f32, g.count as f32, 0.0, b.center[0], b.center[1], b.center[2], b.radius]
-        })
-        .collect();
-    let pairs: Vec<u32> = model.pairs.iter().flatten().copied().collect();
+    let (table, offsets) = chain_with_spheres(chain, model);
+    let params = CollisionParams { n: n as u32, dof: chain.dof() as u32, table: offsets };
     let init = |label, bytes: &[u8], usage| {
         let data: &[u8] = if bytes.is_empty() { &[0; 4] } else { bytes };
         d.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents: data, usage })
@@ -71,11 +89,7 @@ pub fn min_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, 
     let ro = wgpu::BufferUsages::STORAGE;
     let buffers = [
         init("collision params", bytemuck::bytes_of(&params), wgpu::BufferUsages::UNIFORM),
-        init("chain", bytemuck::cast_slice(&chain_table(chain)), ro),
-        init("links", bytemuck::cast_slice(&link_table(chain)), ro),
-        init("spheres", bytemuck::cast_slice(&spheres), ro),
-        init("groups", bytemuck::cast_slice(&groups), ro),
-        init("pairs", bytemuck::cast_slice(&pairs), ro),
+        init("chain and spheres", bytemuck::cast_slice(&table), ro),
         init("qs", bytemuck::cast_slice(qs), ro),
         init("distances", &vec![0u8; 4 * n], ro | wgpu::BufferUsages::COPY_SRC),
     ];
@@ -105,7 +119,7 @@ pub fn min_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, 
         pass.set_bind_group(0, &bind, &[]);
         pass.dispatch_workgroups((n as u32).div_ceil(64), 1, 1);
     }
-    enc.copy_buffer_to_buffer(&buffers[7], 0, &readback, 0, Some((4 * n) as u64));
+    enc.copy_buffer_to_buffer(&buffers[3], 0, &readback, 0, Some((4 * n) as u64));
     ctx.queue.submit([enc.finish()]);
     super::read_buffer(ctx, &readback)
 }
@@ -113,6 +127,12 @@ pub fn min_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn params_mirror_has_the_wgsl_size() {
+        assert_eq!(std::mem::size_of::<CollisionParams>(), 32);
+        assert_eq!(std::mem::offset_of!(CollisionParams, table), 8);
+    }
 
     #[test]
     fn shader_validates() {

@@ -12,13 +12,14 @@ use crate::workspace::Workspace;
 pub const SHADER: &str = concat!(
     include_str!("../../../shaders/rng.wgsl"),
     include_str!("../../../shaders/frames.wgsl"),
+    include_str!("../../../shaders/spheres.wgsl"),
     include_str!("../../../shaders/env_step.wgsl")
 );
 
 /// Floats per joint in the chain table (origin 12, kind, lower, upper, velocity).
 pub const JOINT_FLOATS: usize = 16;
 
-/// Mirror of the WGSL `Params` uniform: 40 four-byte fields, 160 bytes, no implicit padding.
+/// Mirror of the WGSL `Params` uniform: 44 four-byte fields, 176 bytes, no implicit padding.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
 pub struct Params {
@@ -60,8 +61,12 @@ pub struct Params {
     pub u_term: u32,
     pub u_trunc: u32,
     pub u_end_len: u32,
-    pub pad0: u32,
-    pub pad1: u32,
+    pub n_links: u32,
+    pub n_pairs: u32,
+    pub c_links: u32,
+    pub c_spheres: u32,
+    pub c_groups: u32,
+    pub c_pairs: u32,
 }
 
 impl Params {
@@ -202,11 +207,12 @@ mod tests {
 
     #[test]
     fn params_mirror_has_the_wgsl_size_and_offsets() {
-        assert_eq!(std::mem::size_of::<Params>(), 160);
+        assert_eq!(std::mem::size_of::<Params>(), 176);
         assert_eq!(std::mem::offset_of!(Params, dt), 48);
         assert_eq!(std::mem::offset_of!(Params, o_q), 80);
         assert_eq!(std::mem::offset_of!(Params, u_t), 132);
-        assert_eq!(std::mem::offset_of!(Params, pad1), 156);
+        assert_eq!(std::mem::offset_of!(Params, n_pairs), 156);
+        assert_eq!(std::mem::offset_of!(Params, c_pairs), 172);
     }
 
     #[test]

@@ -15,6 +15,7 @@ use wgpu::util::DeviceExt;
 
 use super::layout::{EnvState, StepOutputs};
 use super::EnvBackend;
+use crate::collision::SphereModel;
 use crate::env::{EnvParams, ObsLayout};
 use crate::math::Real;
 use crate::robot::Chain;
@@ -61,17 +62,29 @@ fn storage(device: &wgpu::Device, label: &str, bytes: &[u8], extra: wgpu::Buffer
 }
 
 impl GpuBackend {
-    /// `n_envs` environments of `chain` under `params`, resetting from all points of `ws`.
+    /// `n_envs` environments of `chain` under `params`, resetting from all points of `ws`;
+    /// collision-aware tasks test self-collisions with `collision`.
     pub fn new(
         ctx: Arc<GpuContext>,
         chain: &Chain,
         params: EnvParams,
         ws: &Workspace,
+        collision: Option<&SphereModel>,
         n_envs: usize,
         seed: u32,
     ) -> Self {
+        assert!(!params.collisions || collision.is_some(), "a collision-aware task needs a collision model");
         let d = &ctx.device;
-        let (p, fs_len, us_len) = Params::new(chain, &params, n_envs, seed, ws.len());
+        let (mut p, fs_len, us_len) = Params::new(chain, &params, n_envs, seed, ws.len());
+        let table = match collision {
+            Some(m) => {
+                let (table, st) = collision::chain_with_spheres(chain, m);
+                (p.n_links, p.n_pairs) = (st.n_links, st.n_pairs);
+                (p.c_links, p.c_spheres, p.c_groups, p.c_pairs) = (st.links, st.spheres, st.groups, st.pairs);
+                table
+            }
+            None => chain_table(chain),
+        };
         let layout = ObsLayout::new(chain.dof(), &params);
         let bgl = env_step::bind_group_layout(d);
         let pipelines = Pipelines::new(d, &bgl);
@@ -81,7 +94,7 @@ impl GpuBackend {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         let copy = wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
-        let chain_buf = storage(d, "chain", bytemuck::cast_slice(&chain_table(chain)), wgpu::BufferUsages::empty());
+        let chain_buf = storage(d, "chain", bytemuck::cast_slice(&table), wgpu::BufferUsages::empty());
         let points = storage(d, "points", bytemuck::cast_slice(&point_table(ws)), wgpu::BufferUsages::empty());
         let all: Vec<u32> = (0..ws.len() as u32).collect();
         let reset_points = storage(d, "reset_points", bytemuck::cast_slice(&all), wgpu::BufferUsages::COPY_DST);

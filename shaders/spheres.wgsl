@@ -1,0 +1,74 @@
+// The sphere self-collision test shared by env_step.wgsl and collision.wgsl, the twin of
+// src/collision/spheres.rs: link frames at the joint values `sq`, then the smallest signed
+// sphere-pair distance over the tested link pairs, skipping a pair (or a sphere) whose bounding
+// sphere shows it cannot go below the best so far. The collision table follows the chain table
+// in `chain`: per link 13 floats (the joint it follows, −1 for the base, then its offset), per
+// sphere 4 (centre, radius), per group 8 (link, first sphere, count, 0, bounding centre,
+// radius), per tested pair 2 group indices. Compiled after frames.wgsl.
+
+const MAX_LINKS: u32 = 48u;
+
+// Offsets into `chain` and counts; the kernel's parameters carry them.
+struct SphereTable { links: u32, spheres: u32, groups: u32, pairs: u32, n_links: u32, n_pairs: u32 };
+
+var<private> sq: array<f32, MAX_DOF>;
+var<private> moving: array<Iso, MAX_DOF>;
+var<private> poses: array<Iso, MAX_LINKS>;
+
+// Frames of every link at `sq` (as src/kinematics/fk.rs `link_frames`).
+fn link_frames(dof: u32, st: SphereTable) {
+    var t = iso_identity();
+    for (var i = 0u; i < dof; i++) {
+        t = iso_mul(t, chain_iso(i * 16u));
+        t = move_along_z(t, u32(chain[i * 16u + 12u]), sq[i]);
+        moving[i] = t;
+    }
+    for (var l = 0u; l < st.n_links; l++) {
+        let after = chain[st.links + l * 13u];
+        let offset = chain_iso(st.links + l * 13u + 1u);
+        if (after < 0.0) {
+            poses[l] = offset;
+        } else {
+            poses[l] = iso_mul(moving[u32(after)], offset);
+        }
+    }
+}
+
+fn to_world(link: u32, c: vec3<f32>) -> vec3<f32> {
+    return poses[link].r * c + poses[link].t;
+}
+
+fn sphere_centre(st: SphereTable, s: u32) -> vec3<f32> {
+    let o = st.spheres + s * 4u;
+    return vec3<f32>(chain[o], chain[o + 1u], chain[o + 2u]);
+}
+
+// The smallest signed distance below `below` (or `below`); with `first_only`, the first found.
+fn sphere_scan(st: SphereTable, below: f32, first_only: bool) -> f32 {
+    var best = below;
+    for (var p = 0u; p < st.n_pairs; p++) {
+        let ga = st.groups + u32(chain[st.pairs + 2u * p]) * 8u;
+        let gb = st.groups + u32(chain[st.pairs + 2u * p + 1u]) * 8u;
+        let la = u32(chain[ga]);
+        let lb = u32(chain[gb]);
+        let ba = to_world(la, vec3<f32>(chain[ga + 4u], chain[ga + 5u], chain[ga + 6u]));
+        let bb = to_world(lb, vec3<f32>(chain[gb + 4u], chain[gb + 5u], chain[gb + 6u]));
+        let rb = chain[gb + 7u];
+        if (distance(ba, bb) - chain[ga + 7u] - rb >= best) { continue; }
+        let fa = u32(chain[ga + 1u]);
+        let fb = u32(chain[gb + 1u]);
+        for (var i = fa; i < fa + u32(chain[ga + 2u]); i++) {
+            let ca = to_world(la, sphere_centre(st, i));
+            let ra = chain[st.spheres + i * 4u + 3u];
+            if (distance(ca, bb) - ra - rb >= best) { continue; }
+            for (var j = fb; j < fb + u32(chain[gb + 2u]); j++) {
+                let d = distance(ca, to_world(lb, sphere_centre(st, j))) - ra - chain[st.spheres + j * 4u + 3u];
+                if (d < best) {
+                    best = d;
+                    if (first_only) { return best; }
+                }
+            }
+        }
+    }
+    return best;
+}
