@@ -43,6 +43,18 @@ fn sphere_centre(st: SphereTable, s: u32) -> vec3<f32> {
     return vec3<f32>(chain[o], chain[o + 1u], chain[o + 2u]);
 }
 
+// Whether spheres `d2` apart squared with radii summing to `r` are closer than `best` (as
+// src/collision/spheres.rs `closer_than`).
+fn closer_than(d2: f32, r: f32, best: f32) -> bool {
+    let lim = r + best;
+    return lim > 0.0 && d2 < lim * lim;
+}
+
+fn dist2(a: vec3<f32>, b: vec3<f32>) -> f32 {
+    let d = a - b;
+    return dot(d, d);
+}
+
 // The smallest signed distance below `below` (or `below`); with `first_only`, the first found.
 fn sphere_scan(st: SphereTable, below: f32, first_only: bool) -> f32 {
     var best = below;
@@ -54,17 +66,18 @@ fn sphere_scan(st: SphereTable, below: f32, first_only: bool) -> f32 {
         let ba = to_world(la, vec3<f32>(chain[ga + 4u], chain[ga + 5u], chain[ga + 6u]));
         let bb = to_world(lb, vec3<f32>(chain[gb + 4u], chain[gb + 5u], chain[gb + 6u]));
         let rb = chain[gb + 7u];
-        if (distance(ba, bb) - chain[ga + 7u] - rb >= best) { continue; }
+        if (!closer_than(dist2(ba, bb), chain[ga + 7u] + rb, best)) { continue; }
         let fa = u32(chain[ga + 1u]);
         let fb = u32(chain[gb + 1u]);
         for (var i = fa; i < fa + u32(chain[ga + 2u]); i++) {
             let ca = to_world(la, sphere_centre(st, i));
             let ra = chain[st.spheres + i * 4u + 3u];
-            if (distance(ca, bb) - ra - rb >= best) { continue; }
+            if (!closer_than(dist2(ca, bb), ra + rb, best)) { continue; }
             for (var j = fb; j < fb + u32(chain[gb + 2u]); j++) {
-                let d = distance(ca, to_world(lb, sphere_centre(st, j))) - ra - chain[st.spheres + j * 4u + 3u];
-                if (d < best) {
-                    best = d;
+                let d2 = dist2(ca, to_world(lb, sphere_centre(st, j)));
+                let r = ra + chain[st.spheres + j * 4u + 3u];
+                if (closer_than(d2, r, best)) {
+                    best = sqrt(d2) - r;
                     if (first_only) { return best; }
                 }
             }

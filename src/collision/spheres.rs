@@ -41,6 +41,14 @@ pub struct SphereModel {
     pub pairs: Vec<[u32; 2]>,
 }
 
+/// Whether two spheres whose centres are `d2` apart squared and whose radii sum to `r` have a
+/// signed surface distance `√d2 − r` below `best`, without a square root.
+#[inline]
+fn closer_than(d2: Real, r: Real, best: Real) -> bool {
+    let lim = r + best;
+    lim > 0.0 && d2 < lim * lim
+}
+
 /// The smallest sphere around `spheres` found by bounding their centres' box (not minimal, but
 /// tight for the elongated links of an arm).
 fn bounding_sphere(spheres: &[Sphere]) -> Sphere {
@@ -105,7 +113,7 @@ impl SphereModel {
             }
             // SAFETY: both bounds were written above.
             let (ba, bb) = unsafe { (bounds[a as usize].assume_init(), bounds[b as usize].assume_init()) };
-            if ba.distance(bb) - ga.bound.radius - gb.bound.radius >= best {
+            if !closer_than(ba.distance_squared(bb), ga.bound.radius + gb.bound.radius, best) {
                 continue;
             }
             for (g, i) in [(ga, a), (gb, b)] {
@@ -122,14 +130,14 @@ impl SphereModel {
                 let ra = self.spheres[ka as usize].radius;
                 // SAFETY: the centres of both groups were written above.
                 let ca = unsafe { centres[ka as usize].assume_init() };
-                if ca.distance(bb) - ra - gb.bound.radius >= best {
+                if !closer_than(ca.distance_squared(bb), ra + gb.bound.radius, best) {
                     continue;
                 }
                 for kb in gb.first..gb.first + gb.count {
                     let cb = unsafe { centres[kb as usize].assume_init() };
-                    let d = ca.distance(cb) - ra - self.spheres[kb as usize].radius;
-                    if d < best {
-                        best = d;
+                    let (d2, r) = (ca.distance_squared(cb), ra + self.spheres[kb as usize].radius);
+                    if closer_than(d2, r, best) {
+                        best = d2.sqrt() - r;
                         if first_only {
                             return best;
                         }
