@@ -12,18 +12,8 @@ use super::model::CollisionModel;
 use crate::error::{Error, Result};
 use crate::kinematics::link_frames;
 use crate::math::{Iso, Real, Vec3};
+use crate::report::palette::PALETTE;
 use crate::robot::Robot;
-
-const PALETTE: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(23, 190, 207),
-];
 
 struct Scene {
     /// World-frame triangles of the exact parts.

@@ -5,6 +5,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::palette::PALETTE;
 use crate::error::{Error, Result};
 
 /// One panel: a title, a y-axis label and named series of (x, y) points.
@@ -16,15 +17,6 @@ pub struct Panel {
     /// (name, points) per curve.
     pub series: Vec<(String, Vec<(f64, f64)>)>,
 }
-
-const COLORS: [RGBColor; 6] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-];
 
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
@@ -62,7 +54,7 @@ fn draw<DB: DrawingBackend>(
             .draw()
             .map_err(err)?;
         for (i, (name, pts)) in p.series.iter().enumerate() {
-            let color = COLORS[i % COLORS.len()];
+            let color = PALETTE[i % PALETTE.len()];
             chart
                 .draw_series(LineSeries::new(
                     pts.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()),

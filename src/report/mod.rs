@@ -3,4 +3,5 @@
 pub mod curve;
 pub mod eval_table;
 pub mod font;
+pub mod palette;
 pub mod table;
