@@ -92,6 +92,12 @@ impl CollisionModel {
             });
         }
         let spheres = SphereModel::new(groups, &pairs);
+        if spheres.pairs.is_empty() {
+            eprintln!(
+                "warning: robot '{}': the allowed-collision matrix allows every link pair, so no self-collision can be found",
+                chain.name
+            );
+        }
         Ok(CollisionModel { path, file, allowed, spheres })
     }
 
