@@ -257,6 +257,19 @@ pub enum Error {
         message: String,
     },
 
+    /// Some runs of a sweep failed (the others ran to the end).
+    #[error("{failed} of {total} runs failed: {names}; see {summary}")]
+    SweepFailed {
+        /// Runs that failed.
+        failed: usize,
+        /// Runs attempted.
+        total: usize,
+        /// Their names, comma-separated.
+        names: String,
+        /// The summary file with each failure's reason.
+        summary: PathBuf,
+    },
+
     /// A plot could not be drawn.
     #[error("drawing {path}: {message}")]
     Plot {

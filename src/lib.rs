@@ -24,6 +24,7 @@ pub mod policy;
 pub mod ppo;
 pub mod report;
 pub mod rng;
+pub mod sweep;
 pub mod robot;
 pub mod thesis;
 pub mod train;

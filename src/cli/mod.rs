@@ -7,6 +7,7 @@ mod eval;
 mod fk;
 mod ik;
 mod robot;
+mod sweep;
 mod train;
 mod workspace;
 
@@ -39,6 +40,8 @@ enum Command {
     Collision(collision::Args),
     /// Batched inverse kinematics for many targets at once.
     Ik(ik::Args),
+    /// Sweeps of many training runs: list, run here (worker pool, resume), or write a Slurm array job.
+    Sweep(sweep::Args),
     /// Measure kinematics and environment-step throughput.
     Bench(bench::Args),
 }
@@ -54,6 +57,7 @@ impl Cli {
             Command::Eval(a) => eval::run(a),
             Command::Collision(a) => collision::run(a),
             Command::Ik(a) => ik::run(a),
+            Command::Sweep(a) => sweep::run(a),
             Command::Bench(a) => bench::run(a),
         }
     }

@@ -6,8 +6,8 @@ use super::common::maybe_json;
 use crate::config::TrainConfig;
 use crate::env::Task;
 use crate::error::{Error, Result};
-use crate::report::curve::{plot_panels, Panel};
 use crate::report::eval_table::eval_table;
+use crate::train::finish::{draw_learning_curve, finish};
 use crate::train::Trainer;
 
 /// Arguments of `reachrl train`.
@@ -47,22 +47,6 @@ pub struct Args {
     /// Also write the final evaluation as JSON.
     #[arg(long)]
     json: Option<PathBuf>,
-}
-
-/// Reads `metrics.csv` columns (env_steps, episode_return, success_5cm, final_distance_cm).
-fn curve_points(path: &std::path::Path) -> Result<Vec<[f64; 4]>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::reading(path, e))?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name);
-    let cols = [col("env_steps"), col("episode_return"), col("success_5cm"), col("final_distance_cm")];
-    Ok(lines
-        .map(|l| {
-            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect();
-            let get = |c: Option<usize>| c.and_then(|i| v.get(i).copied()).unwrap_or(f64::NAN);
-            [get(cols[0]), get(cols[1]), get(cols[2]), get(cols[3])]
-        })
-        .collect())
 }
 
 /// Trains, then evaluates and draws the learning curve.
@@ -107,33 +91,17 @@ pub fn run(a: Args) -> Result<()> {
     );
     let outcome = t.run(a.iterations, !a.quiet)?;
     eprintln!("{} iterations in {:.1} s ({} steps so far)", outcome.iterations_run, outcome.wall_s, t.state.env_steps);
-    let pts = curve_points(t.metrics_path())?;
-    let series =
-        |k: usize| vec![(format!("agent {}", u8::from(t.cfg.agent)), pts.iter().map(|p| (p[0] / 1e6, p[k])).collect())];
-    let panels = [
-        Panel { title: "episode return".into(), ylabel: "return".into(), series: series(1) },
-        Panel { title: "episodes ending within 5 cm".into(), ylabel: "share".into(), series: series(2) },
-        Panel { title: "final distance".into(), ylabel: "cm".into(), series: series(3) },
-    ];
-    let (png, svg) = (t.run_dir.join("learning_curve.png"), t.run_dir.join("learning_curve.svg"));
-    plot_panels(
-        &format!("{} ({})", t.cfg.name, t.robot.chain.name),
-        "environment steps (millions)",
-        &panels,
-        &png,
-        &svg,
-    )?;
+    let png = draw_learning_curve(&t)?;
     eprintln!("drew {}", png.display());
     if !outcome.finished {
         eprintln!("stopped before the end; continue with: reachrl train --resume {}", t.run_dir.display());
         return Ok(());
     }
-    let e = t.final_eval()?;
+    let e = finish(&t)?;
     let pose = t.cfg.task == Task::Pose;
     let agent = u8::from(t.cfg.agent);
     let rows = e.rows(pose, agent);
     println!("final evaluation on {} test episodes:", t.cfg.eval.episodes);
     print!("{}", eval_table(&rows, pose));
-    crate::io::json::write_json(&t.run_dir.join("eval.json"), &e)?;
     maybe_json(a.json.as_deref(), &e)
 }

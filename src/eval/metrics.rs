@@ -1,9 +1,9 @@
 //! The metrics of SPEC §6, taken at the last step of each episode.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Evaluation figures over a set of episodes.
-#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Metrics {
     /// Episodes evaluated.
     pub episodes: usize,

@@ -3,7 +3,8 @@
 
 pub mod checkpoint;
 pub mod curriculum;
+pub mod finish;
 pub mod log;
 pub mod runner;
 
-pub use runner::{TrainOutcome, Trainer};
+pub use runner::{FinalEval, TrainOutcome, Trainer};

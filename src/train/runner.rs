@@ -72,7 +72,7 @@ pub struct TrainOutcome {
 }
 
 /// Evaluation figures of a trained policy, without and with switching.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct FinalEval {
     /// Robot.
     pub robot: String,
@@ -245,13 +245,21 @@ impl Trainer {
     /// Trains until the run's total steps, or for at most `max_iterations` more iterations,
     /// checkpointing every `checkpoint.every` iterations and at the end of the call.
     pub fn run(&mut self, max_iterations: Option<u32>, progress: bool) -> Result<TrainOutcome> {
-        let start = Instant::now();
-        let total = self.total_iterations();
         let bar = if progress { ProgressBar::new(self.cfg.total_steps()) } else { ProgressBar::hidden() };
         bar.set_style(
             ProgressStyle::with_template("{bar:30} {pos}/{len} steps  {msg}  eta {eta}")
                 .unwrap_or_else(|_| ProgressStyle::default_bar()),
         );
+        let outcome = self.run_with_bar(max_iterations, &bar);
+        bar.finish_and_clear();
+        outcome
+    }
+
+    /// [`Trainer::run`] reporting to `bar` (its length is set to the run's total steps).
+    pub fn run_with_bar(&mut self, max_iterations: Option<u32>, bar: &ProgressBar) -> Result<TrainOutcome> {
+        let start = Instant::now();
+        let total = self.total_iterations();
+        bar.set_length(self.cfg.total_steps());
         bar.set_position(self.state.env_steps);
         let mut ran = 0;
         while self.state.iteration < total && max_iterations.is_none_or(|m| ran < m) {
@@ -273,7 +281,6 @@ impl Trainer {
         if ran > 0 && !self.state.iteration.is_multiple_of(self.cfg.checkpoint.every) && self.state.iteration != total {
             self.checkpoint()?;
         }
-        bar.finish_and_clear();
         Ok(TrainOutcome {
             iterations_run: ran,
             finished: self.state.iteration >= total,

@@ -1,0 +1,229 @@
+//! `reachrl sweep`: list the runs of a sweep file, run them here with a worker pool (skipping
+//! finished runs, resuming interrupted ones), or write a Slurm job-array script for them.
+
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, Result};
+use crate::report::table::Table;
+use crate::sweep::runner::{run_sweep, write_summary, RunOptions, RunStatus};
+use crate::sweep::slurm::{script, Shard, SlurmOptions};
+use crate::sweep::{Sweep, SweepRun};
+
+/// Arguments of `reachrl sweep`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, clap::Subcommand)]
+enum Command {
+    /// Print the runs of a sweep with their names.
+    List(Select),
+    /// Train the runs here, `--workers` at a time; finished runs are skipped, interrupted ones resume.
+    Run(RunArgs),
+    /// Write an sbatch job-array script: one array task per run.
+    Slurm(SlurmArgs),
+}
+
+/// Which runs.
+#[derive(Debug, Clone, clap::Args)]
+struct Select {
+    /// The sweep file.
+    #[arg(long, default_value = "configs/sweep.toml")]
+    sweep: PathBuf,
+    /// Only runs whose name matches (`*` matches anything; without `*`, a substring).
+    #[arg(long)]
+    only: Option<String>,
+}
+
+impl Select {
+    fn load(&self) -> Result<(Sweep, Vec<SweepRun>)> {
+        let sweep = Sweep::load(&self.sweep)?;
+        let runs: Vec<SweepRun> = sweep.select(self.only.as_deref()).into_iter().cloned().collect();
+        if runs.is_empty() {
+            return Err(Error::InvalidValue {
+                what: "--only".into(),
+                value: self.only.clone().unwrap_or_default(),
+                valid: format!("a pattern matching some of the {} runs (see `reachrl sweep list`)", sweep.runs.len()),
+            });
+        }
+        Ok((sweep, runs))
+    }
+
+    fn runs_dir(&self, given: &Option<PathBuf>, sweep: &Sweep) -> PathBuf {
+        given.clone().unwrap_or_else(|| PathBuf::from("runs").join(&sweep.name))
+    }
+}
+
+#[derive(Debug, clap::Args)]
+struct RunArgs {
+    #[command(flatten)]
+    select: Select,
+    /// Where run directories go (default: runs/<sweep name>).
+    #[arg(long)]
+    runs_dir: Option<PathBuf>,
+    /// Runs trained at once (each with its config's threads).
+    #[arg(long, default_value_t = 1)]
+    workers: usize,
+    /// Override every new run's total environment steps (quick trials).
+    #[arg(long)]
+    steps: Option<u64>,
+    /// Override every new run's worker threads.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Run only shard i of n (`i/n`): the runs at positions i, i+n, …; defaults to
+    /// $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT when both are set.
+    #[arg(long)]
+    shard: Option<String>,
+    /// Cache directory for workspaces and collision models.
+    #[arg(long)]
+    cache_dir: Option<PathBuf>,
+    /// No progress bars (one line per run).
+    #[arg(long)]
+    quiet: bool,
+}
+
+#[derive(Debug, clap::Args)]
+struct SlurmArgs {
+    #[command(flatten)]
+    select: Select,
+    /// Where run directories go (default: runs/<sweep name>); made absolute in the script.
+    #[arg(long)]
+    runs_dir: Option<PathBuf>,
+    /// The script to write.
+    #[arg(long, default_value = "sweep.sbatch")]
+    out: PathBuf,
+    /// CPUs per array task (also the threads of each run).
+    #[arg(long, default_value_t = 2)]
+    cpus: u32,
+    /// Memory per array task.
+    #[arg(long, default_value = "4G")]
+    mem: String,
+    /// Time limit per array task (a killed task resumes from its checkpoint when resubmitted).
+    #[arg(long, default_value = "12:00:00")]
+    time: String,
+    /// Slurm partition.
+    #[arg(long)]
+    partition: Option<String>,
+    /// At most this many array tasks at once.
+    #[arg(long)]
+    max_parallel: Option<u32>,
+    /// Override every run's total environment steps (quick trials).
+    #[arg(long)]
+    steps: Option<u64>,
+}
+
+/// Runs the subcommand.
+pub fn run(a: Args) -> Result<()> {
+    match a.command {
+        Command::List(s) => list(&s),
+        Command::Run(r) => run_runs(r),
+        Command::Slurm(s) => slurm(s),
+    }
+}
+
+fn list(s: &Select) -> Result<()> {
+    let (sweep, runs) = s.load()?;
+    let mut t = Table::new(["#", "run", "robot", "task", "agent", "collisions", "steps"]);
+    for r in &runs {
+        let c = &r.config;
+        t.row([
+            r.index.to_string(),
+            c.name.clone(),
+            c.robot.clone(),
+            format!("{:?}", c.task).to_lowercase(),
+            u8::from(c.agent).to_string(),
+            if c.collisions { "on" } else { "off" }.to_owned(),
+            c.total_steps().to_string(),
+        ]);
+    }
+    print!("{}", t.markdown());
+    let steps: u64 = runs.iter().map(|r| r.config.total_steps()).sum();
+    println!("{} of {} runs in {}; {:.0} M environment steps in all", runs.len(), sweep.runs.len(), sweep.path.display(), steps as f64 / 1e6);
+    Ok(())
+}
+
+fn run_runs(a: RunArgs) -> Result<()> {
+    let (sweep, runs) = a.select.load()?;
+    let shard = match &a.shard {
+        Some(text) => Some(Shard::parse(text)?),
+        None => Shard::from_slurm_env()?,
+    };
+    let mine: Vec<&SweepRun> = runs.iter().enumerate().filter(|(i, _)| shard.is_none_or(|s| s.takes(*i))).map(|(_, r)| r).collect();
+    let runs_dir = a.select.runs_dir(&a.runs_dir, &sweep);
+    if a.workers == 0 || a.threads == Some(0) || a.steps == Some(0) {
+        return Err(Error::InvalidValue {
+            what: "--workers/--threads/--steps".into(),
+            value: "0".into(),
+            valid: "1 or more".into(),
+        });
+    }
+    eprintln!(
+        "sweep {}: {} runs{} → {}, {} at a time",
+        sweep.name,
+        mine.len(),
+        shard.map(|s| format!(" (shard {}/{})", s.index, s.count)).unwrap_or_default(),
+        runs_dir.display(),
+        a.workers
+    );
+    let o = RunOptions {
+        runs_dir: runs_dir.clone(),
+        workers: a.workers,
+        steps: a.steps,
+        threads: a.threads,
+        cache_dir: a.cache_dir.clone(),
+        progress: !a.quiet,
+    };
+    let reports = run_sweep(&mine, &o);
+    let summary = match shard {
+        Some(s) => runs_dir.join(format!("sweep_summary.shard{}of{}.json", s.index, s.count)),
+        None => write_summary(&runs_dir, &reports)?,
+    };
+    if shard.is_some() {
+        crate::io::json::write_json(&summary, &reports)?;
+    }
+    let mut t = Table::new(["run", "status", "detail"]);
+    for r in &reports {
+        let (status, detail) = match &r.status {
+            RunStatus::Skipped => ("skipped", "finished before".to_owned()),
+            RunStatus::Finished { resumed_from: Some(k), wall_s } => ("finished", format!("resumed at iteration {k}; {wall_s:.0} s")),
+            RunStatus::Finished { wall_s, .. } => ("finished", format!("{wall_s:.0} s")),
+            RunStatus::Failed { error } => ("FAILED", error.clone()),
+        };
+        t.row([r.name.clone(), status.to_owned(), detail]);
+    }
+    print!("{}", t.markdown());
+    let failed: Vec<&str> =
+        reports.iter().filter(|r| matches!(r.status, RunStatus::Failed { .. })).map(|r| r.name.as_str()).collect();
+    if failed.is_empty() {
+        println!("all {} runs finished; summary: {}", reports.len(), summary.display());
+        Ok(())
+    } else {
+        Err(Error::SweepFailed { failed: failed.len(), total: reports.len(), names: failed.join(", "), summary })
+    }
+}
+
+fn absolute(p: &Path) -> Result<PathBuf> {
+    std::path::absolute(p).map_err(|e| Error::reading(p, e))
+}
+
+fn slurm(a: SlurmArgs) -> Result<()> {
+    let (sweep, runs) = a.select.load()?;
+    let runs_dir = absolute(&a.select.runs_dir(&a.runs_dir, &sweep))?;
+    std::fs::create_dir_all(&runs_dir).map_err(|e| Error::writing(&runs_dir, e))?;
+    let exe = std::env::current_exe().map_err(|e| Error::reading("the running executable", e))?;
+    let mut extra = Vec::new();
+    if let Some(p) = &a.select.only {
+        extra.extend(["--only".to_owned(), p.clone()]);
+    }
+    if let Some(s) = a.steps {
+        extra.extend(["--steps".to_owned(), s.to_string()]);
+    }
+    extra.push("--quiet".to_owned());
+    let o = SlurmOptions { cpus: a.cpus, mem: a.mem, time: a.time, partition: a.partition, max_parallel: a.max_parallel };
+    let text = script(&exe, &absolute(&a.select.sweep)?, &runs_dir, runs.len(), &extra, &o);
+    crate::io::write_atomic(&a.out, text.as_bytes())?;
+    println!("wrote {} ({} array tasks); submit with: sbatch {}", a.out.display(), runs.len(), a.out.display());
+    Ok(())
+}

@@ -1,0 +1,9 @@
+//! Sweeps: a file that expands to many training runs ([`spec`]), a local worker pool that runs
+//! them with skip-finished and resume ([`runner`]), and Slurm job-array scripts for running them
+//! on a cluster, one array task per run ([`slurm`]).
+
+pub mod runner;
+pub mod slurm;
+pub mod spec;
+
+pub use spec::{Sweep, SweepRun};

@@ -1,0 +1,156 @@
+//! Runs the runs of a sweep on this machine with a pool of workers. Each run trains in its own
+//! directory under the sweep's runs directory; a finished run (one with `eval.json`) is skipped,
+//! an interrupted one resumes from its newest checkpoint, and a run that fails or panics is
+//! reported without stopping the others. The summary is written as `sweep_summary.json`.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use serde::Serialize;
+
+use super::spec::SweepRun;
+use crate::error::Result;
+use crate::train::finish::{draw_learning_curve, finish, is_finished};
+use crate::train::Trainer;
+
+/// How the runs are run.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Where run directories go.
+    pub runs_dir: PathBuf,
+    /// Runs trained at once.
+    pub workers: usize,
+    /// Overrides every new run's total steps (quick trials); resumed runs keep their own.
+    pub steps: Option<u64>,
+    /// Overrides every new run's worker threads.
+    pub threads: Option<usize>,
+    /// Cache directory for workspaces and collision models.
+    pub cache_dir: Option<PathBuf>,
+    /// Progress bars on the terminal.
+    pub progress: bool,
+}
+
+/// How one run ended in this call.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "status", rename_all = "lowercase")]
+pub enum RunStatus {
+    /// It had finished before this call.
+    Skipped,
+    /// It trained to the end and was evaluated in this call.
+    Finished {
+        /// The iteration it resumed from, if it had checkpoints.
+        resumed_from: Option<u32>,
+        /// Wall time of this call's training (s).
+        wall_s: f64,
+    },
+    /// It failed; the error says why.
+    Failed {
+        /// The error or panic message.
+        error: String,
+    },
+}
+
+/// One run's line of the summary.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunReport {
+    /// Run name.
+    pub name: String,
+    /// Its run directory.
+    pub dir: PathBuf,
+    /// How it ended.
+    #[serde(flatten)]
+    pub status: RunStatus,
+}
+
+fn run_one(run: &SweepRun, o: &RunOptions, bar: &ProgressBar) -> Result<RunStatus> {
+    let dir = o.runs_dir.join(&run.config.name);
+    if is_finished(&dir) {
+        return Ok(RunStatus::Skipped);
+    }
+    let resumable = dir.join("checkpoints/latest").exists();
+    let mut t = if resumable {
+        Trainer::resume(&dir, o.cache_dir.as_ref())?
+    } else {
+        let mut cfg = run.config.clone();
+        if o.steps.is_some() {
+            cfg.total_steps = o.steps;
+        }
+        if let Some(t) = o.threads {
+            cfg.threads = t;
+        }
+        Trainer::create(cfg, &o.runs_dir, o.cache_dir.as_ref())?
+    };
+    let resumed_from = resumable.then_some(t.state.iteration);
+    let outcome = t.run_with_bar(None, bar)?;
+    draw_learning_curve(&t)?;
+    bar.set_message(format!("{}: final evaluation", run.config.name));
+    finish(&t)?;
+    Ok(RunStatus::Finished { resumed_from, wall_s: outcome.wall_s })
+}
+
+fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
+    p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default()
+}
+
+/// Runs `runs` with `o.workers` workers; returns one report per run, in `runs` order.
+pub fn run_sweep(runs: &[&SweepRun], o: &RunOptions) -> Vec<RunReport> {
+    let multi = if o.progress { MultiProgress::new() } else { MultiProgress::with_draw_target(indicatif::ProgressDrawTarget::hidden()) };
+    let overall = multi.add(ProgressBar::new(runs.len() as u64));
+    overall.set_style(
+        ProgressStyle::with_template("runs {pos}/{len} {bar:20} {msg}").unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let next = AtomicUsize::new(0);
+    let reports: Mutex<Vec<Option<RunReport>>> = Mutex::new(vec![None; runs.len()]);
+    std::thread::scope(|s| {
+        for _ in 0..o.workers.max(1).min(runs.len().max(1)) {
+            s.spawn(|| {
+                let bar = multi.add(ProgressBar::new(1));
+                bar.set_style(
+                    ProgressStyle::with_template("  {prefix:28} {bar:30} {pos}/{len} steps  {msg}")
+                        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+                );
+                loop {
+                    let i = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(run) = runs.get(i) else { break };
+                    bar.set_prefix(run.config.name.clone());
+                    bar.set_position(0);
+                    bar.set_message("");
+                    let status = match catch_unwind(AssertUnwindSafe(|| run_one(run, o, &bar))) {
+                        Ok(Ok(s)) => s,
+                        Ok(Err(e)) => RunStatus::Failed { error: e.to_string() },
+                        Err(p) => RunStatus::Failed { error: format!("panicked: {}", panic_message(p)) },
+                    };
+                    let line = match &status {
+                        RunStatus::Skipped => format!("{}: finished before, skipped", run.config.name),
+                        RunStatus::Finished { resumed_from: Some(k), wall_s } => {
+                            format!("{}: finished (resumed at iteration {k}) in {wall_s:.0} s", run.config.name)
+                        }
+                        RunStatus::Finished { wall_s, .. } => format!("{}: finished in {wall_s:.0} s", run.config.name),
+                        RunStatus::Failed { error } => format!("{}: FAILED: {error}", run.config.name),
+                    };
+                    let _ = multi.println(&line);
+                    if !o.progress {
+                        eprintln!("{line}");
+                    }
+                    overall.inc(1);
+                    let dir = o.runs_dir.join(&run.config.name);
+                    reports.lock().expect("no worker panics while holding the lock")[i] =
+                        Some(RunReport { name: run.config.name.clone(), dir, status });
+                }
+                bar.finish_and_clear();
+            });
+        }
+    });
+    overall.finish_and_clear();
+    reports.into_inner().expect("workers have ended").into_iter().map(|r| r.expect("every run reported")).collect()
+}
+
+/// Writes the summary of `reports` to `runs_dir/sweep_summary.json`.
+pub fn write_summary(runs_dir: &Path, reports: &[RunReport]) -> Result<PathBuf> {
+    let path = runs_dir.join("sweep_summary.json");
+    crate::io::json::write_json(&path, &reports)?;
+    Ok(path)
+}

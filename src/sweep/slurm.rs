@@ -1,0 +1,107 @@
+//! Slurm: an sbatch job-array script with one array task per run, each running
+//! `reachrl sweep run --shard` on its own run, and the shard a task takes.
+
+use std::path::Path;
+
+use crate::error::{Error, Result};
+
+/// Resources and limits of each array task.
+#[derive(Clone, Debug)]
+pub struct SlurmOptions {
+    /// `--cpus-per-task`.
+    pub cpus: u32,
+    /// `--mem`, e.g. `4G`.
+    pub mem: String,
+    /// `--time`, e.g. `02:00:00`.
+    pub time: String,
+    /// `--partition`, if any.
+    pub partition: Option<String>,
+    /// At most this many tasks at once (`--array=...%N`), if any.
+    pub max_parallel: Option<u32>,
+}
+
+/// Shard `i` of `n`: runs at positions i, i + n, i + 2n, …
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// This shard (0-based).
+    pub index: usize,
+    /// Shards in all.
+    pub count: usize,
+}
+
+impl Shard {
+    /// Parses `i/n` (0 ≤ i < n).
+    pub fn parse(text: &str) -> Result<Self> {
+        let bad = || Error::InvalidValue {
+            what: "--shard".into(),
+            value: text.to_owned(),
+            valid: "i/n with 0 <= i < n, e.g. 3/48".into(),
+        };
+        let (i, n) = text.split_once('/').ok_or_else(bad)?;
+        let (index, count): (usize, usize) = (i.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// The shard Slurm's array variables name, when they are set.
+    pub fn from_slurm_env() -> Result<Option<Self>> {
+        match (std::env::var("SLURM_ARRAY_TASK_ID"), std::env::var("SLURM_ARRAY_TASK_COUNT")) {
+            (Ok(i), Ok(n)) => Shard::parse(&format!("{i}/{n}")).map(Some),
+            _ => Ok(None),
+        }
+    }
+
+    /// Whether the run at `position` belongs to this shard.
+    pub fn takes(&self, position: usize) -> bool {
+        position % self.count == self.index
+    }
+}
+
+/// The job-array script: `runs` tasks, each `exe sweep run --sweep ... --shard $ID/runs`.
+pub fn script(exe: &Path, sweep: &Path, runs_dir: &Path, runs: usize, extra: &[String], o: &SlurmOptions) -> String {
+    let q = |p: &Path| format!("'{}'", p.display().to_string().replace('\'', r"'\''"));
+    let mut s = String::from("#!/bin/bash\n");
+    let name = sweep.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "sweep".into());
+    s += &format!("#SBATCH --job-name=reachrl-{name}\n");
+    let limit = o.max_parallel.map(|m| format!("%{m}")).unwrap_or_default();
+    s += &format!("#SBATCH --array=0-{}{limit}\n", runs.saturating_sub(1));
+    s += &format!("#SBATCH --cpus-per-task={}\n#SBATCH --mem={}\n#SBATCH --time={}\n", o.cpus, o.mem, o.time);
+    s += &format!("#SBATCH --output={}/slurm-%A_%a.out\n", runs_dir.display());
+    if let Some(p) = &o.partition {
+        s += &format!("#SBATCH --partition={p}\n");
+    }
+    s += "# One array task per run: reachrl takes shard $SLURM_ARRAY_TASK_ID of $SLURM_ARRAY_TASK_COUNT.\n";
+    s += "set -euo pipefail\n";
+    s += &format!(
+        "exec {} sweep run --sweep {} --runs-dir {} --workers 1 --threads \"${{SLURM_CPUS_PER_TASK:-{}}}\"{}\n",
+        q(exe),
+        q(sweep),
+        q(runs_dir),
+        o.cpus,
+        extra.iter().map(|a| format!(" '{}'", a.replace('\'', r"'\''"))).collect::<String>()
+    );
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_partition_the_runs() {
+        let s = Shard::parse("1/3").unwrap();
+        assert_eq!((0..7).filter(|&p| s.takes(p)).collect::<Vec<_>>(), [1, 4]);
+        assert!(Shard::parse("3/3").is_err() && Shard::parse("x/2").is_err() && Shard::parse("0/0").is_err());
+    }
+
+    #[test]
+    fn script_has_one_task_per_run() {
+        let o = SlurmOptions { cpus: 2, mem: "4G".into(), time: "01:00:00".into(), partition: None, max_parallel: Some(8) };
+        let s = script(Path::new("/bin/reachrl"), Path::new("/x/sweep.toml"), Path::new("/x/runs"), 48, &["--steps".into(), "1000".into()], &o);
+        assert!(s.contains("#SBATCH --array=0-47%8\n"), "{s}");
+        assert!(s.contains("exec '/bin/reachrl' sweep run --sweep '/x/sweep.toml' --runs-dir '/x/runs'"), "{s}");
+        assert!(s.contains(" '--steps' '1000'"), "{s}");
+    }
+}

@@ -1,0 +1,59 @@
+//! What a run does once its steps are done, and what marks it done: the learning-curve figure
+//! from `metrics.csv` and the final evaluation, written as `eval.json` (its presence is what
+//! marks a run finished for `reachrl sweep`).
+
+use std::path::{Path, PathBuf};
+
+use super::runner::{FinalEval, Trainer};
+use crate::error::{Error, Result};
+use crate::report::curve::{plot_panels, Panel};
+
+/// The final evaluation's file in a run directory.
+pub const EVAL_FILE: &str = "eval.json";
+
+/// Whether the run in `run_dir` has finished (its final evaluation is written).
+pub fn is_finished(run_dir: &Path) -> bool {
+    run_dir.join(EVAL_FILE).is_file()
+}
+
+/// One parsed row of `metrics.csv`: env steps, episode return, SR@5cm, final distance (cm).
+pub type CurvePoint = [f64; 4];
+
+/// Reads the curve columns of a run's `metrics.csv` (NaN where a value is missing).
+pub fn curve_points(path: &Path) -> Result<Vec<CurvePoint>> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::reading(path, e))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name);
+    let cols = [col("env_steps"), col("episode_return"), col("success_5cm"), col("final_distance_cm")];
+    Ok(lines
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect();
+            let get = |c: Option<usize>| c.and_then(|i| v.get(i).copied()).unwrap_or(f64::NAN);
+            [get(cols[0]), get(cols[1]), get(cols[2]), get(cols[3])]
+        })
+        .collect())
+}
+
+/// Draws `learning_curve.{png,svg}` in the run directory; returns the PNG's path.
+pub fn draw_learning_curve(t: &Trainer) -> Result<PathBuf> {
+    let pts = curve_points(t.metrics_path())?;
+    let series =
+        |k: usize| vec![(format!("agent {}", u8::from(t.cfg.agent)), pts.iter().map(|p| (p[0] / 1e6, p[k])).collect())];
+    let panels = [
+        Panel { title: "episode return".into(), ylabel: "return".into(), series: series(1) },
+        Panel { title: "episodes ending within 5 cm".into(), ylabel: "share".into(), series: series(2) },
+        Panel { title: "final distance".into(), ylabel: "cm".into(), series: series(3) },
+    ];
+    let (png, svg) = (t.run_dir.join("learning_curve.png"), t.run_dir.join("learning_curve.svg"));
+    let title = format!("{} ({})", t.cfg.name, t.robot.chain.name);
+    plot_panels(&title, "environment steps (millions)", &panels, &png, &svg)?;
+    Ok(png)
+}
+
+/// Evaluates the finished run and writes `eval.json`.
+pub fn finish(t: &Trainer) -> Result<FinalEval> {
+    let e = t.final_eval()?;
+    crate::io::json::write_json(&t.run_dir.join(EVAL_FILE), &e)?;
+    Ok(e)
+}
