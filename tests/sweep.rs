@@ -1,0 +1,194 @@
+//! Sweeps: the 48-run thesis sweep expands as SPEC §4 says; a sweep killed mid-way and run again
+//! finishes every run with none lost or repeated from zero; a failing run does not stop the
+//! others; and, where Slurm is up, a sweep goes through `sbatch` and comes back complete.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+use reachrl::sweep::Sweep;
+
+const EXE: &str = env!("CARGO_BIN_EXE_reachrl");
+
+#[test]
+fn thesis_sweep_has_the_48_runs() {
+    let sweep = Sweep::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/sweep.toml")).unwrap();
+    assert_eq!(sweep.runs.len(), 48);
+    let names: Vec<&str> = sweep.runs.iter().map(|r| r.config.name.as_str()).collect();
+    assert_eq!(names[0], "panda-reach-a1");
+    assert_eq!(names[31], "ur5-pose-a4");
+    assert_eq!(names[32], "panda-reach-a3-coll");
+    assert_eq!(names[47], "ur5-pose-a4-coll");
+    assert_eq!(sweep.runs.iter().filter(|r| r.config.collisions).count(), 16);
+    let hybrid = sweep.runs.iter().filter(|r| r.config.agent.hybrid()).count();
+    assert_eq!(hybrid, 32);
+    assert!(sweep.runs.iter().all(|r| r.config.total_steps() == if r.config.agent.hybrid() { 18_000_000 } else { 33_000_000 }));
+    assert_eq!(sweep.select(Some("*-coll")).len(), 16);
+    assert_eq!(sweep.select(Some("jaco6-pose")).len(), 6);
+}
+
+/// A 4-run sweep of short planar-arm trainings (a checkpoint every iteration).
+fn tiny_sweep(dir: &Path, robots: &[&str], iterations: u32) -> PathBuf {
+    let planar = format!("{}/robots/planar2", env!("CARGO_MANIFEST_DIR"));
+    let robots: Vec<String> =
+        robots.iter().map(|r| format!("\"{}\"", if *r == "planar2" { planar.as_str() } else { r })).collect();
+    let text = format!(
+        r#"robots = [{}]
+tasks = ["reach", "pose"]
+[[groups]]
+agents = [1, 3]
+[base]
+threads = 1
+total_steps = {}
+[base.env]
+episode_len = 50
+[base.ppo]
+n_envs = 16
+n_steps = 50
+batch_size = 200
+epochs = 2
+[base.workspace]
+samples = 5000
+[base.checkpoint]
+every = 1
+keep = 2
+[base.eval]
+episodes = 50
+"#,
+        robots.join(", "),
+        16 * 50 * iterations
+    );
+    let path = dir.join("tiny.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn summary(runs: &Path) -> Vec<serde_json::Value> {
+    serde_json::from_str(&std::fs::read_to_string(runs.join("sweep_summary.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn killed_sweep_resumes_without_losing_or_repeating_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = tiny_sweep(dir.path(), &["planar2"], 40);
+    let runs = dir.path().join("runs");
+    let cache = dir.path().join("cache");
+    let cmd = || {
+        let mut c = Command::new(EXE);
+        c.args(["sweep", "run", "--quiet", "--sweep"]).arg(&sweep).arg("--runs-dir").arg(&runs).arg("--cache-dir").arg(&cache);
+        c
+    };
+    let names = ["planar2-reach-a1", "planar2-reach-a3", "planar2-pose-a1", "planar2-pose-a3"];
+    // Kill the sweep once the first run is done and the second has checkpoints but no result.
+    let mut child = cmd().stderr(std::process::Stdio::null()).spawn().unwrap();
+    let start = Instant::now();
+    loop {
+        let first_done = runs.join(names[0]).join("eval.json").is_file();
+        let second = runs.join(names[1]);
+        if first_done && second.join("checkpoints/latest").is_file() && !second.join("eval.json").is_file() {
+            break;
+        }
+        assert!(child.try_wait().unwrap().is_none(), "the sweep ended before it could be interrupted");
+        assert!(start.elapsed() < Duration::from_secs(300), "no progress");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let first_result = std::fs::read(runs.join(names[0]).join("eval.json")).unwrap();
+    let first_mtime = std::fs::metadata(runs.join(names[0]).join("eval.json")).unwrap().modified().unwrap();
+
+    let out = cmd().output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let s = summary(&runs);
+    let status = |n: &str| s.iter().find(|r| r["name"] == n).unwrap().clone();
+    assert_eq!(status(names[0])["status"], "skipped", "a finished run is not run again");
+    let resumed = status(names[1]);
+    assert_eq!(resumed["status"], "finished");
+    assert!(resumed["resumed_from"].as_u64().unwrap() >= 1, "resumed from its checkpoint: {resumed}");
+    for n in &names[2..] {
+        assert_eq!(status(n)["status"], "finished");
+    }
+    for n in names {
+        assert!(runs.join(n).join("eval.json").is_file(), "{n} has its result");
+        // One metrics row per iteration, 1..=40, none repeated.
+        let csv = std::fs::read_to_string(runs.join(n).join("metrics.csv")).unwrap();
+        let iters: Vec<u32> = csv.lines().skip(1).map(|l| l.split(',').next().unwrap().parse().unwrap()).collect();
+        assert_eq!(iters, (1..=40).collect::<Vec<_>>(), "{n}");
+    }
+    assert_eq!(std::fs::read(runs.join(names[0]).join("eval.json")).unwrap(), first_result);
+    assert_eq!(std::fs::metadata(runs.join(names[0]).join("eval.json")).unwrap().modified().unwrap(), first_mtime);
+}
+
+#[test]
+fn a_failing_run_does_not_stop_the_others() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = tiny_sweep(dir.path(), &["planar2", "no_such_robot"], 2);
+    let runs = dir.path().join("runs");
+    let out = Command::new(EXE)
+        .args(["sweep", "run", "--quiet", "--only", "reach", "--sweep"])
+        .arg(&sweep)
+        .arg("--runs-dir")
+        .arg(&runs)
+        .arg("--cache-dir")
+        .arg(dir.path().join("cache"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("2 of 4 runs failed") && err.contains("no_such_robot-reach-a1"), "{err}");
+    let s = summary(&runs);
+    assert_eq!(s.len(), 4);
+    for r in &s {
+        let name = r["name"].as_str().unwrap();
+        if name.starts_with("planar2") {
+            assert_eq!(r["status"], "finished", "{r}");
+        } else {
+            assert_eq!(r["status"], "failed");
+            let e = r["error"].as_str().unwrap();
+            assert!(e.contains("unknown robot") && e.contains("no_such_robot"), "{r}");
+        }
+    }
+}
+
+/// With Slurm up (`sbatch` on the PATH and a responding controller), the tiny sweep goes through
+/// a job array; `REACHRL_REQUIRE_SLURM=1` (set by `.ci/run`) turns a missing Slurm into a failure.
+#[test]
+fn sweep_runs_as_a_slurm_job_array() {
+    let up = Command::new("sinfo").arg("-h").output().map(|o| o.status.success()).unwrap_or(false);
+    if !up {
+        assert!(std::env::var("REACHRL_REQUIRE_SLURM").is_err(), "Slurm is required here but `sinfo` fails");
+        eprintln!("skipping: no Slurm controller answers `sinfo`");
+        return;
+    }
+    let dir = tempfile::tempdir_in(std::env::var("REACHRL_SLURM_TMP").unwrap_or_else(|_| "/tmp".into())).unwrap();
+    let sweep = tiny_sweep(dir.path(), &["planar2"], 3);
+    let runs = dir.path().join("runs");
+    let script = dir.path().join("tiny.sbatch");
+    let out = Command::new(EXE)
+        .args(["sweep", "slurm", "--cpus", "1", "--mem", "1G", "--time", "00:10:00", "--sweep"])
+        .arg(&sweep)
+        .arg("--runs-dir")
+        .arg(&runs)
+        .arg("--out")
+        .arg(&script)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&script).unwrap();
+    assert!(text.contains("#SBATCH --array=0-3\n"), "{text}");
+    let out = Command::new("sbatch").arg("--wait").arg(&script).output().unwrap();
+    let logs: String = std::fs::read_dir(&runs)
+        .map(|d| {
+            d.filter_map(|e| e.ok())
+                .filter(|e| e.file_name().to_string_lossy().starts_with("slurm-"))
+                .map(|e| std::fs::read_to_string(e.path()).unwrap_or_default())
+                .collect()
+        })
+        .unwrap_or_default();
+    assert!(out.status.success(), "sbatch: {}{}\n{logs}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    for n in ["planar2-reach-a1", "planar2-reach-a3", "planar2-pose-a1", "planar2-pose-a3"] {
+        assert!(runs.join(n).join("eval.json").is_file(), "{n}: no result\n{logs}");
+    }
+    let shards = std::fs::read_dir(&runs).unwrap().filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().starts_with("sweep_summary.shard")).count();
+    assert_eq!(shards, 4, "one array task per run");
+}
