@@ -22,7 +22,10 @@ fn thesis_sweep_has_the_48_runs() {
     assert_eq!(sweep.runs.iter().filter(|r| r.config.collisions).count(), 16);
     let hybrid = sweep.runs.iter().filter(|r| r.config.agent.hybrid()).count();
     assert_eq!(hybrid, 32);
-    assert!(sweep.runs.iter().all(|r| r.config.total_steps() == if r.config.agent.hybrid() { 18_000_000 } else { 33_000_000 }));
+    assert!(sweep
+        .runs
+        .iter()
+        .all(|r| r.config.total_steps() == if r.config.agent.hybrid() { 18_000_000 } else { 33_000_000 }));
     assert_eq!(sweep.select(Some("*-coll")).len(), 16);
     assert_eq!(sweep.select(Some("jaco6-pose")).len(), 6);
 }
@@ -75,7 +78,12 @@ fn killed_sweep_resumes_without_losing_or_repeating_runs() {
     let cache = dir.path().join("cache");
     let cmd = || {
         let mut c = Command::new(EXE);
-        c.args(["sweep", "run", "--quiet", "--sweep"]).arg(&sweep).arg("--runs-dir").arg(&runs).arg("--cache-dir").arg(&cache);
+        c.args(["sweep", "run", "--quiet", "--sweep"])
+            .arg(&sweep)
+            .arg("--runs-dir")
+            .arg(&runs)
+            .arg("--cache-dir")
+            .arg(&cache);
         c
     };
     let names = ["planar2-reach-a1", "planar2-reach-a3", "planar2-pose-a1", "planar2-pose-a3"];
@@ -185,10 +193,62 @@ fn sweep_runs_as_a_slurm_job_array() {
                 .collect()
         })
         .unwrap_or_default();
-    assert!(out.status.success(), "sbatch: {}{}\n{logs}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "sbatch: {}{}\n{logs}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
     for n in ["planar2-reach-a1", "planar2-reach-a3", "planar2-pose-a1", "planar2-pose-a3"] {
         assert!(runs.join(n).join("eval.json").is_file(), "{n}: no result\n{logs}");
     }
-    let shards = std::fs::read_dir(&runs).unwrap().filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().starts_with("sweep_summary.shard")).count();
+    let shards = std::fs::read_dir(&runs)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().starts_with("sweep_summary.shard"))
+        .count();
     assert_eq!(shards, 4, "one array task per run");
+}
+
+#[test]
+fn report_rebuilds_the_tables_and_marks_missing_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = tiny_sweep(dir.path(), &["planar2"], 2);
+    let runs = dir.path().join("runs");
+    let cache = dir.path().join("cache");
+    let run = |args: &[&str]| {
+        let out = Command::new(EXE)
+            .args(args)
+            .arg("--sweep")
+            .arg(&sweep)
+            .arg("--runs-dir")
+            .arg(&runs)
+            .arg("--cache-dir")
+            .arg(&cache)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    };
+    run(&["sweep", "run", "--quiet", "--only", "reach-a3"]);
+    run(&["report"]);
+    let out = runs.join("report");
+    let md = std::fs::read_to_string(out.join("tables.md")).unwrap();
+    // Table 7.1 with the Pseudo row evaluated, agent 3 (and 3/Sw) from its run, agent 1 missing.
+    let row = |agent: &str| {
+        md.lines()
+            .find(|l| l.split('|').nth(2).map(str::trim) == Some(agent))
+            .unwrap_or_else(|| panic!("{agent}: {md}"))
+            .to_owned()
+    };
+    assert!(!row("Pseudo").contains("missing"));
+    assert!(!row("3").contains("missing") && !row("3/Sw").contains("missing"), "{md}");
+    assert!(row("1").contains("missing"), "{md}");
+    let csv = std::fs::read_to_string(out.join("table_7_1.csv")).unwrap();
+    assert!(csv.lines().any(|l| l.starts_with("7.1,planar2,1,MAE (cm),missing,")), "{csv}");
+    let a3 = csv.lines().find(|l| l.starts_with("7.1,planar2,3,SR@5cm,")).unwrap();
+    let v: f64 = a3.split(',').nth(4).unwrap().parse().unwrap();
+    assert!((0.0..=1.0).contains(&v));
+    for f in ["fig_7_1.png", "fig_7_1.svg", "fig_7_2.png", "planar2_regions.png", "table_7_2.csv", "tables.json"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    assert!(!out.join("fig_7_3.png").exists(), "no collision-aware runs in this sweep");
 }

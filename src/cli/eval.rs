@@ -1,17 +1,16 @@
 //! `reachrl eval`: an agent on the fixed test episodes, beside the thesis's rows.
 
 use std::path::PathBuf;
-use std::sync::Arc;
 
 use serde::Serialize;
 
 use super::common::{maybe_json, robots, WorkspaceArgs};
-use crate::backend::{make_backend, BackendKind};
-use crate::collision::CollisionModel;
-use crate::env::{Control, EnvParams, Task};
+use crate::backend::BackendKind;
+use crate::env::{EnvParams, Task};
 use crate::error::{Error, Result};
 use crate::eval::episodes::N_TEST_EPISODES;
-use crate::eval::{evaluate, test_episodes, Metrics};
+use crate::eval::pinv::{evaluate_pinv, PinvSetup};
+use crate::eval::Metrics;
 use crate::report::eval_table::{eval_table, EvalRow};
 use crate::thesis::{thesis_row, thesis_row_collisions};
 use crate::train::Trainer;
@@ -105,32 +104,28 @@ pub fn run(a: Args) -> Result<()> {
     let pose = a.task == Task::Pose;
     let mut rows = Vec::new();
     let mut out = Vec::new();
+    let setup = PinvSetup {
+        task: a.task,
+        collisions: a.collisions,
+        damping: a.damping,
+        gain: a.gain,
+        episodes: a.episodes,
+        backend: a.backend,
+        threads: a.threads,
+    };
     for robot in robots(&a.robot)? {
-        let collision = match a.collisions {
-            true => Some(Arc::new(CollisionModel::for_robot(&robot, &a.ws.cache())?.spheres)),
-            false => None,
-        };
-        let (ws, _, _) = a.ws.load(&robot, collision.as_deref())?;
+        let r = evaluate_pinv(&robot, &a.ws.spec(&robot), &a.ws.cache(), &setup)?;
+        eprintln!("{}: {}", robot.chain.name, r.device);
         if a.collisions {
-            let r = ws.rejected;
             eprintln!(
                 "{}: {} of {} sampled joint vectors rejected as self-colliding ({:.1}%)",
                 robot.chain.name,
-                r.collision,
-                r.drawn,
-                100.0 * r.collision as f64 / r.drawn.max(1) as f64
+                r.rejected.collision,
+                r.rejected.drawn,
+                100.0 * r.rejected.collision as f64 / r.rejected.drawn.max(1) as f64
             );
         }
-        let ws = Arc::new(ws);
-        let mut params = EnvParams::new(a.task, Control::Pinv);
-        params.damping = a.damping;
-        params.gain = a.gain;
-        params.collisions = a.collisions;
-        let (starts, targets) = test_episodes(&ws, a.episodes);
-        let (mut env, device) = make_backend(a.backend, &robot.chain, params, ws, collision, a.episodes, 0, a.threads)?;
-        eprintln!("{}: {device}", robot.chain.name);
-        let f = evaluate(env.as_mut(), &starts, &targets, params.episode_len, |_, _| {});
-        let m = Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, pose, params.collisions);
+        let (m, params) = (r.metrics, r.params);
         let name = robot.chain.name.clone();
         let th =
             if a.collisions { thesis_row_collisions(&name, pose, 5, false) } else { thesis_row(&name, pose, 5, false) };

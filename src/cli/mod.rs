@@ -6,6 +6,7 @@ mod common;
 mod eval;
 mod fk;
 mod ik;
+mod report;
 mod robot;
 mod sweep;
 mod train;
@@ -42,6 +43,8 @@ enum Command {
     Ik(ik::Args),
     /// Sweeps of many training runs: list, run here (worker pool, resume), or write a Slurm array job.
     Sweep(sweep::Args),
+    /// Rebuild the thesis's result tables and learning curves from a sweep's runs.
+    Report(report::Args),
     /// Measure kinematics and environment-step throughput.
     Bench(bench::Args),
 }
@@ -58,6 +61,7 @@ impl Cli {
             Command::Collision(a) => collision::run(a),
             Command::Ik(a) => ik::run(a),
             Command::Sweep(a) => sweep::run(a),
+            Command::Report(a) => report::run(a),
             Command::Bench(a) => bench::run(a),
         }
     }

@@ -140,7 +140,13 @@ fn list(s: &Select) -> Result<()> {
     }
     print!("{}", t.markdown());
     let steps: u64 = runs.iter().map(|r| r.config.total_steps()).sum();
-    println!("{} of {} runs in {}; {:.0} M environment steps in all", runs.len(), sweep.runs.len(), sweep.path.display(), steps as f64 / 1e6);
+    println!(
+        "{} of {} runs in {}; {:.0} M environment steps in all",
+        runs.len(),
+        sweep.runs.len(),
+        sweep.path.display(),
+        steps as f64 / 1e6
+    );
     Ok(())
 }
 
@@ -150,7 +156,8 @@ fn run_runs(a: RunArgs) -> Result<()> {
         Some(text) => Some(Shard::parse(text)?),
         None => Shard::from_slurm_env()?,
     };
-    let mine: Vec<&SweepRun> = runs.iter().enumerate().filter(|(i, _)| shard.is_none_or(|s| s.takes(*i))).map(|(_, r)| r).collect();
+    let mine: Vec<&SweepRun> =
+        runs.iter().enumerate().filter(|(i, _)| shard.is_none_or(|s| s.takes(*i))).map(|(_, r)| r).collect();
     let runs_dir = a.select.runs_dir(&a.runs_dir, &sweep);
     if a.workers == 0 || a.threads == Some(0) || a.steps == Some(0) {
         return Err(Error::InvalidValue {
@@ -187,7 +194,9 @@ fn run_runs(a: RunArgs) -> Result<()> {
     for r in &reports {
         let (status, detail) = match &r.status {
             RunStatus::Skipped => ("skipped", "finished before".to_owned()),
-            RunStatus::Finished { resumed_from: Some(k), wall_s } => ("finished", format!("resumed at iteration {k}; {wall_s:.0} s")),
+            RunStatus::Finished { resumed_from: Some(k), wall_s } => {
+                ("finished", format!("resumed at iteration {k}; {wall_s:.0} s"))
+            }
             RunStatus::Finished { wall_s, .. } => ("finished", format!("{wall_s:.0} s")),
             RunStatus::Failed { error } => ("FAILED", error.clone()),
         };
@@ -221,7 +230,8 @@ fn slurm(a: SlurmArgs) -> Result<()> {
         extra.extend(["--steps".to_owned(), s.to_string()]);
     }
     extra.push("--quiet".to_owned());
-    let o = SlurmOptions { cpus: a.cpus, mem: a.mem, time: a.time, partition: a.partition, max_parallel: a.max_parallel };
+    let o =
+        SlurmOptions { cpus: a.cpus, mem: a.mem, time: a.time, partition: a.partition, max_parallel: a.max_parallel };
     let text = script(&exe, &absolute(&a.select.sweep)?, &runs_dir, runs.len(), &extra, &o);
     crate::io::write_atomic(&a.out, text.as_bytes())?;
     println!("wrote {} ({} array tasks); submit with: sbatch {}", a.out.display(), runs.len(), a.out.display());

@@ -2,6 +2,7 @@
 
 pub mod episodes;
 pub mod metrics;
+pub mod pinv;
 pub mod policy;
 pub mod runner;
 

@@ -5,3 +5,4 @@ pub mod eval_table;
 pub mod font;
 pub mod palette;
 pub mod table;
+pub mod thesis_tables;

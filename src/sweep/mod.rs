@@ -2,6 +2,7 @@
 //! them with skip-finished and resume ([`runner`]), and Slurm job-array scripts for running them
 //! on a cluster, one array task per run ([`slurm`]).
 
+pub mod report;
 pub mod runner;
 pub mod slurm;
 pub mod spec;

@@ -97,10 +97,15 @@ fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
 
 /// Runs `runs` with `o.workers` workers; returns one report per run, in `runs` order.
 pub fn run_sweep(runs: &[&SweepRun], o: &RunOptions) -> Vec<RunReport> {
-    let multi = if o.progress { MultiProgress::new() } else { MultiProgress::with_draw_target(indicatif::ProgressDrawTarget::hidden()) };
+    let multi = if o.progress {
+        MultiProgress::new()
+    } else {
+        MultiProgress::with_draw_target(indicatif::ProgressDrawTarget::hidden())
+    };
     let overall = multi.add(ProgressBar::new(runs.len() as u64));
     overall.set_style(
-        ProgressStyle::with_template("runs {pos}/{len} {bar:20} {msg}").unwrap_or_else(|_| ProgressStyle::default_bar()),
+        ProgressStyle::with_template("runs {pos}/{len} {bar:20} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let next = AtomicUsize::new(0);
     let reports: Mutex<Vec<Option<RunReport>>> = Mutex::new(vec![None; runs.len()]);

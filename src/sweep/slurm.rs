@@ -38,7 +38,8 @@ impl Shard {
             valid: "i/n with 0 <= i < n, e.g. 3/48".into(),
         };
         let (i, n) = text.split_once('/').ok_or_else(bad)?;
-        let (index, count): (usize, usize) = (i.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+        let (index, count): (usize, usize) =
+            (i.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
         if count == 0 || index >= count {
             return Err(bad());
         }
@@ -98,8 +99,16 @@ mod tests {
 
     #[test]
     fn script_has_one_task_per_run() {
-        let o = SlurmOptions { cpus: 2, mem: "4G".into(), time: "01:00:00".into(), partition: None, max_parallel: Some(8) };
-        let s = script(Path::new("/bin/reachrl"), Path::new("/x/sweep.toml"), Path::new("/x/runs"), 48, &["--steps".into(), "1000".into()], &o);
+        let o =
+            SlurmOptions { cpus: 2, mem: "4G".into(), time: "01:00:00".into(), partition: None, max_parallel: Some(8) };
+        let s = script(
+            Path::new("/bin/reachrl"),
+            Path::new("/x/sweep.toml"),
+            Path::new("/x/runs"),
+            48,
+            &["--steps".into(), "1000".into()],
+            &o,
+        );
         assert!(s.contains("#SBATCH --array=0-47%8\n"), "{s}");
         assert!(s.contains("exec '/bin/reachrl' sweep run --sweep '/x/sweep.toml' --runs-dir '/x/runs'"), "{s}");
         assert!(s.contains(" '--steps' '1000'"), "{s}");

@@ -59,7 +59,7 @@ pub struct Sweep {
 const RESERVED: [&str; 5] = ["name", "robot", "task", "agent", "collisions"];
 
 /// The short name a robot gets in run names: a shipped name, or its directory's or file's stem.
-fn robot_label(robot: &str) -> String {
+pub fn robot_label(robot: &str) -> String {
     let p = Path::new(robot);
     let stem = if p.file_name().and_then(|f| f.to_str()) == Some("robot.toml") { p.parent() } else { Some(p) };
     stem.and_then(|s| s.file_stem()).map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| robot.to_owned())
@@ -74,7 +74,10 @@ impl Sweep {
         if let Some(k) = file.base.keys().find(|k| RESERVED.contains(&k.as_str())) {
             return Err(Error::Config {
                 path: path.to_owned(),
-                message: format!("key 'base.{k}': the sweep sets {} per run; remove it from [base]", RESERVED.join(", ")),
+                message: format!(
+                    "key 'base.{k}': the sweep sets {} per run; remove it from [base]",
+                    RESERVED.join(", ")
+                ),
             });
         }
         let dir = path.parent().unwrap_or(Path::new("."));
@@ -107,7 +110,10 @@ impl Sweep {
                         })?;
                         let config = TrainConfig::parse(&text, path).map_err(|e| Error::Config {
                             path: path.to_owned(),
-                            message: format!("run '{name}': {}", e.to_string().trim_start_matches(&format!("{}: ", path.display()))),
+                            message: format!(
+                                "run '{name}': {}",
+                                e.to_string().trim_start_matches(&format!("{}: ", path.display()))
+                            ),
                         })?;
                         runs.push(SweepRun { index: runs.len(), config });
                     }

@@ -9,5 +9,5 @@ pub mod sample;
 pub mod summary;
 
 pub use regions::RegionSpec;
-pub use sample::{Workspace, WorkspaceSpec};
+pub use sample::{Rejections, Workspace, WorkspaceSpec};
 pub use summary::WorkspaceSummary;

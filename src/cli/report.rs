@@ -1,0 +1,63 @@
+//! `reachrl report`: rebuilds the thesis's Tables 7.1–7.4 (markdown, CSV, JSON) and learning
+//! curves (Fig. 7.1–7.4, PNG and SVG) from a sweep's run directories, with Agent 5 evaluated
+//! on the same test episodes, plus the workspace figures.
+
+use std::path::PathBuf;
+
+use crate::backend::BackendKind;
+use crate::env::Task;
+use crate::error::Result;
+use crate::eval::pinv::PinvSetup;
+use crate::io::cache_dir::cache_dir;
+use crate::sweep::report::{write_report, ReportOptions};
+use crate::sweep::Sweep;
+
+/// Arguments of `reachrl report`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The sweep file whose runs the tables show.
+    #[arg(long, default_value = "configs/sweep.toml")]
+    sweep: PathBuf,
+    /// The sweep's run directories (default: runs/<sweep name>).
+    #[arg(long)]
+    runs_dir: Option<PathBuf>,
+    /// Output directory (default: <runs dir>/report).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Where Agent 5's environments run.
+    #[arg(long, value_enum, default_value = "cpu")]
+    backend: BackendKind,
+    /// Worker threads (CPU backend).
+    #[arg(long, default_value_t = 2)]
+    threads: usize,
+    /// Cache directory for workspaces and collision models.
+    #[arg(long)]
+    cache_dir: Option<PathBuf>,
+}
+
+/// Builds and writes the report, and prints the tables.
+pub fn run(a: Args) -> Result<()> {
+    let sweep = Sweep::load(&a.sweep)?;
+    let runs_dir = a.runs_dir.unwrap_or_else(|| PathBuf::from("runs").join(&sweep.name));
+    let out = a.out.unwrap_or_else(|| runs_dir.join("report"));
+    let o = ReportOptions {
+        runs_dir,
+        out,
+        cache: cache_dir(a.cache_dir.as_ref()),
+        pinv: PinvSetup {
+            task: Task::Reach,
+            collisions: false,
+            damping: 0.05,
+            gain: 1.0,
+            episodes: 1000,
+            backend: a.backend,
+            threads: a.threads,
+        },
+    };
+    let (tables, files) = write_report(&sweep, &o)?;
+    for t in &tables {
+        println!("{}", t.markdown());
+    }
+    println!("wrote {} and {} more files in {}", files.markdown.display(), files.others.len(), o.out.display());
+    Ok(())
+}

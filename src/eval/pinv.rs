@@ -1,0 +1,67 @@
+//! Agent 5 — the raw damped-least-squares pseudo-inverse — on a robot's fixed test episodes,
+//! with or without self-collisions: the evaluation `reachrl eval --agent pinv` and
+//! `reachrl report` run.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use super::{evaluate, test_episodes, Metrics};
+use crate::backend::{make_backend, BackendKind};
+use crate::collision::CollisionModel;
+use crate::env::{Control, EnvParams, Task};
+use crate::error::Result;
+use crate::robot::Robot;
+use crate::workspace::cache::load_or_sample;
+use crate::workspace::{Rejections, WorkspaceSpec};
+
+/// What the evaluation runs on.
+#[derive(Clone, Debug)]
+pub struct PinvSetup {
+    /// Reach or pose.
+    pub task: Task,
+    /// Collision-aware episodes.
+    pub collisions: bool,
+    /// DLS damping k and gain K (1/s).
+    pub damping: f32,
+    /// Task-space gain.
+    pub gain: f32,
+    /// Test episodes (≤ 1000).
+    pub episodes: usize,
+    /// Where the environments run, on how many threads.
+    pub backend: BackendKind,
+    /// CPU threads.
+    pub threads: usize,
+}
+
+/// The result: the metrics, the params used, the workspace's rejection counts and the device.
+pub struct PinvResult {
+    /// Metrics of SPEC §6.
+    pub metrics: Metrics,
+    /// The environment parameters.
+    pub params: EnvParams,
+    /// Workspace draw counts (collision rejections with collisions on).
+    pub rejected: Rejections,
+    /// The device description.
+    pub device: String,
+}
+
+/// Runs Agent 5 for `robot` on the workspace `spec` (cached under `cache`).
+pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &PinvSetup) -> Result<PinvResult> {
+    let collision = match s.collisions {
+        true => Some(Arc::new(CollisionModel::for_robot(robot, cache)?.spheres)),
+        false => None,
+    };
+    let (ws, _, _) = load_or_sample(&robot.chain, spec, collision.as_deref(), cache)?;
+    let rejected = ws.rejected;
+    let ws = Arc::new(ws);
+    let mut params = EnvParams::new(s.task, Control::Pinv);
+    params.damping = s.damping;
+    params.gain = s.gain;
+    params.collisions = s.collisions;
+    let (starts, targets) = test_episodes(&ws, s.episodes);
+    let (mut env, device) = make_backend(s.backend, &robot.chain, params, ws, collision, s.episodes, 0, s.threads)?;
+    let f = evaluate(env.as_mut(), &starts, &targets, params.episode_len, |_, _| {});
+    let metrics =
+        Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, s.task == Task::Pose, s.collisions);
+    Ok(PinvResult { metrics, params, rejected, device })
+}

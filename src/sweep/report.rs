@@ -1,0 +1,213 @@
+//! `reachrl report`: the thesis's Tables 7.1–7.4 and learning-curve figures 7.1–7.4 rebuilt from
+//! a sweep's run directories, with Agent 5 evaluated here and the workspace figures drawn.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use super::spec::{robot_label, Sweep};
+use crate::env::Task;
+use crate::error::{Error, Result};
+use crate::eval::pinv::{evaluate_pinv, PinvSetup};
+use crate::eval::Metrics;
+use crate::report::curve::{plot_panels, Panel};
+use crate::report::thesis_tables::{agent_rows, ResultTable, Row, TABLES};
+use crate::robot::load_robot;
+use crate::thesis::{thesis_row, thesis_row_collisions};
+use crate::train::finish::{curve_points, EVAL_FILE};
+use crate::train::FinalEval;
+use crate::workspace::cache::load_or_sample;
+use crate::workspace::plot::plot_regions;
+use crate::workspace::WorkspaceSpec;
+
+/// What the report is built from and where it goes.
+#[derive(Clone, Debug)]
+pub struct ReportOptions {
+    /// The sweep's run directories.
+    pub runs_dir: PathBuf,
+    /// Output directory.
+    pub out: PathBuf,
+    /// Cache directory.
+    pub cache: PathBuf,
+    /// Agent 5 setup (damping, gain, backend, threads; task, collisions and episodes are set
+    /// per table from the runs).
+    pub pinv: PinvSetup,
+}
+
+/// The files written.
+#[derive(Clone, Debug, Default)]
+pub struct ReportFiles {
+    /// Markdown with all tables.
+    pub markdown: PathBuf,
+    /// Every other file (CSV tables, figures).
+    pub others: Vec<PathBuf>,
+}
+
+/// (robot label, pose, agent, collisions) → run name.
+fn run_names(sweep: &Sweep) -> BTreeMap<(String, bool, u8, bool), (String, String)> {
+    sweep
+        .runs
+        .iter()
+        .map(|r| {
+            let c = &r.config;
+            (
+                (robot_label(&c.robot), c.task == Task::Pose, u8::from(c.agent), c.collisions),
+                (c.name.clone(), c.robot.clone()),
+            )
+        })
+        .collect()
+}
+
+fn read_eval(dir: &Path) -> Option<FinalEval> {
+    serde_json::from_str(&std::fs::read_to_string(dir.join(EVAL_FILE)).ok()?).ok()
+}
+
+/// Builds the tables of the sweep; robots and which tables come from the sweep's runs.
+pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>> {
+    let names = run_names(sweep);
+    // Each robot with the first of its runs' configs: Agent 5 uses that run's workspace and
+    // number of test episodes, so it meets the trained agents on the same episodes.
+    let mut robots: Vec<(String, &crate::config::TrainConfig)> = Vec::new();
+    for r in &sweep.runs {
+        let label = robot_label(&r.config.robot);
+        if !robots.iter().any(|(l, _)| *l == label) {
+            robots.push((label, &r.config));
+        }
+    }
+    let mut tables = Vec::new();
+    for (id, pose, collisions) in TABLES {
+        if !names.keys().any(|k| k.1 == pose && k.3 == collisions) {
+            continue;
+        }
+        let mut rows = Vec::new();
+        for (label, cfg) in &robots {
+            let thesis = |agent: u8, sw: bool| {
+                if collisions {
+                    thesis_row_collisions(label, pose, agent, sw)
+                } else {
+                    thesis_row(label, pose, agent, sw)
+                }
+            };
+            // Agent 5, evaluated now on the same test episodes.
+            let robot = load_robot(&cfg.robot)?;
+            let spec = WorkspaceSpec::for_robot(&robot.config, cfg.workspace.samples, cfg.workspace.seed);
+            let task = if pose { Task::Pose } else { Task::Reach };
+            let setup = PinvSetup { task, collisions, episodes: cfg.eval.episodes, ..o.pinv.clone() };
+            let pinv = evaluate_pinv(&robot, &spec, &o.cache, &setup)?;
+            rows.push(Row {
+                robot: label.clone(),
+                agent: "Pseudo".into(),
+                metrics: Some(pinv.metrics),
+                source: format!("evaluated now ({})", pinv.device),
+                thesis: thesis(5, false),
+            });
+            for (agent_label, agent, sw) in agent_rows(collisions).into_iter().skip(1) {
+                let Some((name, _)) = names.get(&(label.clone(), pose, agent, collisions)) else {
+                    rows.push(Row {
+                        robot: label.clone(),
+                        agent: agent_label.into(),
+                        metrics: None,
+                        source: "not in the sweep".into(),
+                        thesis: thesis(agent, sw),
+                    });
+                    continue;
+                };
+                let dir = o.runs_dir.join(name);
+                let e = read_eval(&dir);
+                let metrics: Option<Metrics> = e.as_ref().and_then(|e| if sw { e.switching } else { Some(e.policy) });
+                let source = match &e {
+                    Some(e) => format!("{name} ({:.1} M steps)", e.env_steps as f64 / 1e6),
+                    None => format!("{name}: no {EVAL_FILE}"),
+                };
+                rows.push(Row {
+                    robot: label.clone(),
+                    agent: agent_label.into(),
+                    metrics,
+                    source,
+                    thesis: thesis(agent, sw),
+                });
+            }
+        }
+        tables.push(ResultTable { id: id.into(), pose, collisions, rows });
+    }
+    Ok(tables)
+}
+
+/// Learning curves: per table, one panel per robot, one curve (episode return) per agent.
+fn draw_curves(sweep: &Sweep, o: &ReportOptions, files: &mut ReportFiles) -> Result<()> {
+    let names = run_names(sweep);
+    for (id, pose, collisions) in TABLES {
+        let mut panels = Vec::new();
+        let mut robots: Vec<String> = Vec::new();
+        for k in names.keys().filter(|k| k.1 == pose && k.3 == collisions) {
+            if !robots.contains(&k.0) {
+                robots.push(k.0.clone());
+            }
+        }
+        if robots.is_empty() {
+            continue;
+        }
+        for robot in &robots {
+            let mut series = Vec::new();
+            let mut missing = Vec::new();
+            for agent in 1..=4u8 {
+                let Some((name, _)) = names.get(&(robot.clone(), pose, agent, collisions)) else { continue };
+                match curve_points(&o.runs_dir.join(name).join("metrics.csv")) {
+                    Ok(p) if !p.is_empty() => {
+                        series.push((format!("agent {agent}"), p.iter().map(|p| (p[0] / 1e6, p[1])).collect()))
+                    }
+                    _ => missing.push(agent.to_string()),
+                }
+            }
+            let title = match missing.is_empty() {
+                true => robot.clone(),
+                false => format!("{robot} (missing: agent {})", missing.join(", ")),
+            };
+            panels.push(Panel { title, ylabel: "episode return".into(), series });
+        }
+        let stem = o.out.join(format!("fig_{}", id.replace('.', "_")));
+        let (png, svg) = (stem.with_extension("png"), stem.with_extension("svg"));
+        let title = format!(
+            "Fig. {id}: learning curves, {} targets, self-collisions {}",
+            if pose { "full-pose" } else { "position" },
+            if collisions { "on" } else { "ignored" }
+        );
+        plot_panels(&title, "environment steps (millions)", &panels, &png, &svg)?;
+        files.others.extend([png, svg]);
+    }
+    Ok(())
+}
+
+/// Writes the tables (markdown and CSV), the curves and the workspace figures.
+pub fn write_report(sweep: &Sweep, o: &ReportOptions) -> Result<(Vec<ResultTable>, ReportFiles)> {
+    std::fs::create_dir_all(&o.out).map_err(|e| Error::writing(&o.out, e))?;
+    let tables = build_tables(sweep, o)?;
+    let mut files = ReportFiles { markdown: o.out.join("tables.md"), others: Vec::new() };
+    let mut md =
+        format!("# Results of sweep '{}' ({})\n\nEach cell: reachrl / thesis.\n\n", sweep.name, o.runs_dir.display());
+    for t in &tables {
+        md += &t.markdown();
+        md += "\n";
+        let csv = o.out.join(format!("table_{}.csv", t.id.replace('.', "_")));
+        crate::io::write_atomic(&csv, t.csv().as_bytes())?;
+        files.others.push(csv);
+    }
+    crate::io::write_atomic(&files.markdown, md.as_bytes())?;
+    crate::io::json::write_json(&o.out.join("tables.json"), &tables)?;
+    draw_curves(sweep, o, &mut files)?;
+    let mut drawn = Vec::new();
+    for r in &sweep.runs {
+        let label = robot_label(&r.config.robot);
+        if drawn.contains(&label) {
+            continue;
+        }
+        drawn.push(label.clone());
+        let robot = load_robot(&r.config.robot)?;
+        let spec = WorkspaceSpec::for_robot(&robot.config, r.config.workspace.samples, r.config.workspace.seed);
+        let (ws, _, _) = load_or_sample(&robot.chain, &spec, None, &o.cache)?;
+        let stem = o.out.join(format!("{label}_regions"));
+        let (png, svg) = (stem.with_extension("png"), stem.with_extension("svg"));
+        plot_regions(&label, &ws, &png, &svg)?;
+        files.others.extend([png, svg]);
+    }
+    Ok((tables, files))
+}
