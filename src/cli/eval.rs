@@ -64,6 +64,22 @@ pub struct Args {
     /// Also write the figures as JSON.
     #[arg(long)]
     json: Option<PathBuf>,
+    /// Record test episodes to this MCAP file for Foxglove (with `--robot all`, one file per
+    /// robot: `<stem>_<robot>.mcap`).
+    #[arg(long)]
+    mcap: Option<PathBuf>,
+    /// Episodes to record with --mcap.
+    #[arg(long, default_value_t = 5, requires = "mcap")]
+    mcap_episodes: usize,
+}
+
+/// The MCAP file for `robot` when `count` robots are evaluated.
+fn mcap_path(base: &std::path::Path, robot: &str, count: usize) -> PathBuf {
+    if count == 1 {
+        return base.to_owned();
+    }
+    let stem = base.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "episodes".into());
+    base.with_file_name(format!("{stem}_{robot}.mcap"))
 }
 
 #[derive(Serialize)]
@@ -104,7 +120,9 @@ pub fn run(a: Args) -> Result<()> {
     let pose = a.task == Task::Pose;
     let mut rows = Vec::new();
     let mut out = Vec::new();
-    let setup = PinvSetup {
+    let robots = robots(&a.robot)?;
+    let mut setup = PinvSetup {
+        record: None,
         task: a.task,
         collisions: a.collisions,
         damping: a.damping,
@@ -113,8 +131,12 @@ pub fn run(a: Args) -> Result<()> {
         backend: a.backend,
         threads: a.threads,
     };
-    for robot in robots(&a.robot)? {
-        let r = evaluate_pinv(&robot, &a.ws.spec(&robot), &a.ws.cache(), &setup)?;
+    for robot in &robots {
+        setup.record = a.mcap.as_ref().map(|m| (mcap_path(m, &robot.chain.name, robots.len()), a.mcap_episodes));
+        let r = evaluate_pinv(robot, &a.ws.spec(robot), &a.ws.cache(), &setup)?;
+        if let Some((path, k)) = &setup.record {
+            eprintln!("{}: recorded {k} episodes to {}", robot.chain.name, path.display());
+        }
         eprintln!("{}: {}", robot.chain.name, r.device);
         if a.collisions {
             eprintln!(
@@ -141,6 +163,10 @@ pub fn run(a: Args) -> Result<()> {
 fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
     let t = Trainer::open(dir, a.ws.cache_dir.as_ref())?;
     let e = t.final_eval_with(a.episodes, a.switching)?;
+    if let Some(path) = &a.mcap {
+        let (path, c) = t.record_episodes(a.mcap_episodes, a.switching, path)?;
+        eprintln!("recorded {} episodes ({} steps) to {}", c.episodes, c.steps, path.display());
+    }
     let pose = t.cfg.task == Task::Pose;
     let agent = u8::from(t.cfg.agent);
     let rows = e.rows(pose, agent);

@@ -6,6 +6,7 @@ mod common;
 mod eval;
 mod fk;
 mod ik;
+mod mcap;
 mod report;
 mod robot;
 mod sweep;
@@ -45,6 +46,8 @@ enum Command {
     Sweep(sweep::Args),
     /// Rebuild the thesis's result tables and learning curves from a sweep's runs.
     Report(report::Args),
+    /// Print the channels and message counts of an MCAP file.
+    Mcap(mcap::Args),
     /// Measure kinematics and environment-step throughput.
     Bench(bench::Args),
 }
@@ -62,6 +65,7 @@ impl Cli {
             Command::Ik(a) => ik::run(a),
             Command::Sweep(a) => sweep::run(a),
             Command::Report(a) => report::run(a),
+            Command::Mcap(a) => mcap::run(a),
             Command::Bench(a) => bench::run(a),
         }
     }

@@ -52,6 +52,7 @@ pub fn run(a: Args) -> Result<()> {
             episodes: 1000,
             backend: a.backend,
             threads: a.threads,
+            record: None,
         },
     };
     let (tables, files) = write_report(&sweep, &o)?;

@@ -4,6 +4,7 @@ pub mod episodes;
 pub mod metrics;
 pub mod pinv;
 pub mod policy;
+pub mod recording;
 pub mod runner;
 
 pub use episodes::test_episodes;

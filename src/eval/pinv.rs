@@ -2,9 +2,10 @@
 //! with or without self-collisions: the evaluation `reachrl eval --agent pinv` and
 //! `reachrl report` run.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use super::recording::record_episodes;
 use super::{evaluate, test_episodes, Metrics};
 use crate::backend::{make_backend, BackendKind};
 use crate::collision::CollisionModel;
@@ -31,6 +32,8 @@ pub struct PinvSetup {
     pub backend: BackendKind,
     /// CPU threads.
     pub threads: usize,
+    /// Also record the first this-many test episodes to this MCAP file.
+    pub record: Option<(PathBuf, usize)>,
 }
 
 /// The result: the metrics, the params used, the workspace's rejection counts and the device.
@@ -59,8 +62,15 @@ pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &Pinv
     params.gain = s.gain;
     params.collisions = s.collisions;
     let (starts, targets) = test_episodes(&ws, s.episodes);
-    let (mut env, device) = make_backend(s.backend, &robot.chain, params, ws, collision, s.episodes, 0, s.threads)?;
+    let make = |n| make_backend(s.backend, &robot.chain, params, ws.clone(), collision.clone(), n, 0, s.threads);
+    let (mut env, device) = make(s.episodes)?;
     let f = evaluate(env.as_mut(), &starts, &targets, params.episode_len, |_, _| {});
+    if let Some((path, k)) = &s.record {
+        let k = (*k).min(s.episodes);
+        let (mut env, _) = make(k)?;
+        let (starts, targets) = (&starts[..k], &targets[..k]);
+        record_episodes(env.as_mut(), &robot.chain, starts, targets, params.episode_len, params.dt, path, |_, _| {})?;
+    }
     let metrics =
         Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, s.task == Task::Pose, s.collisions);
     Ok(PinvResult { metrics, params, rejected, device })

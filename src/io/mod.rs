@@ -3,6 +3,7 @@
 pub mod atomic;
 pub mod cache_dir;
 pub mod json;
+pub mod mcap_json;
 pub mod tensors;
 
 pub use atomic::write_atomic;

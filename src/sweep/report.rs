@@ -91,7 +91,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
             let robot = load_robot(&cfg.robot)?;
             let spec = WorkspaceSpec::for_robot(&robot.config, cfg.workspace.samples, cfg.workspace.seed);
             let task = if pose { Task::Pose } else { Task::Reach };
-            let setup = PinvSetup { task, collisions, episodes: cfg.eval.episodes, ..o.pinv.clone() };
+            let setup = PinvSetup { task, collisions, episodes: cfg.eval.episodes, record: None, ..o.pinv.clone() };
             let pinv = evaluate_pinv(&robot, &spec, &o.cache, &setup)?;
             rows.push(Row {
                 robot: label.clone(),

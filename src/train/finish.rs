@@ -51,9 +51,43 @@ pub fn draw_learning_curve(t: &Trainer) -> Result<PathBuf> {
     Ok(png)
 }
 
-/// Evaluates the finished run and writes `eval.json`.
+/// The training-metrics topic of `metrics.mcap`.
+pub const TOPIC_METRICS: &str = "/train/metrics";
+
+/// Writes `metrics.mcap` beside `metrics.csv`: one message per iteration on [`TOPIC_METRICS`],
+/// every CSV column a number, logged at one second per iteration.
+pub fn write_metrics_mcap(run_dir: &Path) -> Result<PathBuf> {
+    let csv = run_dir.join("metrics.csv");
+    let text = std::fs::read_to_string(&csv).map_err(|e| Error::reading(&csv, e))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let props: Vec<String> = header.iter().map(|h| format!(r#""{h}":{{"type":"number"}}"#)).collect();
+    let schema = format!(r#"{{"title":"reachrl.TrainMetrics","type":"object","properties":{{{}}}}}"#, props.join(","));
+    let mut f = crate::io::mcap_json::McapJson::create(&run_dir.join("metrics.mcap"))?;
+    let ch = f.channel(TOPIC_METRICS, "reachrl.TrainMetrics", &schema)?;
+    for (i, line) in lines.enumerate() {
+        let row: serde_json::Map<String, serde_json::Value> = header
+            .iter()
+            .zip(line.split(','))
+            .map(|(h, v)| {
+                (
+                    h.to_string(),
+                    v.parse::<f64>()
+                        .ok()
+                        .and_then(serde_json::Number::from_f64)
+                        .map_or(serde_json::Value::Null, serde_json::Value::Number),
+                )
+            })
+            .collect();
+        f.write(ch, (i as u64 + 1) * 1_000_000_000, &row)?;
+    }
+    f.finish()
+}
+
+/// Evaluates the finished run, writes `eval.json` and `metrics.mcap`.
 pub fn finish(t: &Trainer) -> Result<FinalEval> {
     let e = t.final_eval()?;
+    write_metrics_mcap(&t.run_dir)?;
     crate::io::json::write_json(&t.run_dir.join(EVAL_FILE), &e)?;
     Ok(e)
 }

@@ -457,16 +457,7 @@ impl Trainer {
     /// Evaluates the deterministic policy on `starts`/`targets` (point indices).
     fn evaluate_on(&self, starts: &[u32], targets: &[u32], switching: Option<f32>) -> Result<Metrics> {
         let n = starts.len();
-        let (mut env, _) = make_backend(
-            self.cfg.backend,
-            &self.robot.chain,
-            self.params,
-            self.ws.clone(),
-            self.collision.clone(),
-            n,
-            self.cfg.seed,
-            self.cfg.threads,
-        )?;
+        let mut env = self.eval_backend(n)?;
         let layout = env.layout();
         let mut cache = MlpCache::default();
         let mut input = Vec::new();
@@ -482,6 +473,51 @@ impl Trainer {
             self.params.task == crate::env::Task::Pose,
             self.params.collisions,
         ))
+    }
+
+    /// Records the first `episodes` test episodes of the deterministic policy (with switching
+    /// if asked) to the MCAP file `path`.
+    pub fn record_episodes(
+        &self,
+        episodes: usize,
+        switching: bool,
+        path: &Path,
+    ) -> Result<(PathBuf, crate::eval::recording::RecordCounts)> {
+        let (starts, targets) = test_episodes(&self.ws, episodes);
+        let mut env = self.eval_backend(episodes)?;
+        let layout = env.layout();
+        let radius = switching.then_some(self.cfg.eval.switching_radius);
+        let mut cache = MlpCache::default();
+        let mut input = Vec::new();
+        let chain = &self.robot.chain;
+        crate::eval::recording::record_episodes(
+            env.as_mut(),
+            chain,
+            &starts,
+            &targets,
+            self.params.episode_len,
+            self.params.dt,
+            path,
+            |obs, actions| {
+                self.network_input(obs, &mut input);
+                policy_actions(&self.ac, &input, obs, episodes, layout, &self.limits, radius, &mut cache, actions)
+            },
+        )
+    }
+
+    /// `n` environments like the run's, for evaluation.
+    fn eval_backend(&self, n: usize) -> Result<Box<dyn EnvBackend>> {
+        let (env, _) = make_backend(
+            self.cfg.backend,
+            &self.robot.chain,
+            self.params,
+            self.ws.clone(),
+            self.collision.clone(),
+            n,
+            self.cfg.seed,
+            self.cfg.threads,
+        )?;
+        Ok(env)
     }
 
     fn curriculum_check(&mut self) -> Result<()> {

@@ -1,0 +1,89 @@
+//! MCAP files with JSON-encoded channels (JSON Schema schemas), the encoding Foxglove reads
+//! without plugins. Written to a temporary file beside the target and renamed on `finish`, so a
+//! crash never leaves a truncated file under the final name.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+
+/// An MCAP file being written.
+pub struct McapJson {
+    writer: mcap::Writer<BufWriter<File>>,
+    path: PathBuf,
+    tmp: PathBuf,
+    sequence: u32,
+}
+
+fn mcap_err(path: &Path, e: mcap::McapError) -> Error {
+    Error::writing(path, std::io::Error::other(e.to_string()))
+}
+
+impl McapJson {
+    /// Starts `path` (parent directories are created).
+    pub fn create(path: &Path) -> Result<Self> {
+        if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(d).map_err(|e| Error::writing(d, e))?;
+        }
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+        let file = File::create(&tmp).map_err(|e| Error::writing(&tmp, e))?;
+        let writer = mcap::WriteOptions::new()
+            .compression(Some(mcap::Compression::Zstd))
+            .profile("")
+            .library(concat!("reachrl ", env!("CARGO_PKG_VERSION")))
+            .create(BufWriter::new(file))
+            .map_err(|e| mcap_err(path, e))?;
+        Ok(McapJson { writer, path: path.to_owned(), tmp, sequence: 0 })
+    }
+
+    /// Adds a JSON channel on `topic` with the JSON Schema `schema` named `schema_name`.
+    pub fn channel(&mut self, topic: &str, schema_name: &str, schema: &str) -> Result<u16> {
+        let sid = self
+            .writer
+            .add_schema(schema_name, "jsonschema", schema.as_bytes())
+            .map_err(|e| mcap_err(&self.path, e))?;
+        self.writer.add_channel(sid, topic, "json", &BTreeMap::new()).map_err(|e| mcap_err(&self.path, e))
+    }
+
+    /// Writes `message` on `channel` at `time_ns`.
+    pub fn write<T: Serialize>(&mut self, channel: u16, time_ns: u64, message: &T) -> Result<()> {
+        let data = serde_json::to_vec(message).map_err(|e| Error::writing(&self.path, std::io::Error::other(e)))?;
+        let header = mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence: self.sequence,
+            log_time: time_ns,
+            publish_time: time_ns,
+        };
+        self.sequence += 1;
+        self.writer.write_to_known_channel(&header, &data).map_err(|e| mcap_err(&self.path, e))
+    }
+
+    /// Writes the summary and moves the file into place.
+    pub fn finish(mut self) -> Result<PathBuf> {
+        self.writer.finish().map_err(|e| mcap_err(&self.path, e))?;
+        drop(self.writer);
+        std::fs::rename(&self.tmp, &self.path).map_err(|e| Error::writing(&self.path, e))?;
+        Ok(self.path)
+    }
+}
+
+/// A `{sec, nsec}` timestamp as Foxglove's schemas write it.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Time {
+    /// Seconds.
+    pub sec: u64,
+    /// Nanoseconds.
+    pub nsec: u32,
+}
+
+impl Time {
+    /// The timestamp of `ns` nanoseconds.
+    pub fn from_nanos(ns: u64) -> Self {
+        Time { sec: ns / 1_000_000_000, nsec: (ns % 1_000_000_000) as u32 }
+    }
+}

@@ -1,0 +1,86 @@
+//! MCAP output read back with the mcap crate: evaluation episodes (schemas, channels, one
+//! message per step and topic, link frames for every link) and training metrics.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use reachrl::backend::{CpuBackend, EnvBackend};
+use reachrl::env::{Control, EnvParams, Task};
+use reachrl::eval::recording::record_episodes;
+use reachrl::robot::load_robot;
+use reachrl::workspace::{Workspace, WorkspaceSpec};
+
+/// topic → (schema name, message encoding, messages).
+fn read(path: &std::path::Path) -> (BTreeMap<String, (String, String, usize)>, Vec<(String, serde_json::Value)>) {
+    let bytes = std::fs::read(path).unwrap();
+    let mut channels = BTreeMap::new();
+    let mut messages = Vec::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let schema = m.channel.schema.as_ref().unwrap();
+        assert_eq!(schema.encoding, "jsonschema");
+        let _: serde_json::Value = serde_json::from_slice(&schema.data).expect("schemas are JSON");
+        let e = channels.entry(m.channel.topic.clone()).or_insert((
+            schema.name.clone(),
+            m.channel.message_encoding.clone(),
+            0,
+        ));
+        e.2 += 1;
+        messages.push((m.channel.topic.clone(), serde_json::from_slice(&m.data).unwrap()));
+    }
+    (channels, messages)
+}
+
+#[test]
+fn evaluation_episodes_read_back() {
+    let robot = load_robot(&format!("{}/robots/planar2", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let mut spec = WorkspaceSpec::new([0.0, 0.2]);
+    spec.samples = 5000;
+    let ws = Arc::new(Workspace::sample(&robot.chain, &spec, None));
+    let mut p = EnvParams::new(Task::Pose, Control::Pinv);
+    p.episode_len = 40;
+    let mut env = CpuBackend::new(robot.chain.clone(), p, ws, 3, 0, 1);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("episodes.mcap");
+    let (written, counts) =
+        record_episodes(&mut env, &robot.chain, &[0, 1, 2], &[3, 4, 5], 40, p.dt, &path, |_, _| {}).unwrap();
+    assert_eq!(written, path);
+    assert_eq!((counts.episodes, counts.steps), (3, 120));
+    let (channels, messages) = read(&path);
+    let ch = |t: &str| channels[t].clone();
+    assert_eq!(ch("/joint_states"), ("reachrl.JointState".into(), "json".into(), 120));
+    assert_eq!(ch("/tf"), ("foxglove.FrameTransforms".into(), "json".into(), 120));
+    assert_eq!(ch("/target_pose"), ("foxglove.PoseInFrame".into(), "json".into(), 3));
+    assert_eq!(ch("/episode_status"), ("reachrl.EpisodeStatus".into(), "json".into(), 120));
+    // Every link but the base has a transform from the base frame; the last step of each
+    // episode is marked done (the time limit: no collision).
+    let tf = &messages.iter().find(|(t, _)| t == "/tf").unwrap().1;
+    let children: Vec<&str> =
+        tf["transforms"].as_array().unwrap().iter().map(|t| t["child_frame_id"].as_str().unwrap()).collect();
+    assert_eq!(children, ["link1", "link2", "tool"]);
+    assert!(tf["transforms"].as_array().unwrap().iter().all(|t| t["parent_frame_id"] == "base"));
+    let done: Vec<u64> = messages
+        .iter()
+        .filter(|(t, m)| t == "/episode_status" && m["done"] == true)
+        .map(|(_, m)| m["step"].as_u64().unwrap())
+        .collect();
+    assert_eq!(done, [40, 40, 40]);
+    let js = &messages.iter().find(|(t, _)| t == "/joint_states").unwrap().1;
+    assert_eq!(js["name"], serde_json::json!(["shoulder", "elbow"]));
+}
+
+#[test]
+fn training_metrics_read_back() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("metrics.csv"),
+        "iteration,env_steps,episode_return\n1,100,-3.5\n2,200,-2.25\n3,300,nan\n",
+    )
+    .unwrap();
+    let path = reachrl::train::finish::write_metrics_mcap(dir.path()).unwrap();
+    let (channels, messages) = read(&path);
+    assert_eq!(channels["/train/metrics"], ("reachrl.TrainMetrics".into(), "json".into(), 3));
+    assert_eq!(messages[1].1["episode_return"], -2.25);
+    assert_eq!(messages[2].1["env_steps"], 300.0);
+    assert!(messages[2].1["episode_return"].is_null(), "a NaN is written as null");
+}
