@@ -4,14 +4,17 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use reachrl::backend::{CpuBackend, EnvBackend};
+use reachrl::backend::CpuBackend;
 use reachrl::env::{Control, EnvParams, Task};
 use reachrl::eval::recording::record_episodes;
 use reachrl::robot::load_robot;
 use reachrl::workspace::{Workspace, WorkspaceSpec};
 
 /// topic → (schema name, message encoding, messages).
-fn read(path: &std::path::Path) -> (BTreeMap<String, (String, String, usize)>, Vec<(String, serde_json::Value)>) {
+type Channels = BTreeMap<String, (String, String, usize)>;
+
+/// The channels and every (topic, decoded message) of an MCAP file.
+fn read(path: &std::path::Path) -> (Channels, Vec<(String, serde_json::Value)>) {
     let bytes = std::fs::read(path).unwrap();
     let mut channels = BTreeMap::new();
     let mut messages = Vec::new();
@@ -43,7 +46,7 @@ fn evaluation_episodes_read_back() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("episodes.mcap");
     let (written, counts) =
-        record_episodes(&mut env, &robot.chain, &[0, 1, 2], &[3, 4, 5], 40, p.dt, &path, |_, _| {}).unwrap();
+        record_episodes(&mut env, &robot.chain, &[0, 1, 2], &[3, 4, 5], &p, &path, |_, _| {}).unwrap();
     assert_eq!(written, path);
     assert_eq!((counts.episodes, counts.steps), (3, 120));
     let (channels, messages) = read(&path);

@@ -69,7 +69,7 @@ pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &Pinv
         let k = (*k).min(s.episodes);
         let (mut env, _) = make(k)?;
         let (starts, targets) = (&starts[..k], &targets[..k]);
-        record_episodes(env.as_mut(), &robot.chain, starts, targets, params.episode_len, params.dt, path, |_, _| {})?;
+        record_episodes(env.as_mut(), &robot.chain, starts, targets, &params, path, |_, _| {})?;
     }
     let metrics =
         Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, s.task == Task::Pose, s.collisions);

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::backend::EnvBackend;
+use crate::env::EnvParams;
 use crate::error::Result;
 use crate::io::mcap_json::{McapJson, Time};
 use crate::kinematics::link_frames;
@@ -136,14 +137,14 @@ pub struct RecordCounts {
 }
 
 /// Runs one episode per environment of `backend` from `starts`/`targets` with actions from
-/// `act`, and writes them to `path`; `dt` spaces the steps in log time.
+/// `act`, for at most `params.episode_len` steps spaced `params.dt` apart in log time, and
+/// writes them to `path`.
 pub fn record_episodes(
     backend: &mut dyn EnvBackend,
     chain: &Chain,
     starts: &[u32],
     targets: &[u32],
-    max_steps: u32,
-    dt: Real,
+    params: &EnvParams,
     path: &Path,
     mut act: impl FnMut(&[Real], &mut Vec<Real>),
 ) -> Result<(PathBuf, RecordCounts)> {
@@ -161,7 +162,7 @@ pub fn record_episodes(
     let mut episodes: Vec<Vec<Frame>> = (0..n).map(|_| Vec::new()).collect();
     let mut done = vec![false; n];
     let mut actions = Vec::new();
-    for _ in 0..max_steps {
+    for _ in 0..params.episode_len {
         act(&backend.outputs().obs, &mut actions);
         backend.step(&actions);
         let o = backend.outputs();
@@ -200,7 +201,7 @@ pub fn record_episodes(
     let ch_target = f.channel(TOPIC_TARGET, "foxglove.PoseInFrame", &pose_in_frame_schema())?;
     let ch_status = f.channel(TOPIC_STATUS, "reachrl.EpisodeStatus", &status_schema())?;
     let names: Vec<String> = chain.joints.iter().map(|j| j.name.clone()).collect();
-    let step_ns = (dt as f64 * 1e9) as u64;
+    let step_ns = (params.dt as f64 * 1e9) as u64;
     let mut t0 = 0u64;
     let mut counts = RecordCounts { episodes: n, steps: 0 };
     let mut frames = vec![Iso::IDENTITY; chain.links.len()];

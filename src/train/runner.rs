@@ -495,8 +495,7 @@ impl Trainer {
             chain,
             &starts,
             &targets,
-            self.params.episode_len,
-            self.params.dt,
+            &self.params,
             path,
             |obs, actions| {
                 self.network_input(obs, &mut input);
