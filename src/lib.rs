@@ -16,6 +16,7 @@ pub mod config;
 pub mod env;
 pub mod error;
 pub mod eval;
+pub mod export;
 pub mod ik;
 pub mod io;
 pub mod kinematics;

@@ -4,6 +4,7 @@ mod bench;
 mod collision;
 mod common;
 mod eval;
+mod export;
 mod fk;
 mod ik;
 mod mcap;
@@ -40,6 +41,8 @@ enum Command {
     Eval(eval::Args),
     /// Self-collision models: fit, check a configuration, validate against meshes, draw.
     Collision(collision::Args),
+    /// Export a trained actor as ONNX.
+    Export(export::Args),
     /// Batched inverse kinematics for many targets at once.
     Ik(ik::Args),
     /// Sweeps of many training runs: list, run here (worker pool, resume), or write a Slurm array job.
@@ -62,6 +65,7 @@ impl Cli {
             Command::Train(a) => train::run(a),
             Command::Eval(a) => eval::run(a),
             Command::Collision(a) => collision::run(a),
+            Command::Export(a) => export::run(a),
             Command::Ik(a) => ik::run(a),
             Command::Sweep(a) => sweep::run(a),
             Command::Report(a) => report::run(a),

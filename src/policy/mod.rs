@@ -14,3 +14,4 @@ pub mod normalize;
 pub use actor_critic::ActorCritic;
 pub use adam::Adam;
 pub use mlp::{MlpCache, MlpShape};
+pub use normalize::ObsNorm;

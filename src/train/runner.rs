@@ -504,6 +504,30 @@ impl Trainer {
         )
     }
 
+    /// The actor as ONNX, with the run's observation normalisation and action limits.
+    pub fn actor_onnx(&self) -> Vec<u8> {
+        let doc = format!(
+            "reachrl actor of run '{}' ({}, {:?}, agent {}, {} steps). Input: observation [batch, {}] in the layout of docs/design.md. Outputs: action_mean, and action = action_mean clipped to the joint velocity limits (rad/s); hybrid agents (3, 4) command the DLS velocity plus action.",
+            self.cfg.name,
+            self.robot.chain.name,
+            self.cfg.task,
+            u8::from(self.cfg.agent),
+            self.state.env_steps,
+            self.ac.obs_dim
+        );
+        crate::export::onnx::actor_onnx(&self.ac, self.obs_norm.as_ref(), &self.limits, &doc)
+    }
+
+    /// The deterministic actions the program applies for raw observations `obs` `(n, obs_dim)`:
+    /// the actor's mean after the run's normalisation, clipped to the velocity limits.
+    pub fn deterministic_actions(&self, obs: &[f32], n: usize) -> Vec<f32> {
+        let (mut input, mut cache, mut actions) = (Vec::new(), MlpCache::default(), Vec::new());
+        self.network_input(obs, &mut input);
+        let layout = crate::env::ObsLayout::new(self.robot.chain.dof(), &self.params);
+        policy_actions(&self.ac, &input, obs, n, layout, &self.limits, None, &mut cache, &mut actions);
+        actions
+    }
+
     /// `n` environments like the run's, for evaluation.
     fn eval_backend(&self, n: usize) -> Result<Box<dyn EnvBackend>> {
         let (env, _) = make_backend(

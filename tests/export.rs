@@ -1,0 +1,85 @@
+//! The exported ONNX actor, run by an independent ONNX runtime (tract), gives the program's own
+//! deterministic actions — observation normalisation included.
+
+use std::path::Path;
+use std::process::Command;
+
+use reachrl::config::TrainConfig;
+use reachrl::rng::KeyedRng;
+use reachrl::train::Trainer;
+use tract_onnx::prelude::*;
+
+const CONFIG: &str = r#"
+name = "export"
+robot = "ROBOT"
+task = "pose"
+agent = 3
+total_steps = 1600
+threads = 1
+[env]
+episode_len = 50
+[ppo]
+n_envs = 16
+n_steps = 50
+batch_size = 200
+epochs = 2
+normalize_observations = true
+[workspace]
+samples = 5000
+[eval]
+episodes = 20
+"#;
+
+#[test]
+fn onnx_actor_matches_the_programs_forward_pass() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = format!("{}/robots/planar2", env!("CARGO_MANIFEST_DIR"));
+    let cfg = TrainConfig::parse(&CONFIG.replace("ROBOT", &robot), Path::new("export.toml")).unwrap();
+    let cache = dir.path().join("cache");
+    let mut t = Trainer::create(cfg, dir.path(), Some(&cache)).unwrap();
+    t.run(None, false).unwrap();
+    let run = dir.path().join("export");
+    let onnx = dir.path().join("actor.onnx");
+    let out = Command::new(env!("CARGO_BIN_EXE_reachrl"))
+        .args(["export", "--checkpoint"])
+        .arg(&run)
+        .arg("--onnx")
+        .arg(&onnx)
+        .arg("--cache-dir")
+        .arg(&cache)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("observation normalisation built in"));
+
+    let t = Trainer::open(&run, Some(&cache)).unwrap();
+    let (n, dim, dof) = (64usize, t.ac.obs_dim, t.ac.act_dim);
+    // Observations around the running mean, wide enough that some normalised entries clip and
+    // some actions hit the velocity limits.
+    let rng = KeyedRng { seed: 5 };
+    let obs: Vec<f32> = (0..n * dim).map(|i| 3.0 * rng.normals(i as u32, 0, 0)[0]).collect();
+    let want = t.deterministic_actions(&obs, n);
+
+    let model = tract_onnx::onnx()
+        .model_for_path(&onnx)
+        .unwrap()
+        .with_input_fact(0, f32::fact([n, dim]).into())
+        .unwrap()
+        .into_optimized()
+        .unwrap()
+        .into_runnable()
+        .unwrap();
+    let input: Tensor = tract_ndarray::Array2::from_shape_vec((n, dim), obs).unwrap().into();
+    let outputs = model.run(tvec!(input.into())).unwrap();
+    assert_eq!(outputs.len(), 2);
+    let action = outputs[1].to_plain_array_view::<f32>().unwrap();
+    assert_eq!(action.shape(), [n, dof]);
+    let got: Vec<f32> = action.iter().copied().collect();
+    let worst = got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+    eprintln!("max |Δaction| {worst:.1e} over {n} observations");
+    assert!(worst < 1e-5, "ONNX and program differ by {worst}");
+    let limit = t.robot.chain.joints.iter().map(|j| j.velocity).fold(f32::MAX, f32::min);
+    assert!(got.iter().all(|a| a.abs() <= limit + 1e-6));
+    let mean = outputs[0].to_plain_array_view::<f32>().unwrap();
+    assert_eq!(mean.shape(), [n, dof]);
+}
