@@ -260,3 +260,49 @@ pub fn rollout_throughput(
         Ok((n_envs * n_steps) as f64 / start.elapsed().as_secs_f64())
     })
 }
+
+/// Actor forward throughput (observations per second) of the thesis network for Panda reach
+/// (agent 3 observation and action sizes) at batch `batch`.
+pub fn policy_forward_throughput(batch: usize, min_time: Duration) -> f64 {
+    use crate::env::ObsLayout;
+    use crate::policy::{ActorCritic, MlpCache};
+    let layout = ObsLayout::new(7, &EnvParams::new(Task::Reach, Control::Hybrid));
+    let ac = ActorCritic::new(layout.dim(), 7, &[128, 128, 128], 0.0, 0);
+    let rng = crate::rng::KeyedRng { seed: 1 };
+    let obs: Vec<f32> = (0..batch * layout.dim()).map(|i| rng.normals(i as u32, 0, 0)[0]).collect();
+    let mut cache = MlpCache::default();
+    let (steps, elapsed) = time_loop(min_time, batch as u64, || {
+        ac.forward_actor(&obs, batch, &mut cache);
+        std::hint::black_box(&cache);
+    });
+    steps as f64 / elapsed.as_secs_f64()
+}
+
+/// Batched IK of `n` reachable pose targets (single start in the middle of the joint ranges):
+/// targets solved per second and the share solved to 1 mm / 0.05 rad.
+pub fn ik_throughput(
+    kind: crate::backend::BackendKind,
+    chain: &Chain,
+    ws: &Arc<Workspace>,
+    n: usize,
+    threads: usize,
+) -> crate::Result<(f64, f64)> {
+    use crate::ik::{ik_params, solve, IkOptions, IkTarget};
+    use crate::rng::{index, pcg4d, Stream};
+    let opts = IkOptions::default();
+    let targets: Vec<IkTarget> = (0..n as u32)
+        .map(|i| {
+            let j = index(pcg4d(7, i, 0, Stream::TestEpisodes as u32)[0], ws.len() as u32) as usize;
+            IkTarget { pos: ws.pos[j], quat: Some(ws.quat[j]) }
+        })
+        .collect();
+    let starts: Vec<f32> =
+        (0..n).flat_map(|_| (0..chain.dof()).map(|k| chain.sample_range(k)).map(|(lo, hi)| 0.5 * (lo + hi))).collect();
+    let (mut env, _) =
+        crate::backend::make_backend(kind, chain, ik_params(true, &opts), ws.clone(), None, n, 0, threads)?;
+    let start = Instant::now();
+    let sol = solve(env.as_mut(), chain, &starts, &targets, &opts);
+    let secs = start.elapsed().as_secs_f64();
+    let solved = sol.iter().filter(|s| s.success).count() as f64 / n.max(1) as f64;
+    Ok((n as f64 / secs, solved))
+}

@@ -9,8 +9,8 @@ use super::common::{maybe_json, WorkspaceArgs};
 use crate::backend::gpu::{AdapterChoice, GpuContext};
 use crate::backend::BackendKind;
 use crate::bench::{
-    collision_throughput, env_step_throughput, gpu_env_step_throughput, kinematics_throughput, ppo_update_throughput,
-    rollout_throughput, training_throughput, Throughput,
+    collision_throughput, env_step_throughput, gpu_env_step_throughput, ik_throughput, kinematics_throughput,
+    policy_forward_throughput, ppo_update_throughput, rollout_throughput, training_throughput, Throughput,
 };
 use crate::collision::CollisionModel;
 use crate::env::Task;
@@ -51,6 +51,11 @@ pub struct Args {
     /// points filtered to collision-free ones for every row).
     #[arg(long)]
     collisions: bool,
+    /// Every benchmark (env step with and without collisions, policy forward, PPO update, whole
+    /// training, rollout on the CPU and on a GPU adapter if there is one, IK), with one summary
+    /// table naming the machine and the adapter.
+    #[arg(long)]
+    all: bool,
     /// Seconds each cell runs for.
     #[arg(long, default_value_t = 1.0)]
     seconds: f64,
@@ -73,10 +78,46 @@ struct BenchJson {
     steps: Vec<Throughput>,
     rollouts: Vec<(BackendKind, usize, f64)>,
     ppo: Option<PpoBench>,
+    /// (measure, setting, figure) rows of `--all`.
+    extra: Vec<(String, String, String)>,
+}
+
+/// The CPU's model name (from /proc/cpuinfo where there is one).
+fn cpu_model() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|s| s.trim().to_owned())
+        })
+        .unwrap_or_else(|| std::env::consts::ARCH.to_owned())
+}
+
+/// `--all`: everything on, the GPU kind picked from what exists.
+fn expand_all(mut a: Args) -> Args {
+    a.envs = vec![10_000];
+    a.threads = vec![1, 2];
+    a.tasks = vec![Task::Reach, Task::Pose];
+    a.collisions = true;
+    a.ppo = true;
+    a.rollout_envs = vec![100, 1000];
+    if a.backend.is_none() {
+        a.backend = if GpuContext::new(AdapterChoice::Hardware).is_ok() {
+            Some(BackendKind::Gpu)
+        } else if GpuContext::new(AdapterChoice::Software).is_ok() {
+            Some(BackendKind::GpuSoftware)
+        } else {
+            None
+        };
+    }
+    a
 }
 
 /// Measures and prints the table.
 pub fn run(a: Args) -> Result<()> {
+    let a = if a.all { expand_all(a) } else { a };
     if a.envs.contains(&0) || a.threads.contains(&0) {
         return Err(Error::InvalidValue {
             what: "--envs/--threads".into(),
@@ -192,5 +233,71 @@ pub fn run(a: Args) -> Result<()> {
         print!("{}", p.markdown());
         ppo = Some(PpoBench { threads, update_samples_epochs_per_s: update_sps, training_env_steps_per_s: train_sps });
     }
-    maybe_json(a.json.as_deref(), &BenchJson { steps: results, rollouts, ppo })
+    let mut extra = Vec::new();
+    if a.all {
+        let threads = *a.threads.iter().max().unwrap_or(&2);
+        for batch in [100, 1000] {
+            let ops = policy_forward_throughput(batch, min_time);
+            extra.push((
+                format!("policy forward (actor, batch {batch})"),
+                format!("{threads} threads"),
+                format!("{ops:.0} observations/s"),
+            ));
+        }
+        let mut kinds = vec![BackendKind::Cpu];
+        kinds.extend(a.backend.filter(|k| *k != BackendKind::Cpu));
+        for kind in kinds {
+            let (rate, solved) = ik_throughput(kind, &robot.chain, &ws, 1000, threads)?;
+            extra.push((
+                "IK (1000 Panda poses, 1 start)".to_owned(),
+                kind.name().to_owned(),
+                format!("{rate:.0} targets/s, {:.1}% solved", 100.0 * solved),
+            ));
+        }
+        let adapter = match a.backend {
+            Some(BackendKind::Gpu) => GpuContext::new(AdapterChoice::Hardware).map(|c| c.adapter).unwrap_or_default(),
+            Some(BackendKind::GpuSoftware) => {
+                GpuContext::new(AdapterChoice::Software).map(|c| c.adapter).unwrap_or_default()
+            }
+            _ => "none".to_owned(),
+        };
+        println!(
+            "\nsummary — machine: {} ({} logical CPUs); GPU adapter: {adapter}",
+            cpu_model(),
+            std::thread::available_parallelism().map_or(0, |n| n.get())
+        );
+        let mut s = Table::new(["measure", "setting", "figure"]);
+        for r in &results {
+            let setting = if r.what.contains("gpu") {
+                format!("{:?}, {} envs, gpu", r.task, r.n_envs)
+            } else {
+                format!("{:?}, {} envs, {} threads", r.task, r.n_envs, r.threads)
+            };
+            s.row([r.what.clone(), setting.to_lowercase(), format!("{:.0} env-steps/s", r.steps_per_s)]);
+        }
+        for (kind, n, sps) in &rollouts {
+            s.row([
+                format!("rollout with policy ({})", kind.name()),
+                format!("{n} envs × {} steps", a.rollout_steps),
+                format!("{sps:.0} env-steps/s"),
+            ]);
+        }
+        if let Some(p) = &ppo {
+            s.row([
+                "PPO update".to_owned(),
+                format!("thesis sizes, {} threads", p.threads),
+                format!("{:.0} samples×epochs/s", p.update_samples_epochs_per_s),
+            ]);
+            s.row([
+                "whole training".to_owned(),
+                format!("Panda reach agent 3, {} threads", p.threads),
+                format!("{:.0} env-steps/s", p.training_env_steps_per_s),
+            ]);
+        }
+        for (m, setting, fig) in &extra {
+            s.row([m.clone(), setting.clone(), fig.clone()]);
+        }
+        print!("{}", s.markdown());
+    }
+    maybe_json(a.json.as_deref(), &BenchJson { steps: results, rollouts, ppo, extra })
 }
