@@ -45,6 +45,8 @@ pub enum RunStatus {
         resumed_from: Option<u32>,
         /// Wall time of this call's training (s).
         wall_s: f64,
+        /// Wall time of the learning curve and the final evaluation (s).
+        eval_s: f64,
     },
     /// It failed; the error says why.
     Failed {
@@ -85,10 +87,11 @@ fn run_one(run: &SweepRun, o: &RunOptions, bar: &ProgressBar) -> Result<RunStatu
     };
     let resumed_from = resumable.then_some(t.state.iteration);
     let outcome = t.run_with_bar(None, bar)?;
+    let start = std::time::Instant::now();
     draw_learning_curve(&t)?;
     bar.set_message(format!("{}: final evaluation", run.config.name));
     finish(&t)?;
-    Ok(RunStatus::Finished { resumed_from, wall_s: outcome.wall_s })
+    Ok(RunStatus::Finished { resumed_from, wall_s: outcome.wall_s, eval_s: start.elapsed().as_secs_f64() })
 }
 
 fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
@@ -130,7 +133,7 @@ pub fn run_sweep(runs: &[&SweepRun], o: &RunOptions) -> Vec<RunReport> {
                     };
                     let line = match &status {
                         RunStatus::Skipped => format!("{}: finished before, skipped", run.config.name),
-                        RunStatus::Finished { resumed_from: Some(k), wall_s } => {
+                        RunStatus::Finished { resumed_from: Some(k), wall_s, .. } => {
                             format!("{}: finished (resumed at iteration {k}) in {wall_s:.0} s", run.config.name)
                         }
                         RunStatus::Finished { wall_s, .. } => format!("{}: finished in {wall_s:.0} s", run.config.name),
