@@ -194,10 +194,12 @@ fn run_runs(a: RunArgs) -> Result<()> {
     for r in &reports {
         let (status, detail) = match &r.status {
             RunStatus::Skipped => ("skipped", "finished before".to_owned()),
-            RunStatus::Finished { resumed_from: Some(k), wall_s } => {
-                ("finished", format!("resumed at iteration {k}; {wall_s:.0} s"))
+            RunStatus::Finished { resumed_from: Some(k), wall_s, eval_s } => {
+                ("finished", format!("resumed at iteration {k}; {wall_s:.0} s training, {eval_s:.0} s evaluation"))
             }
-            RunStatus::Finished { wall_s, .. } => ("finished", format!("{wall_s:.0} s")),
+            RunStatus::Finished { wall_s, eval_s, .. } => {
+                ("finished", format!("{wall_s:.0} s training, {eval_s:.0} s evaluation"))
+            }
             RunStatus::Failed { error } => ("FAILED", error.clone()),
         };
         t.row([r.name.clone(), status.to_owned(), detail]);
