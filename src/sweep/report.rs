@@ -137,10 +137,14 @@ fn draw_curves(sweep: &Sweep, o: &ReportOptions, files: &mut ReportFiles) -> Res
     let names = run_names(sweep);
     for (id, pose, collisions) in TABLES {
         let mut panels = Vec::new();
+        // Robots in the sweep's order (the thesis's: P7, J7, J6, U6).
         let mut robots: Vec<String> = Vec::new();
-        for k in names.keys().filter(|k| k.1 == pose && k.3 == collisions) {
-            if !robots.contains(&k.0) {
-                robots.push(k.0.clone());
+        for r in
+            sweep.runs.iter().filter(|r| (r.config.task == Task::Pose) == pose && r.config.collisions == collisions)
+        {
+            let label = robot_label(&r.config.robot);
+            if !robots.contains(&label) {
+                robots.push(label);
             }
         }
         if robots.is_empty() {
