@@ -109,19 +109,28 @@ impl FinalEval {
 /// (final distance, return, length) of an episode that ended during a rollout.
 type EndedEpisode = (f32, f32, u32);
 
-fn rollout_stats(ends: &[EndedEpisode]) -> (f64, f64, f64, f64, f64) {
-    if ends.is_empty() {
-        return (f64::NAN, f64::NAN, f64::NAN, f64::NAN, f64::NAN);
-    }
+/// Means over the episodes that ended in a rollout (NaN when none did).
+struct RolloutStats {
+    ret: f64,
+    len: f64,
+    sr1: f64,
+    sr5: f64,
+    dist_cm: f64,
+    /// Share that ended before `episode_len` steps: terminations, i.e. self-collisions.
+    collision_rate: f64,
+}
+
+fn rollout_stats(ends: &[EndedEpisode], episode_len: u32) -> RolloutStats {
     let n = ends.len() as f64;
     let mean = |f: &dyn Fn(&(f32, f32, u32)) -> f64| ends.iter().map(f).sum::<f64>() / n;
-    (
-        mean(&|e| e.1 as f64),
-        mean(&|e| e.2 as f64),
-        mean(&|e| (e.0 < 0.01) as u8 as f64),
-        mean(&|e| (e.0 < 0.05) as u8 as f64),
-        mean(&|e| 100.0 * e.0 as f64),
-    )
+    RolloutStats {
+        ret: mean(&|e| e.1 as f64),
+        len: mean(&|e| e.2 as f64),
+        sr1: mean(&|e| (e.0 < 0.01) as u8 as f64),
+        sr5: mean(&|e| (e.0 < 0.05) as u8 as f64),
+        dist_cm: mean(&|e| 100.0 * e.0 as f64),
+        collision_rate: mean(&|e| (e.2 < episode_len) as u8 as f64),
+    }
 }
 
 impl Trainer {
@@ -339,18 +348,19 @@ impl Trainer {
         self.state.iteration += 1;
         let steps = self.cfg.rollout_len() as u64;
         self.state.env_steps += steps;
-        let (ret, len, sr1, sr5, dist) = rollout_stats(&ends);
+        let s = rollout_stats(&ends, self.params.episode_len);
         IterationLog {
             iteration: self.state.iteration,
             env_steps: self.state.env_steps,
             sps: steps as f64 / (t2 - t0).as_secs_f64(),
             region: self.state.curriculum.region,
             episodes: ends.len(),
-            episode_return: ret,
-            episode_length: len,
-            success_1cm: sr1,
-            success_5cm: sr5,
-            final_distance_cm: dist,
+            episode_return: s.ret,
+            episode_length: s.len,
+            success_1cm: s.sr1,
+            success_5cm: s.sr5,
+            final_distance_cm: s.dist_cm,
+            collision_rate: s.collision_rate,
             loss,
             rollout_s: (t1 - t0).as_secs_f64(),
             update_s: (t2 - t1).as_secs_f64(),
