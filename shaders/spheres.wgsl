@@ -6,7 +6,7 @@
 // sphere 4 (centre, radius), per group 8 (link, first sphere, count, 0, bounding centre,
 // radius), per tested pair 2 group indices. Compiled after frames.wgsl.
 
-const MAX_LINKS: u32 = 48u;
+const MAX_LINKS: u32 = 32u;
 
 // Offsets into `chain` and counts; the kernel's parameters carry them.
 struct SphereTable { links: u32, spheres: u32, groups: u32, pairs: u32, n_links: u32, n_pairs: u32 };
@@ -55,7 +55,8 @@ fn dist2(a: vec3<f32>, b: vec3<f32>) -> f32 {
     return dot(d, d);
 }
 
-// The smallest signed distance below `below` (or `below`); with `first_only`, the first found.
+// The smallest signed distance below `below` (or `below`); with `first_only`, -3e38 as soon as
+// one pair is below `below`.
 fn sphere_scan(st: SphereTable, below: f32, first_only: bool) -> f32 {
     var best = below;
     for (var p = 0u; p < st.n_pairs; p++) {
@@ -77,8 +78,9 @@ fn sphere_scan(st: SphereTable, below: f32, first_only: bool) -> f32 {
                 let d2 = dist2(ca, to_world(lb, sphere_centre(st, j)));
                 let r = ra + chain[st.spheres + j * 4u + 3u];
                 if (closer_than(d2, r, best)) {
+                    // The overlap is decided; its size may round to 0 in sqrt(d2) - r.
+                    if (first_only) { return -3.0e38; }
                     best = sqrt(d2) - r;
-                    if (first_only) { return best; }
                 }
             }
         }

@@ -252,3 +252,25 @@ fn report_rebuilds_the_tables_and_marks_missing_runs() {
     }
     assert!(!out.join("fig_7_3.png").exists(), "no collision-aware runs in this sweep");
 }
+
+#[test]
+fn a_finished_run_of_another_length_is_not_taken_as_the_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = tiny_sweep(dir.path(), &["planar2"], 2);
+    let runs = dir.path().join("runs");
+    let run = |steps: Option<&str>| {
+        let mut c = Command::new(EXE);
+        c.args(["sweep", "run", "--quiet", "--only", "reach-a1", "--sweep"]).arg(&sweep).arg("--runs-dir").arg(&runs);
+        c.arg("--cache-dir").arg(dir.path().join("cache"));
+        if let Some(s) = steps {
+            c.args(["--steps", s]);
+        }
+        c.output().unwrap()
+    };
+    assert!(run(Some("800")).status.success(), "a one-iteration trial");
+    let out = run(None);
+    assert_eq!(out.status.code(), Some(1));
+    let s = summary(&runs);
+    let e = s[0]["error"].as_str().unwrap();
+    assert!(e.contains("finished with 800 steps") && e.contains("1600 steps"), "{e}");
+}

@@ -240,7 +240,7 @@ pub fn run(a: Args) -> Result<()> {
             let ops = policy_forward_throughput(batch, min_time);
             extra.push((
                 format!("policy forward (actor, batch {batch})"),
-                format!("{threads} threads"),
+                "Panda reach sizes".to_owned(),
                 format!("{ops:.0} observations/s"),
             ));
         }
@@ -249,7 +249,7 @@ pub fn run(a: Args) -> Result<()> {
         for kind in kinds {
             let (rate, solved) = ik_throughput(kind, &robot.chain, &ws, 1000, threads)?;
             extra.push((
-                "IK (1000 Panda poses, 1 start)".to_owned(),
+                format!("IK (1000 {} poses, 1 start)", robot.chain.name),
                 kind.name().to_owned(),
                 format!("{rate:.0} targets/s, {:.1}% solved", 100.0 * solved),
             ));

@@ -159,6 +159,12 @@ pub fn run(a: Args) -> Result<()> {
 fn fit(a: FitArgs) -> Result<()> {
     let robot = a.robot.load()?;
     let geometry = a.robot.geometry(&robot)?;
+    if geometry.links.is_empty() {
+        return Err(crate::error::Error::Config {
+            path: robot.urdf_path.clone(),
+            message: "no link of the chain has <collision> geometry: there is nothing to fit spheres to".into(),
+        });
+    }
     let opts = FitOptions {
         margin: a.margin,
         tolerance: a.tolerance,

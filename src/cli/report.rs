@@ -47,8 +47,7 @@ pub fn run(a: Args) -> Result<()> {
         pinv: PinvSetup {
             task: Task::Reach,
             collisions: false,
-            damping: 0.05,
-            gain: 1.0,
+            env: crate::env::EnvParams::new(Task::Reach, crate::env::Control::Pinv),
             episodes: 1000,
             backend: a.backend,
             threads: a.threads,

@@ -6,7 +6,7 @@ use glam::Quat;
 use parry3d::math::Pose;
 use parry3d::query;
 
-use super::geometry::{LinkShapes, RobotGeometry};
+use super::geometry::LinkShapes;
 use crate::math::Iso;
 
 /// A link frame as a parry pose.
@@ -20,24 +20,9 @@ pub fn links_intersect(a: &LinkShapes, b: &LinkShapes, frames: &[Iso]) -> bool {
     let (fa, fb) = (to_pose(&frames[a.link as usize]), to_pose(&frames[b.link as usize]));
     a.parts.iter().any(|pa| {
         b.parts.iter().any(|pb| {
-            // Every pair of shapes built by `geometry` is supported by parry's dispatcher.
             query::intersection_test(&(fa * pa.pose), pa.shape.as_ref(), &(fb * pb.pose), pb.shape.as_ref())
                 .map(|r| r.intersecting)
-                .unwrap_or(false)
+                .expect("parry tests every pair of the convex shapes `geometry` builds")
         })
     })
-}
-
-/// The pairs of `pairs` (indices into `geometry.links`) whose links intersect at `frames`.
-pub fn intersecting_pairs(geometry: &RobotGeometry, pairs: &[[u32; 2]], frames: &[Iso]) -> Vec<[u32; 2]> {
-    pairs
-        .iter()
-        .copied()
-        .filter(|&[a, b]| links_intersect(&geometry.links[a as usize], &geometry.links[b as usize], frames))
-        .collect()
-}
-
-/// Whether any pair of `pairs` (indices into `geometry.links`) intersects at `frames`.
-pub fn any_intersects(geometry: &RobotGeometry, pairs: &[[u32; 2]], frames: &[Iso]) -> bool {
-    pairs.iter().any(|&[a, b]| links_intersect(&geometry.links[a as usize], &geometry.links[b as usize], frames))
 }

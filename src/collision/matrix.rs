@@ -110,16 +110,3 @@ pub fn compute(chain: &Chain, geometry: &RobotGeometry, opts: &MatrixOptions) ->
     }
     allowed
 }
-
-/// The pairs (indices into `geometry.links`) that are tested: every pair not in `allowed`.
-pub fn tested_pairs(geometry: &RobotGeometry, allowed: &[AllowedPair]) -> Vec<[u32; 2]> {
-    let name = |i: u32| geometry.links[i as usize].name.as_str();
-    all_pairs(geometry)
-        .into_iter()
-        .filter(|&[a, b]| {
-            !allowed.iter().any(|p| {
-                (p.links[0] == name(a) && p.links[1] == name(b)) || (p.links[0] == name(b) && p.links[1] == name(a))
-            })
-        })
-        .collect()
-}

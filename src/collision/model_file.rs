@@ -74,7 +74,13 @@ impl ModelFile {
     pub fn parse(text: &str, path: &Path) -> Result<Self> {
         let m: ModelFile =
             toml::from_str(text).map_err(|e| Error::Config { path: path.to_owned(), message: e.to_string() })?;
-        for l in &m.links {
+        for (k, l) in m.links.iter().enumerate() {
+            if m.links[..k].iter().any(|o| o.link == l.link) {
+                return Err(Error::Config {
+                    path: path.to_owned(),
+                    message: format!("link '{}' appears twice in [[links]]; give each link one entry", l.link),
+                });
+            }
             for (i, s) in l.spheres.iter().enumerate() {
                 if !(s.iter().all(|v| v.is_finite()) && s[3] > 0.0) {
                     return Err(Error::Config {

@@ -49,7 +49,7 @@ fn closer_than(d2: Real, r: Real, best: Real) -> bool {
     lim > 0.0 && d2 < lim * lim
 }
 
-/// The smallest sphere around `spheres` found by bounding their centres' box (not minimal, but
+/// A sphere around `spheres`, centred on their centres' bounding box (not the minimal one, but
 /// tight for the elongated links of an arm).
 fn bounding_sphere(spheres: &[Sphere]) -> Sphere {
     let (lo, hi) = spheres.iter().fold((Vec3::splat(Real::MAX), Vec3::splat(Real::MIN)), |(lo, hi), s| {
@@ -95,7 +95,7 @@ impl SphereModel {
     /// Smallest signed surface distance (m) over the sphere pairs of the link pairs `pairs`,
     /// with the link frames `frames`, skipping what the bounding spheres show cannot go below
     /// the best so far (which starts at `below`); returns `below` when nothing is below it. With
-    /// `first_only`, returns as soon as one pair is below `below`.
+    /// `first_only`, returns −∞ as soon as one pair is below `below`.
     fn scan(&self, pairs: &[[u32; 2]], frames: &[Iso], below: Real, first_only: bool) -> Real {
         // World-frame sphere centres, transformed once per group when a pair first needs them.
         let mut centres = [std::mem::MaybeUninit::<Vec3>::uninit(); MAX_SPHERES];
@@ -137,10 +137,11 @@ impl SphereModel {
                     let cb = unsafe { centres[kb as usize].assume_init() };
                     let (d2, r) = (ca.distance_squared(cb), ra + self.spheres[kb as usize].radius);
                     if closer_than(d2, r, best) {
-                        best = d2.sqrt() - r;
                         if first_only {
-                            return best;
+                            // The overlap is decided; its size may round to 0 in √d2 − r.
+                            return Real::NEG_INFINITY;
                         }
+                        best = d2.sqrt() - r;
                     }
                 }
             }
@@ -182,7 +183,7 @@ impl SphereModel {
 
 /// Link frames (and so sphere groups) the fixed-size buffers of the batched tests hold (CPU
 /// and GPU).
-pub const MAX_LINKS: usize = 48;
+pub const MAX_LINKS: usize = 32;
 
 /// Spheres a model may hold.
 pub const MAX_SPHERES: usize = 1024;

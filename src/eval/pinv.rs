@@ -22,10 +22,9 @@ pub struct PinvSetup {
     pub task: Task,
     /// Collision-aware episodes.
     pub collisions: bool,
-    /// DLS damping k and gain K (1/s).
-    pub damping: f32,
-    /// Task-space gain.
-    pub gain: f32,
+    /// Episode length, dt, DLS damping and gain, reward weights (task, control and collisions
+    /// are set from the fields above and Agent 5).
+    pub env: EnvParams,
     /// Test episodes (≤ 1000).
     pub episodes: usize,
     /// Where the environments run, on how many threads.
@@ -57,10 +56,7 @@ pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &Pinv
     let (ws, _, _) = load_or_sample(&robot.chain, spec, collision.as_deref(), cache)?;
     let rejected = ws.rejected;
     let ws = Arc::new(ws);
-    let mut params = EnvParams::new(s.task, Control::Pinv);
-    params.damping = s.damping;
-    params.gain = s.gain;
-    params.collisions = s.collisions;
+    let params = EnvParams { task: s.task, control: Control::Pinv, collisions: s.collisions, ..s.env };
     let (starts, targets) = test_episodes(&ws, s.episodes);
     let make = |n| make_backend(s.backend, &robot.chain, params, ws.clone(), collision.clone(), n, 0, s.threads);
     let (mut env, device) = make(s.episodes)?;

@@ -1,6 +1,6 @@
 //! Evaluation episodes as MCAP, for Foxglove: joint states, every link frame as
 //! `foxglove.FrameTransforms`, the target as `foxglove.PoseInFrame`, and the errors and reward of
-//! each step. Episodes follow one another in log time (a one-second gap between them), so a user
+//! each step. Episodes follow one another in log time (100 steps apart), so a user
 //! opens the file, adds the robot's URDF (its link names are the frame ids), and plays them back.
 
 use std::path::{Path, PathBuf};

@@ -29,8 +29,7 @@ impl McapJson {
         if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(d).map_err(|e| Error::writing(d, e))?;
         }
-        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+        let tmp = crate::io::atomic::temp_path(path);
         let file = File::create(&tmp).map_err(|e| Error::writing(&tmp, e))?;
         let writer = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
@@ -65,10 +64,16 @@ impl McapJson {
 
     /// Writes the summary and moves the file into place.
     pub fn finish(mut self) -> Result<PathBuf> {
-        self.writer.finish().map_err(|e| mcap_err(&self.path, e))?;
-        drop(self.writer);
-        std::fs::rename(&self.tmp, &self.path).map_err(|e| Error::writing(&self.path, e))?;
-        Ok(self.path)
+        let done = (|| {
+            self.writer.finish().map_err(|e| mcap_err(&self.path, e))?;
+            let file = self.writer.into_inner().into_inner().map_err(|e| Error::writing(&self.path, e.into_error()))?;
+            file.sync_all().map_err(|e| Error::writing(&self.path, e))?;
+            std::fs::rename(&self.tmp, &self.path).map_err(|e| Error::writing(&self.path, e))
+        })();
+        if done.is_err() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+        done.map(|_| self.path)
     }
 }
 

@@ -28,8 +28,8 @@ pub struct ReportOptions {
     pub out: PathBuf,
     /// Cache directory.
     pub cache: PathBuf,
-    /// Agent 5 setup (damping, gain, backend, threads; task, collisions and episodes are set
-    /// per table from the runs).
+    /// Agent 5 setup (backend, threads; task, collisions, episodes and the environment's numbers
+    /// are set per table from the runs).
     pub pinv: PinvSetup,
 }
 
@@ -57,15 +57,18 @@ fn run_names(sweep: &Sweep) -> BTreeMap<(String, bool, u8, bool), (String, Strin
         .collect()
 }
 
-fn read_eval(dir: &Path) -> Option<FinalEval> {
-    serde_json::from_str(&std::fs::read_to_string(dir.join(EVAL_FILE)).ok()?).ok()
+/// The run's final evaluation, or why there is none.
+fn read_eval(dir: &Path) -> std::result::Result<FinalEval, String> {
+    let path = dir.join(EVAL_FILE);
+    let text = std::fs::read_to_string(&path).map_err(|_| format!("no {EVAL_FILE}"))?;
+    serde_json::from_str(&text).map_err(|e| format!("{} is unreadable: {e}", path.display()))
 }
 
 /// Builds the tables of the sweep; robots and which tables come from the sweep's runs.
 pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>> {
     let names = run_names(sweep);
-    // Each robot with the first of its runs' configs: Agent 5 uses that run's workspace and
-    // number of test episodes, so it meets the trained agents on the same episodes.
+    // Each robot with the first of its runs' configs: Agent 5 uses that run's workspace, test
+    // episodes and environment numbers, so it meets the trained agents on the same episodes.
     let mut robots: Vec<(String, &crate::config::TrainConfig)> = Vec::new();
     for r in &sweep.runs {
         let label = robot_label(&r.config.robot);
@@ -91,7 +94,14 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
             let robot = load_robot(&cfg.robot)?;
             let spec = WorkspaceSpec::for_robot(&robot.config, cfg.workspace.samples, cfg.workspace.seed);
             let task = if pose { Task::Pose } else { Task::Reach };
-            let setup = PinvSetup { task, collisions, episodes: cfg.eval.episodes, record: None, ..o.pinv.clone() };
+            let setup = PinvSetup {
+                task,
+                collisions,
+                episodes: cfg.eval.episodes,
+                env: cfg.env_params(),
+                record: None,
+                ..o.pinv.clone()
+            };
             let pinv = evaluate_pinv(&robot, &spec, &o.cache, &setup)?;
             rows.push(Row {
                 robot: label.clone(),
@@ -113,10 +123,11 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                 };
                 let dir = o.runs_dir.join(name);
                 let e = read_eval(&dir);
-                let metrics: Option<Metrics> = e.as_ref().and_then(|e| if sw { e.switching } else { Some(e.policy) });
+                let metrics: Option<Metrics> =
+                    e.as_ref().ok().and_then(|e| if sw { e.switching } else { Some(e.policy) });
                 let source = match &e {
-                    Some(e) => format!("{name} ({:.1} M steps)", e.env_steps as f64 / 1e6),
-                    None => format!("{name}: no {EVAL_FILE}"),
+                    Ok(e) => format!("{name} ({:.1} M steps)", e.env_steps as f64 / 1e6),
+                    Err(why) => format!("{name}: {why}"),
                 };
                 rows.push(Row {
                     robot: label.clone(),

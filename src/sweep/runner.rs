@@ -69,7 +69,24 @@ pub struct RunReport {
 
 fn run_one(run: &SweepRun, o: &RunOptions, bar: &ProgressBar) -> Result<RunStatus> {
     let dir = o.runs_dir.join(&run.config.name);
+    let want = o.steps.unwrap_or_else(|| run.config.total_steps());
     if is_finished(&dir) {
+        // A finished run of another length (a quick trial in the same directory) is not this
+        // run's result.
+        let stored = crate::config::TrainConfig::parse(
+            &std::fs::read_to_string(dir.join("config.toml"))
+                .map_err(|e| crate::Error::reading(dir.join("config.toml"), e))?,
+            &dir.join("config.toml"),
+        )?;
+        if stored.total_steps() != want {
+            return Err(crate::Error::InvalidValue {
+                what: format!("run directory {}", dir.display()),
+                value: format!("finished with {} steps", stored.total_steps()),
+                valid: format!(
+                    "{want} steps as this sweep asks: use another --runs-dir, or remove the directory to retrain"
+                ),
+            });
+        }
         return Ok(RunStatus::Skipped);
     }
     let resumable = dir.join("checkpoints/latest").exists();
@@ -156,9 +173,24 @@ pub fn run_sweep(runs: &[&SweepRun], o: &RunOptions) -> Vec<RunReport> {
     reports.into_inner().expect("workers have ended").into_iter().map(|r| r.expect("every run reported")).collect()
 }
 
-/// Writes the summary of `reports` to `runs_dir/sweep_summary.json`.
+/// Merges `reports` into `runs_dir/sweep_summary.json` (runs not in `reports`, from earlier
+/// calls with other `--only` selections, keep their lines).
 pub fn write_summary(runs_dir: &Path, reports: &[RunReport]) -> Result<PathBuf> {
     let path = runs_dir.join("sweep_summary.json");
-    crate::io::json::write_json(&path, &reports)?;
+    let mut merged: Vec<serde_json::Value> = match std::fs::read_to_string(&path) {
+        Err(_) => Vec::new(),
+        Ok(t) => serde_json::from_str(&t).unwrap_or_else(|e| {
+            eprintln!("warning: {} is unreadable ({e}); starting it afresh", path.display());
+            Vec::new()
+        }),
+    };
+    for r in reports {
+        let v = serde_json::to_value(r).expect("a run report serialises to JSON");
+        match merged.iter_mut().find(|m| m["name"] == r.name.as_str()) {
+            Some(m) => *m = v,
+            None => merged.push(v),
+        }
+    }
+    crate::io::json::write_json(&path, &merged)?;
     Ok(path)
 }

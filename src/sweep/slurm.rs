@@ -73,10 +73,11 @@ pub fn script(exe: &Path, sweep: &Path, runs_dir: &Path, runs: usize, extra: &[S
     if let Some(p) = &o.partition {
         s += &format!("#SBATCH --partition={p}\n");
     }
-    s += "# One array task per run: reachrl takes shard $SLURM_ARRAY_TASK_ID of $SLURM_ARRAY_TASK_COUNT.\n";
+    s += "# One array task per run: task i trains run i of the sweep (resubmitting a subset of the\n";
+    s += "# array, e.g. sbatch --array=5,17, retrains just those runs).\n";
     s += "set -euo pipefail\n";
     s += &format!(
-        "exec {} sweep run --sweep {} --runs-dir {} --workers 1 --threads \"${{SLURM_CPUS_PER_TASK:-{}}}\"{}\n",
+        "exec {} sweep run --sweep {} --runs-dir {} --shard \"$SLURM_ARRAY_TASK_ID/{runs}\" --workers 1 --threads \"${{SLURM_CPUS_PER_TASK:-{}}}\"{}\n",
         q(exe),
         q(sweep),
         q(runs_dir),
@@ -110,7 +111,7 @@ mod tests {
             &o,
         );
         assert!(s.contains("#SBATCH --array=0-47%8\n"), "{s}");
-        assert!(s.contains("exec '/bin/reachrl' sweep run --sweep '/x/sweep.toml' --runs-dir '/x/runs'"), "{s}");
+        assert!(s.contains("exec '/bin/reachrl' sweep run --sweep '/x/sweep.toml' --runs-dir '/x/runs' --shard \"$SLURM_ARRAY_TASK_ID/48\""), "{s}");
         assert!(s.contains(" '--steps' '1000'"), "{s}");
     }
 }

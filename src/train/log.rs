@@ -31,8 +31,6 @@ pub struct IterationLog {
     pub success_5cm: f64,
     /// Mean final distance (cm).
     pub final_distance_cm: f64,
-    /// Share that ended before the time limit: in a self-collision (0 with collisions ignored).
-    pub collision_rate: f64,
     /// Update statistics.
     #[serde(flatten)]
     pub loss: LossStats,
@@ -40,15 +38,18 @@ pub struct IterationLog {
     pub rollout_s: f64,
     /// Seconds spent on the update.
     pub update_s: f64,
+    /// Share that ended before the time limit, i.e. in a self-collision (0 with collisions
+    /// ignored; a collision on the very last step counts as a time-limit end).
+    pub collision_rate: f64,
 }
 
-const HEADER: &str = "iteration,env_steps,sps,region,episodes,episode_return,episode_length,success_1cm,success_5cm,final_distance_cm,collision_rate,policy_loss,value_loss,entropy,approx_kl,clip_fraction,explained_variance,grad_norm,samples,rollout_s,update_s";
+const HEADER: &str = "iteration,env_steps,sps,region,episodes,episode_return,episode_length,success_1cm,success_5cm,final_distance_cm,policy_loss,value_loss,entropy,approx_kl,clip_fraction,explained_variance,grad_norm,samples,rollout_s,update_s,collision_rate";
 
 impl IterationLog {
     fn csv(&self) -> String {
         let l = &self.loss;
         format!(
-            "{},{},{:.1},{},{},{:.4},{:.1},{:.4},{:.4},{:.3},{:.4},{:.6},{:.6},{:.4},{:.6},{:.4},{:.4},{:.4},{},{:.3},{:.3}",
+            "{},{},{:.1},{},{},{:.4},{:.1},{:.4},{:.4},{:.3},{:.6},{:.6},{:.4},{:.6},{:.4},{:.4},{:.4},{},{:.3},{:.3},{:.4}",
             self.iteration,
             self.env_steps,
             self.sps,
@@ -59,7 +60,6 @@ impl IterationLog {
             self.success_1cm,
             self.success_5cm,
             self.final_distance_cm,
-            self.collision_rate,
             l.policy_loss,
             l.value_loss,
             l.entropy,
@@ -69,7 +69,8 @@ impl IterationLog {
             l.grad_norm,
             l.samples,
             self.rollout_s,
-            self.update_s
+            self.update_s,
+            self.collision_rate
         )
     }
 }
