@@ -133,10 +133,7 @@ pub fn run(a: Args) -> Result<()> {
         });
     }
     let robot = load_robot(&a.robot)?;
-    let collision = match a.collisions {
-        true => Some(Arc::new(CollisionModel::for_robot(&robot, &a.ws.cache())?.spheres)),
-        false => None,
-    };
+    let collision = CollisionModel::spheres_if(a.collisions, &robot, &a.ws.cache())?;
     let (ws, _, _) = a.ws.load(&robot, collision.as_deref())?;
     let ws = Arc::new(ws);
     let min_time = Duration::from_secs_f64(a.seconds);

@@ -101,6 +101,15 @@ impl CollisionModel {
         Ok(CollisionModel { path, file, allowed, spheres })
     }
 
+    /// The sphere test of `robot` when `wanted` (a collision-aware task), shared by the
+    /// environments that use it.
+    pub fn spheres_if(wanted: bool, robot: &Robot, cache_dir: &Path) -> Result<Option<std::sync::Arc<SphereModel>>> {
+        if !wanted {
+            return Ok(None);
+        }
+        Ok(Some(std::sync::Arc::new(Self::for_robot(robot, cache_dir)?.spheres)))
+    }
+
     /// The tested link pairs by name.
     pub fn tested_pairs(&self, robot: &Robot) -> Vec<[String; 2]> {
         let name = |g: u32| robot.chain.links[self.spheres.groups[g as usize].link as usize].name.clone();

@@ -49,10 +49,7 @@ pub struct PinvResult {
 
 /// Runs Agent 5 for `robot` on the workspace `spec` (cached under `cache`).
 pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &PinvSetup) -> Result<PinvResult> {
-    let collision = match s.collisions {
-        true => Some(Arc::new(CollisionModel::for_robot(robot, cache)?.spheres)),
-        false => None,
-    };
+    let collision = CollisionModel::spheres_if(s.collisions, robot, cache)?;
     let (ws, _, _) = load_or_sample(&robot.chain, spec, collision.as_deref(), cache)?;
     let rejected = ws.rejected;
     let ws = Arc::new(ws);

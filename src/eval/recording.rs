@@ -11,7 +11,7 @@ use crate::backend::EnvBackend;
 use crate::env::EnvParams;
 use crate::error::Result;
 use crate::io::mcap_json::{McapJson, Time};
-use crate::kinematics::link_frames;
+use crate::kinematics::{link_frames, rotation_angle};
 use crate::math::{Iso, Quat, Real};
 use crate::robot::Chain;
 
@@ -181,9 +181,13 @@ pub fn record_episodes(
                 qd: obs[dof..2 * dof].to_vec(),
                 distance,
                 angle: layout.with_orientation.then(|| {
-                    // dq = (w, x, y, z) closes the observation: β = 2·atan2(|xyz|, |w|).
-                    let d = &obs[dim - 4..];
-                    2.0 * (d[1] * d[1] + d[2] * d[2] + d[3] * d[3]).sqrt().atan2(d[0].abs())
+                    if ended {
+                        o.ends.angle[e]
+                    } else {
+                        // dq = (w, x, y, z) closes the observation.
+                        let d = &obs[dim - 4..];
+                        rotation_angle(Quat::from_xyzw(d[1], d[2], d[3], d[0]))
+                    }
                 }),
                 reward: o.reward[e],
                 done: ended,

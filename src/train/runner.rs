@@ -193,10 +193,7 @@ impl Trainer {
     fn build(cfg: TrainConfig, run_dir: PathBuf, cache: Option<&PathBuf>) -> Result<Self> {
         let robot = load_robot(&cfg.robot)?;
         let spec = WorkspaceSpec::for_robot(&robot.config, cfg.workspace.samples, cfg.workspace.seed);
-        let collision = match cfg.collisions {
-            true => Some(Arc::new(CollisionModel::for_robot(&robot, &cache_dir(cache))?.spheres)),
-            false => None,
-        };
+        let collision = CollisionModel::spheres_if(cfg.collisions, &robot, &cache_dir(cache))?;
         let (ws, _, _) = load_or_sample(&robot.chain, &spec, collision.as_deref(), &cache_dir(cache))?;
         let ws = Arc::new(ws);
         let params = cfg.env_params();
