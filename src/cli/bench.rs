@@ -153,6 +153,7 @@ pub fn run(a: Args) -> Result<()> {
             }
         }
     }
+    let mut adapter = "none".to_owned();
     if let Some(kind) = a.backend {
         let choice = match kind {
             BackendKind::Gpu | BackendKind::Auto => AdapterChoice::Hardware,
@@ -167,6 +168,7 @@ pub fn run(a: Args) -> Result<()> {
         };
         let ctx = Arc::new(GpuContext::new(choice)?);
         println!("GPU adapter: {}", ctx.adapter);
+        adapter = ctx.adapter.clone();
         for &task in &a.tasks {
             for &n in &a.envs {
                 results.push(gpu_env_step_throughput(ctx.clone(), &robot.chain, &ws, task, n, min_time));
@@ -251,13 +253,6 @@ pub fn run(a: Args) -> Result<()> {
                 format!("{rate:.0} targets/s, {:.1}% solved", 100.0 * solved),
             ));
         }
-        let adapter = match a.backend {
-            Some(BackendKind::Gpu) => GpuContext::new(AdapterChoice::Hardware).map(|c| c.adapter).unwrap_or_default(),
-            Some(BackendKind::GpuSoftware) => {
-                GpuContext::new(AdapterChoice::Software).map(|c| c.adapter).unwrap_or_default()
-            }
-            _ => "none".to_owned(),
-        };
         println!(
             "\nsummary — machine: {} ({} logical CPUs); GPU adapter: {adapter}",
             cpu_model(),

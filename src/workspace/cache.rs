@@ -48,7 +48,10 @@ pub fn cache_key(chain: &Chain, spec: &WorkspaceSpec, collision: Option<&SphereM
 
 /// The cache file for `chain` under `dir`.
 pub fn cache_path(dir: &Path, chain: &Chain, spec: &WorkspaceSpec, collision: Option<&SphereModel>) -> PathBuf {
-    let key = cache_key(chain, spec, collision);
+    keyed_path(dir, chain, cache_key(chain, spec, collision))
+}
+
+fn keyed_path(dir: &Path, chain: &Chain, key: u64) -> PathBuf {
     dir.join("workspace").join(format!("{}-{key:016x}.safetensors", chain.name))
 }
 
@@ -59,8 +62,8 @@ pub fn load_or_sample(
     collision: Option<&SphereModel>,
     dir: &Path,
 ) -> Result<(Workspace, CacheStatus, PathBuf)> {
-    let path = cache_path(dir, chain, spec, collision);
     let key = cache_key(chain, spec, collision);
+    let path = keyed_path(dir, chain, key);
     if path.is_file() {
         match read(&path, chain, key) {
             Ok(ws) => return Ok((ws, CacheStatus::Hit, path)),
