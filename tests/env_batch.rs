@@ -124,3 +124,26 @@ fn pseudo_inverse_reaches_most_targets() {
     let within_5cm = f.distance.iter().filter(|&&d| d < 0.05).count();
     assert!(within_5cm >= 75, "only {within_5cm}/100 within 5 cm");
 }
+
+#[test]
+fn pseudo_inverse_failures_end_at_joint_limits_and_a_higher_gain_arrives_sooner() {
+    let (chain, ws) = setup("panda");
+    let n = 200;
+    let (starts, targets) = reachrl::eval::test_episodes(&ws, n);
+    let breakdown = |gain: f32| {
+        let p = EnvParams { gain, ..EnvParams::new(Task::Reach, Control::Pinv) };
+        let mut env = CpuBackend::new(chain.clone(), p, ws.clone(), n, 0, 2);
+        let f = reachrl::eval::evaluate(&mut env, &starts, &targets, p.episode_len, |_, _| {});
+        let successes = f.distance.iter().filter(|&&d| d < 0.05).count();
+        let b = reachrl::eval::FailureBreakdown::of(&chain, &f);
+        assert_eq!(b.failures, n - successes);
+        assert!(b.arrived >= successes, "{b:?}");
+        b
+    };
+    let (slow, fast) = (breakdown(1.0), breakdown(8.0));
+    eprint!("gain 1: {slow}gain 8: {fast}");
+    assert!(slow.failures > 0 && 10 * slow.at_limit >= 9 * slow.failures, "{slow:?}");
+    assert!(fast.failures < slow.failures, "{fast:?} vs {slow:?}");
+    let (s, f) = (slow.mean_arrival_step.unwrap(), fast.mean_arrival_step.unwrap());
+    assert!(f < 0.5 * s, "mean arrival step: gain 8 {f}, gain 1 {s}");
+}

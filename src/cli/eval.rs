@@ -10,7 +10,7 @@ use crate::env::{EnvParams, Task};
 use crate::error::{Error, Result};
 use crate::eval::episodes::N_TEST_EPISODES;
 use crate::eval::pinv::{evaluate_pinv, PinvSetup};
-use crate::eval::Metrics;
+use crate::eval::{FailureBreakdown, Metrics};
 use crate::report::eval_table::{eval_table, EvalRow};
 use crate::thesis::{thesis_row, thesis_row_collisions};
 use crate::train::Trainer;
@@ -68,6 +68,10 @@ pub struct Args {
     /// robot: `<stem>_<robot>.mcap`).
     #[arg(long)]
     mcap: Option<PathBuf>,
+    /// Also print why episodes fail: how many end beyond 5 cm with a joint at a position limit
+    /// (per joint), and how soon episodes first came within 5 cm.
+    #[arg(long)]
+    failures: bool,
     /// Episodes to record with --mcap.
     #[arg(long, default_value_t = 5, requires = "mcap")]
     mcap_episodes: usize,
@@ -89,6 +93,8 @@ struct EvalJson {
     agent: &'static str,
     params: EnvParams,
     metrics: Metrics,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    failures: Option<FailureBreakdown>,
     thesis: Option<crate::thesis::ThesisRow>,
 }
 
@@ -120,6 +126,7 @@ pub fn run(a: Args) -> Result<()> {
     let pose = a.task == Task::Pose;
     let mut rows = Vec::new();
     let mut out = Vec::new();
+    let mut breakdowns = Vec::new();
     let robots = robots(&a.robot)?;
     let mut setup = PinvSetup {
         record: None,
@@ -148,13 +155,18 @@ pub fn run(a: Args) -> Result<()> {
         }
         let (m, params) = (r.metrics, r.params);
         let name = robot.chain.name.clone();
+        if a.failures {
+            breakdowns.push(format!("{name}, pinv: {}", r.failures));
+        }
         let th =
             if a.collisions { thesis_row_collisions(&name, pose, 5, false) } else { thesis_row(&name, pose, 5, false) };
         rows.push(EvalRow { robot: name.clone(), agent: "pinv".into(), metrics: m, thesis: th });
-        out.push(EvalJson { robot: name, task: a.task, agent: "pinv", params, metrics: m, thesis: th });
+        let failures = a.failures.then_some(r.failures);
+        out.push(EvalJson { robot: name, task: a.task, agent: "pinv", params, metrics: m, failures, thesis: th });
     }
     println!("{} test episodes, task {:?}, damping {}, gain {} 1/s", a.episodes, a.task, a.damping, a.gain);
     print!("{}", eval_table(&rows, pose));
+    print!("{}", breakdowns.concat());
     maybe_json(a.json.as_deref(), &out)
 }
 
@@ -174,5 +186,10 @@ fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
         e.run, a.episodes, t.cfg.task, e.env_steps
     );
     print!("{}", eval_table(&rows, pose));
+    if a.failures {
+        for (agent, b) in t.failures_with(a.episodes, a.switching)? {
+            print!("agent {agent}: {b}");
+        }
+    }
     maybe_json(a.json.as_deref(), &e)
 }

@@ -1,6 +1,7 @@
 //! Evaluation on the fixed test episodes (SPEC §6): the episodes, the metrics, the runner.
 
 pub mod episodes;
+pub mod failures;
 pub mod metrics;
 pub mod pinv;
 pub mod policy;
@@ -8,5 +9,6 @@ pub mod recording;
 pub mod runner;
 
 pub use episodes::test_episodes;
+pub use failures::FailureBreakdown;
 pub use metrics::Metrics;
 pub use runner::{evaluate, EpisodeFinals};

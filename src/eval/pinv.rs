@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::recording::record_episodes;
-use super::{evaluate, test_episodes, Metrics};
+use super::{evaluate, test_episodes, FailureBreakdown, Metrics};
 use crate::backend::{make_backend, BackendKind};
 use crate::collision::CollisionModel;
 use crate::env::{Control, EnvParams, Task};
@@ -35,10 +35,13 @@ pub struct PinvSetup {
     pub record: Option<(PathBuf, usize)>,
 }
 
-/// The result: the metrics, the params used, the workspace's rejection counts and the device.
+/// The result: the metrics, why episodes failed, the params used, the workspace's rejection
+/// counts and the device.
 pub struct PinvResult {
     /// Metrics of SPEC §6.
     pub metrics: Metrics,
+    /// Failed episodes at joint limits, arrival times.
+    pub failures: FailureBreakdown,
     /// The environment parameters.
     pub params: EnvParams,
     /// Workspace draw counts (collision rejections with collisions on).
@@ -66,5 +69,6 @@ pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &Pinv
     }
     let metrics =
         Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, s.task == Task::Pose, s.collisions);
-    Ok(PinvResult { metrics, params, rejected, device })
+    let failures = FailureBreakdown::of(&robot.chain, &f);
+    Ok(PinvResult { metrics, failures, params, rejected, device })
 }

@@ -14,6 +14,20 @@ pub struct EpisodeFinals {
     pub angle: Vec<f32>,
     /// Whether the episode ended in a self-collision.
     pub collided: Vec<bool>,
+    /// Final joint positions, `dof` per episode.
+    pub joints: Vec<Real>,
+    /// The first step (1-based) after which the end-effector was within [`ARRIVAL_RADIUS`] of
+    /// the target, if it ever was.
+    pub arrival: Vec<Option<u32>>,
+}
+
+/// Radius (m) of [`EpisodeFinals::arrival`]: the SR@5cm radius.
+pub const ARRIVAL_RADIUS: Real = 0.05;
+
+/// ‖dx‖ of an observation (`dx` follows `q` and `qd`, see [`crate::env::observation`]).
+fn distance_in(obs: &[Real], dof: usize) -> Real {
+    let dx = &obs[2 * dof..2 * dof + 3];
+    (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]).sqrt()
 }
 
 /// Runs one episode per environment from `starts`/`targets` (backend sized to match), choosing
@@ -28,17 +42,33 @@ pub fn evaluate(
     let n = backend.n_envs();
     assert_eq!(starts.len(), n, "one test episode per environment");
     backend.reset_to(starts, targets);
-    let mut finals =
-        EpisodeFinals { distance: vec![0.0; n], speed: vec![0.0; n], angle: vec![0.0; n], collided: vec![false; n] };
+    let (dof, dim) = (backend.layout().dof, backend.layout().dim());
+    let mut finals = EpisodeFinals {
+        distance: vec![0.0; n],
+        speed: vec![0.0; n],
+        angle: vec![0.0; n],
+        collided: vec![false; n],
+        joints: vec![0.0; n * dof],
+        arrival: vec![None; n],
+    };
     let mut done = vec![false; n];
     let mut remaining = n;
     let mut actions = Vec::new();
-    for _ in 0..max_steps {
+    for step in 1..=max_steps {
         act(&backend.outputs().obs, &mut actions);
         backend.step(&actions);
         let o = backend.outputs();
         for e in 0..n {
-            if !done[e] && (o.terminated[e] != 0 || o.truncated[e] != 0) {
+            if done[e] {
+                continue;
+            }
+            let ended = o.terminated[e] != 0 || o.truncated[e] != 0;
+            let obs = if ended { &o.ends.obs[e * dim..(e + 1) * dim] } else { &o.obs[e * dim..(e + 1) * dim] };
+            if finals.arrival[e].is_none() && distance_in(obs, dof) < ARRIVAL_RADIUS {
+                finals.arrival[e] = Some(step);
+            }
+            if ended {
+                finals.joints[e * dof..(e + 1) * dof].copy_from_slice(&obs[..dof]);
                 done[e] = true;
                 remaining -= 1;
                 finals.distance[e] = o.ends.distance[e];

@@ -18,7 +18,7 @@ use crate::config::TrainConfig;
 use crate::env::{EnvParams, ObsLayout};
 use crate::error::{Error, Result};
 use crate::eval::policy::{clip_actions, policy_actions};
-use crate::eval::{evaluate, test_episodes, Metrics};
+use crate::eval::{evaluate, test_episodes, EpisodeFinals, FailureBreakdown, Metrics};
 use crate::io::cache_dir::cache_dir;
 use crate::policy::actor_critic::{output, Caches};
 use crate::policy::normalize::{ObsNorm, CLIP};
@@ -463,15 +463,7 @@ impl Trainer {
 
     /// Evaluates the deterministic policy on `starts`/`targets` (point indices).
     fn evaluate_on(&self, starts: &[u32], targets: &[u32], switching: Option<f32>) -> Result<Metrics> {
-        let n = starts.len();
-        let mut env = self.eval_backend(n)?;
-        let layout = env.layout();
-        let mut cache = MlpCache::default();
-        let mut input = Vec::new();
-        let f = evaluate(env.as_mut(), starts, targets, self.params.episode_len, |obs, actions| {
-            self.network_input(obs, &mut input);
-            policy_actions(&self.ac, &input, obs, n, layout, &self.limits, switching, &mut cache, actions)
-        });
+        let f = self.finals_on(starts, targets, switching)?;
         Ok(Metrics::from_finals(
             &f.distance,
             &f.speed,
@@ -480,6 +472,19 @@ impl Trainer {
             self.params.task == crate::env::Task::Pose,
             self.params.collisions,
         ))
+    }
+
+    /// Each episode's final state under the deterministic policy on `starts`/`targets`.
+    fn finals_on(&self, starts: &[u32], targets: &[u32], switching: Option<f32>) -> Result<EpisodeFinals> {
+        let n = starts.len();
+        let mut env = self.eval_backend(n)?;
+        let layout = env.layout();
+        let mut cache = MlpCache::default();
+        let mut input = Vec::new();
+        Ok(evaluate(env.as_mut(), starts, targets, self.params.episode_len, |obs, actions| {
+            self.network_input(obs, &mut input);
+            policy_actions(&self.ac, &input, obs, n, layout, &self.limits, switching, &mut cache, actions)
+        }))
     }
 
     /// Records the first `episodes` test episodes of the deterministic policy (with switching
@@ -604,6 +609,21 @@ impl Trainer {
             policy,
             switching,
         })
+    }
+
+    /// Why the first `episodes` test episodes fail, without switching and (if `switching`) with.
+    pub fn failures_with(&self, episodes: usize, switching: bool) -> Result<Vec<(String, FailureBreakdown)>> {
+        let (starts, targets) = test_episodes(&self.ws, episodes);
+        let agent = u8::from(self.cfg.agent);
+        let mut out = vec![(
+            agent.to_string(),
+            FailureBreakdown::of(&self.robot.chain, &self.finals_on(&starts, &targets, None)?),
+        )];
+        if switching {
+            let f = self.finals_on(&starts, &targets, Some(self.cfg.eval.switching_radius))?;
+            out.push((format!("{agent}/Sw"), FailureBreakdown::of(&self.robot.chain, &f)));
+        }
+        Ok(out)
     }
 
     /// A finished or interrupted run opened for evaluation: its newest weights, nothing written.
