@@ -28,6 +28,10 @@ pub struct Args {
     /// Override the run name (the run directory's name).
     #[arg(long, conflicts_with = "resume")]
     name: Option<String>,
+    /// Override the config's seed (network initialisation, exploration noise, resets and
+    /// minibatches; the workspace and the test episodes keep their own seeds).
+    #[arg(long, conflicts_with = "resume")]
+    seed: Option<u32>,
     /// Where the environments run (overrides the config's `backend`); a resumed run keeps its own.
     #[arg(long, value_enum, conflicts_with = "resume")]
     backend: Option<crate::backend::BackendKind>,
@@ -67,6 +71,9 @@ pub fn run(a: Args) -> Result<()> {
             }
             if let Some(n) = &a.name {
                 cfg.name = n.clone();
+            }
+            if let Some(s) = a.seed {
+                cfg.seed = s;
             }
             if let Some(b) = a.backend {
                 cfg.backend = b;
