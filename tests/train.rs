@@ -108,3 +108,33 @@ fn update_does_not_depend_on_thread_count() {
     assert!(one.params() == two.params(), "weights differ between 1 and 2 threads");
     assert_eq!(a, b);
 }
+
+#[test]
+fn checkpoint_failure_breakdown_agrees_with_its_metrics() {
+    let dir = tempfile::tempdir().unwrap();
+    let cache = dir.path().join("cache");
+    let mut t = Trainer::create(config(), dir.path(), Some(&cache)).unwrap();
+    t.run(None, false).unwrap();
+    let json = dir.path().join("eval.json");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_reachrl"))
+        .args(["eval", "--episodes", "16", "--switching", "--failures", "--checkpoint"])
+        .arg(dir.path().join("resume"))
+        .arg("--cache-dir")
+        .arg(&cache)
+        .arg("--json")
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    for (label, metrics) in [("4", "policy"), ("4/Sw", "switching")] {
+        let b = &v["failures"][label];
+        let sr5 = v[metrics]["sr_5cm"].as_f64().unwrap();
+        assert_eq!(b["episodes"], 16, "{v}");
+        assert_eq!(b["failures"].as_f64().unwrap(), (16.0 * (1.0 - sr5)).round(), "{label}: {v}");
+        assert!(b["at_limit"].as_u64().unwrap() <= b["failures"].as_u64().unwrap());
+        assert_eq!(b["per_joint"].as_array().unwrap().len(), 7, "one entry per Panda joint");
+    }
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("agent 4/Sw: ") && text.contains("episodes end beyond 5 cm"), "{text}");
+}

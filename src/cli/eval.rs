@@ -1,5 +1,6 @@
 //! `reachrl eval`: an agent on the fixed test episodes, beside the thesis's rows.
 
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use serde::Serialize;
@@ -98,6 +99,16 @@ struct EvalJson {
     thesis: Option<crate::thesis::ThesisRow>,
 }
 
+/// `--json` of a checkpoint's evaluation: the figures, and with `--failures` the breakdown per
+/// agent label (`3`, `3/Sw`).
+#[derive(Serialize)]
+struct CheckpointJson<'a> {
+    #[serde(flatten)]
+    eval: &'a crate::train::FinalEval,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    failures: Option<BTreeMap<String, FailureBreakdown>>,
+}
+
 fn check(a: &Args) -> Result<()> {
     let bad = |what: &str, value: String, valid: &str| {
         Err(Error::InvalidValue { what: what.into(), value, valid: valid.into() })
@@ -186,10 +197,12 @@ fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
         e.run, a.episodes, t.cfg.task, e.env_steps
     );
     print!("{}", eval_table(&rows, pose));
-    if a.failures {
-        for (agent, b) in t.failures_with(a.episodes, a.switching)? {
-            print!("agent {agent}: {b}");
-        }
+    let failures = match a.failures {
+        true => Some(t.failures_with(a.episodes, a.switching)?.into_iter().collect::<BTreeMap<_, _>>()),
+        false => None,
+    };
+    for (agent, b) in failures.iter().flatten() {
+        print!("agent {agent}: {b}");
     }
-    maybe_json(a.json.as_deref(), &e)
+    maybe_json(a.json.as_deref(), &CheckpointJson { eval: &e, failures })
 }
