@@ -184,7 +184,7 @@ pub fn run(a: Args) -> Result<()> {
 /// Evaluates a trained run's newest checkpoint.
 fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
     let t = Trainer::open(dir, a.ws.cache_dir.as_ref())?;
-    let e = t.final_eval_with(a.episodes, a.switching)?;
+    let (e, explained) = t.final_eval_explained(a.episodes, a.switching)?;
     if let Some(path) = &a.mcap {
         let (path, c) = t.record_episodes(a.mcap_episodes, a.switching, path)?;
         eprintln!("recorded {} episodes ({} steps) to {}", c.episodes, c.steps, path.display());
@@ -197,10 +197,7 @@ fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
         e.run, a.episodes, t.cfg.task, e.env_steps
     );
     print!("{}", eval_table(&rows, pose));
-    let failures = match a.failures {
-        true => Some(t.failures_with(a.episodes, a.switching)?.into_iter().collect::<BTreeMap<_, _>>()),
-        false => None,
-    };
+    let failures = a.failures.then(|| explained.into_iter().collect::<BTreeMap<_, _>>());
     for (agent, b) in failures.iter().flatten() {
         print!("agent {agent}: {b}");
     }

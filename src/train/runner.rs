@@ -463,15 +463,13 @@ impl Trainer {
 
     /// Evaluates the deterministic policy on `starts`/`targets` (point indices).
     fn evaluate_on(&self, starts: &[u32], targets: &[u32], switching: Option<f32>) -> Result<Metrics> {
-        let f = self.finals_on(starts, targets, switching)?;
-        Ok(Metrics::from_finals(
-            &f.distance,
-            &f.speed,
-            &f.angle,
-            &f.collided,
-            self.params.task == crate::env::Task::Pose,
-            self.params.collisions,
-        ))
+        Ok(self.metrics_of(&self.finals_on(starts, targets, switching)?))
+    }
+
+    /// The metrics of SPEC §6 for this run's task.
+    fn metrics_of(&self, f: &EpisodeFinals) -> Metrics {
+        let pose = self.params.task == crate::env::Task::Pose;
+        Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, pose, self.params.collisions)
     }
 
     /// Each episode's final state under the deterministic policy on `starts`/`targets`.
@@ -596,34 +594,37 @@ impl Trainer {
 
     /// The first `episodes` test episodes, without and (if `switching`) with switching.
     pub fn final_eval_with(&self, episodes: usize, switching: bool) -> Result<FinalEval> {
+        Ok(self.final_eval_explained(episodes, switching)?.0)
+    }
+
+    /// [`Trainer::final_eval_with`], and from the same episodes why they fail, per agent label
+    /// (`3`, `3/Sw`).
+    pub fn final_eval_explained(
+        &self,
+        episodes: usize,
+        switching: bool,
+    ) -> Result<(FinalEval, Vec<(String, FailureBreakdown)>)> {
         let (starts, targets) = test_episodes(&self.ws, episodes);
-        let policy = self.evaluate_on(&starts, &targets, None)?;
+        let agent = u8::from(self.cfg.agent);
+        let explain = |label: String, f: &EpisodeFinals| (label, FailureBreakdown::of(&self.robot.chain, f));
+        let plain = self.finals_on(&starts, &targets, None)?;
+        let mut failures = vec![explain(agent.to_string(), &plain)];
         let switching = match switching {
-            true => Some(self.evaluate_on(&starts, &targets, Some(self.cfg.eval.switching_radius))?),
+            true => {
+                let f = self.finals_on(&starts, &targets, Some(self.cfg.eval.switching_radius))?;
+                failures.push(explain(format!("{agent}/Sw"), &f));
+                Some(self.metrics_of(&f))
+            }
             false => None,
         };
-        Ok(FinalEval {
+        let eval = FinalEval {
             robot: self.robot.chain.name.clone(),
             run: self.cfg.name.clone(),
             env_steps: self.state.env_steps,
-            policy,
+            policy: self.metrics_of(&plain),
             switching,
-        })
-    }
-
-    /// Why the first `episodes` test episodes fail, without switching and (if `switching`) with.
-    pub fn failures_with(&self, episodes: usize, switching: bool) -> Result<Vec<(String, FailureBreakdown)>> {
-        let (starts, targets) = test_episodes(&self.ws, episodes);
-        let agent = u8::from(self.cfg.agent);
-        let mut out = vec![(
-            agent.to_string(),
-            FailureBreakdown::of(&self.robot.chain, &self.finals_on(&starts, &targets, None)?),
-        )];
-        if switching {
-            let f = self.finals_on(&starts, &targets, Some(self.cfg.eval.switching_radius))?;
-            out.push((format!("{agent}/Sw"), FailureBreakdown::of(&self.robot.chain, &f)));
-        }
-        Ok(out)
+        };
+        Ok((eval, failures))
     }
 
     /// A finished or interrupted run opened for evaluation: its newest weights, nothing written.
