@@ -36,6 +36,13 @@ impl ObsLayout {
         2 * self.dof + 4 + if self.with_pinv { self.dof } else { 0 } + if self.with_orientation { 4 } else { 0 }
     }
 
+    /// ‖dx‖ read back from one environment's observation `row` (len = `dim()`).
+    #[inline]
+    pub fn distance(&self, row: &[Real]) -> Real {
+        let dx = &row[2 * self.dof..2 * self.dof + 3];
+        (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]).sqrt()
+    }
+
     /// Writes the observation for one environment into `out` (len = `dim()`).
     #[inline]
     pub fn write(&self, q: &[Real], qd: &[Real], m: &Measure, success_radius: Real, out: &mut [Real]) {

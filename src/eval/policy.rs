@@ -37,8 +37,7 @@ pub fn policy_actions(
     if let Some(radius) = switching {
         let (d, dim) = (layout.dof, layout.dim());
         for e in 0..n {
-            let dx = &obs[e * dim + 2 * d..e * dim + 2 * d + 3];
-            if (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]).sqrt() < radius {
+            if layout.distance(&obs[e * dim..(e + 1) * dim]) < radius {
                 actions[e * d..(e + 1) * d].iter_mut().for_each(|a| *a = 0.0);
             }
         }

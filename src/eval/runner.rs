@@ -24,12 +24,6 @@ pub struct EpisodeFinals {
 /// Radius (m) of [`EpisodeFinals::arrival`]: the SR@5cm radius.
 pub const ARRIVAL_RADIUS: Real = 0.05;
 
-/// ‖dx‖ of an observation (`dx` follows `q` and `qd`, see [`crate::env::observation`]).
-fn distance_in(obs: &[Real], dof: usize) -> Real {
-    let dx = &obs[2 * dof..2 * dof + 3];
-    (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]).sqrt()
-}
-
 /// Runs one episode per environment from `starts`/`targets` (backend sized to match), choosing
 /// actions with `act(obs, actions)`, and records each episode's first end.
 pub fn evaluate(
@@ -42,7 +36,8 @@ pub fn evaluate(
     let n = backend.n_envs();
     assert_eq!(starts.len(), n, "one test episode per environment");
     backend.reset_to(starts, targets);
-    let (dof, dim) = (backend.layout().dof, backend.layout().dim());
+    let layout = backend.layout();
+    let (dof, dim) = (layout.dof, layout.dim());
     let mut finals = EpisodeFinals {
         distance: vec![0.0; n],
         speed: vec![0.0; n],
@@ -64,7 +59,7 @@ pub fn evaluate(
             }
             let ended = o.terminated[e] != 0 || o.truncated[e] != 0;
             let obs = if ended { &o.ends.obs[e * dim..(e + 1) * dim] } else { &o.obs[e * dim..(e + 1) * dim] };
-            if finals.arrival[e].is_none() && distance_in(obs, dof) < ARRIVAL_RADIUS {
+            if finals.arrival[e].is_none() && layout.distance(obs) < ARRIVAL_RADIUS {
                 finals.arrival[e] = Some(step);
             }
             if ended {
