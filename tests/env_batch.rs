@@ -135,7 +135,8 @@ fn pseudo_inverse_failures_end_at_joint_limits_and_a_higher_gain_arrives_sooner(
         let mut env = CpuBackend::new(chain.clone(), p, ws.clone(), n, 0, 2);
         let f = reachrl::eval::evaluate(&mut env, &starts, &targets, p.episode_len, |_, _| {});
         let successes = f.distance.iter().filter(|&&d| d < 0.05).count();
-        let b = reachrl::eval::FailureBreakdown::of(&chain, &f);
+        let escapes = reachrl::eval::EscapeSurvey::of(&chain, &p, &ws, &targets, &f);
+        let b = reachrl::eval::FailureBreakdown::of(&chain, &f).with_escapes(escapes);
         assert_eq!(b.failures, n - successes);
         assert!(b.arrived >= successes, "{b:?}");
         b
@@ -143,6 +144,12 @@ fn pseudo_inverse_failures_end_at_joint_limits_and_a_higher_gain_arrives_sooner(
     let (slow, fast) = (breakdown(1.0), breakdown(8.0));
     eprint!("gain 1: {slow}gain 8: {fast}");
     assert!(slow.failures > 0 && 10 * slow.at_limit >= 9 * slow.failures, "{slow:?}");
+    // Escaping a trap is a manoeuvre, not a nudge: most escapes first move away from the target,
+    // and the median one lasts tens of control steps at full joint speed.
+    let escapes = slow.escapes.clone().unwrap();
+    assert_eq!(escapes.failures, slow.failures);
+    assert!(5 * escapes.moving_away >= 4 * escapes.failures, "{escapes:?}");
+    assert!(escapes.steps.unwrap()[1] >= 10, "{escapes:?}");
     assert!(fast.failures < slow.failures, "{fast:?} vs {slow:?}");
     let (s, f) = (slow.mean_arrival_step.unwrap(), fast.mean_arrival_step.unwrap());
     assert!(f < 0.5 * s, "mean arrival step: gain 8 {f}, gain 1 {s}");

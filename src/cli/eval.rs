@@ -70,7 +70,8 @@ pub struct Args {
     #[arg(long)]
     mcap: Option<PathBuf>,
     /// Also print why episodes fail: how many end beyond 5 cm with a joint at a position limit
-    /// (per joint), and how soon episodes first came within 5 cm.
+    /// (per joint), how soon episodes first came within 5 cm, and what escaping the failures
+    /// takes (moving toward the target's own joint vector until the DLS term alone converges).
     #[arg(long)]
     failures: bool,
     /// Episodes to record with --mcap.
@@ -141,6 +142,7 @@ pub fn run(a: Args) -> Result<()> {
     let robots = robots(&a.robot)?;
     let mut setup = PinvSetup {
         record: None,
+        survey_escapes: a.failures,
         task: a.task,
         collisions: a.collisions,
         env: EnvParams { damping: a.damping, gain: a.gain, ..EnvParams::new(a.task, crate::env::Control::Pinv) },
@@ -184,7 +186,7 @@ pub fn run(a: Args) -> Result<()> {
 /// Evaluates a trained run's newest checkpoint.
 fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
     let t = Trainer::open(dir, a.ws.cache_dir.as_ref())?;
-    let (e, explained) = t.final_eval_explained(a.episodes, a.switching)?;
+    let (e, explained) = t.final_eval_explained(a.episodes, a.switching, a.failures)?;
     if let Some(path) = &a.mcap {
         let (path, c) = t.record_episodes(a.mcap_episodes, a.switching, path)?;
         eprintln!("recorded {} episodes ({} steps) to {}", c.episodes, c.steps, path.display());

@@ -52,6 +52,7 @@ pub fn run(a: Args) -> Result<()> {
             backend: a.backend,
             threads: a.threads,
             record: None,
+            survey_escapes: false,
         },
     };
     let (tables, files) = write_report(&sweep, &o)?;

@@ -1,11 +1,13 @@
 //! Why test episodes fail: how many end beyond the SR@5cm radius with joints held at a position
 //! limit (per joint), and how soon the others first came within it — the figures that tell a
-//! joint-limit trap from a slow approach. `reachrl eval --failures` prints them.
+//! joint-limit trap from a slow approach — and, when the targets' joint vectors are at hand, what
+//! escaping the traps takes ([`EscapeSurvey`]). `reachrl eval --failures` prints them.
 
 use std::fmt;
 
 use serde::Serialize;
 
+use super::escapes::EscapeSurvey;
 use super::runner::{EpisodeFinals, ARRIVAL_RADIUS};
 use crate::math::Real;
 use crate::robot::Chain;
@@ -28,6 +30,9 @@ pub struct FailureBreakdown {
     pub arrived: usize,
     /// Mean first step within the radius over those (`None` if none arrived).
     pub mean_arrival_step: Option<f64>,
+    /// What escaping the failures takes, when surveyed ([`FailureBreakdown::with_escapes`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub escapes: Option<EscapeSurvey>,
 }
 
 /// Whether joint `j` of `chain` sits within [`AT_LIMIT_TOLERANCE`] of one of its limits at `q`.
@@ -65,7 +70,13 @@ impl FailureBreakdown {
             per_joint: chain.joints.iter().map(|j| j.name.clone()).zip(per_joint).collect(),
             arrived: steps.len(),
             mean_arrival_step: (!steps.is_empty()).then(|| steps.iter().sum::<f64>() / steps.len() as f64),
+            escapes: None,
         }
+    }
+
+    /// The breakdown with the escape survey of the same failures added.
+    pub fn with_escapes(self, survey: EscapeSurvey) -> Self {
+        FailureBreakdown { escapes: Some(survey), ..self }
     }
 }
 
@@ -85,6 +96,10 @@ impl fmt::Display for FailureBreakdown {
         match self.mean_arrival_step {
             Some(s) => writeln!(f, "  {} episodes came within {cm} cm, on average after {s:.1} steps", self.arrived),
             None => writeln!(f, "  no episode came within {cm} cm"),
+        }?;
+        match &self.escapes {
+            Some(s) => write!(f, "{s}"),
+            None => Ok(()),
         }
     }
 }

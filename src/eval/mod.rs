@@ -1,6 +1,7 @@
 //! Evaluation on the fixed test episodes (SPEC §6): the episodes, the metrics, the runner.
 
 pub mod episodes;
+pub mod escapes;
 pub mod failures;
 pub mod metrics;
 pub mod pinv;
@@ -9,6 +10,7 @@ pub mod recording;
 pub mod runner;
 
 pub use episodes::test_episodes;
+pub use escapes::EscapeSurvey;
 pub use failures::FailureBreakdown;
 pub use metrics::Metrics;
 pub use runner::{evaluate, EpisodeFinals};

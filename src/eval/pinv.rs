@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::recording::record_episodes;
-use super::{evaluate, test_episodes, FailureBreakdown, Metrics};
+use super::{evaluate, test_episodes, EscapeSurvey, FailureBreakdown, Metrics};
 use crate::backend::{make_backend, BackendKind};
 use crate::collision::CollisionModel;
 use crate::env::{Control, EnvParams, Task};
@@ -33,6 +33,8 @@ pub struct PinvSetup {
     pub threads: usize,
     /// Also record the first this-many test episodes to this MCAP file.
     pub record: Option<(PathBuf, usize)>,
+    /// Also survey what escaping the failures takes ([`EscapeSurvey`]).
+    pub survey_escapes: bool,
 }
 
 /// The result: the metrics, why episodes failed, the params used, the workspace's rejection
@@ -69,6 +71,9 @@ pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &Pinv
     }
     let metrics =
         Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, s.task == Task::Pose, s.collisions);
-    let failures = FailureBreakdown::of(&robot.chain, &f);
+    let mut failures = FailureBreakdown::of(&robot.chain, &f);
+    if s.survey_escapes {
+        failures = failures.with_escapes(EscapeSurvey::of(&robot.chain, &params, &ws, &targets, &f));
+    }
     Ok(PinvResult { metrics, failures, params, rejected, device })
 }

@@ -18,7 +18,7 @@ use crate::config::TrainConfig;
 use crate::env::{EnvParams, ObsLayout};
 use crate::error::{Error, Result};
 use crate::eval::policy::{clip_actions, policy_actions};
-use crate::eval::{evaluate, test_episodes, EpisodeFinals, FailureBreakdown, Metrics};
+use crate::eval::{evaluate, test_episodes, EpisodeFinals, EscapeSurvey, FailureBreakdown, Metrics};
 use crate::io::cache_dir::cache_dir;
 use crate::policy::actor_critic::{output, Caches};
 use crate::policy::normalize::{ObsNorm, CLIP};
@@ -594,19 +594,27 @@ impl Trainer {
 
     /// The first `episodes` test episodes, without and (if `switching`) with switching.
     pub fn final_eval_with(&self, episodes: usize, switching: bool) -> Result<FinalEval> {
-        Ok(self.final_eval_explained(episodes, switching)?.0)
+        Ok(self.final_eval_explained(episodes, switching, false)?.0)
     }
 
     /// [`Trainer::final_eval_with`], and from the same episodes why they fail, per agent label
-    /// (`3`, `3/Sw`).
+    /// (`3`, `3/Sw`), with the escape survey of the failures if `escapes`.
     pub fn final_eval_explained(
         &self,
         episodes: usize,
         switching: bool,
+        escapes: bool,
     ) -> Result<(FinalEval, Vec<(String, FailureBreakdown)>)> {
         let (starts, targets) = test_episodes(&self.ws, episodes);
         let agent = u8::from(self.cfg.agent);
-        let explain = |label: String, f: &EpisodeFinals| (label, FailureBreakdown::of(&self.robot.chain, f));
+        let chain = &self.robot.chain;
+        let explain = |label: String, f: &EpisodeFinals| {
+            let b = FailureBreakdown::of(chain, f);
+            (
+                label,
+                if escapes { b.with_escapes(EscapeSurvey::of(chain, &self.params, &self.ws, &targets, f)) } else { b },
+            )
+        };
         let plain = self.finals_on(&starts, &targets, None)?;
         let mut failures = vec![explain(agent.to_string(), &plain)];
         let switching = match switching {
