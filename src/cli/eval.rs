@@ -70,8 +70,9 @@ pub struct Args {
     #[arg(long)]
     mcap: Option<PathBuf>,
     /// Also print why episodes fail: how many end beyond 5 cm with a joint at a position limit
-    /// (per joint), how soon episodes first came within 5 cm, and what escaping the failures
-    /// takes (moving toward the target's own joint vector until the DLS term alone converges).
+    /// (per joint), how far from the target they end, how soon episodes first came within 5 cm,
+    /// and what escaping the failures takes (moving toward the target's own joint vector until
+    /// the DLS term alone converges).
     #[arg(long)]
     failures: bool,
     /// Episodes to record with --mcap.

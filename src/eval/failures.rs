@@ -15,6 +15,9 @@ use crate::robot::Chain;
 /// A joint counts as held at a limit within this distance of it (rad or m).
 pub const AT_LIMIT_TOLERANCE: Real = 1e-3;
 
+/// Lower edges (m) of the final-distance bins failures are counted in; the last bin is open.
+pub const DISTANCE_BINS: [Real; 5] = [ARRIVAL_RADIUS, 0.1, 0.2, 0.4, 0.8];
+
 /// Failure figures of one evaluation.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FailureBreakdown {
@@ -26,6 +29,8 @@ pub struct FailureBreakdown {
     pub at_limit: usize,
     /// Per joint (name, failures that ended with it at a limit), in chain order.
     pub per_joint: Vec<(String, usize)>,
+    /// Failures per final-distance bin of [`DISTANCE_BINS`].
+    pub by_distance: [usize; DISTANCE_BINS.len()],
     /// Episodes that came within [`ARRIVAL_RADIUS`] at some step (and may have left again).
     pub arrived: usize,
     /// Mean first step within the radius over those (`None` if none arrived).
@@ -47,11 +52,13 @@ impl FailureBreakdown {
         let dof = chain.dof();
         let mut per_joint = vec![0usize; dof];
         let (mut failures, mut held) = (0, 0);
+        let mut by_distance = [0; DISTANCE_BINS.len()];
         for (e, &d) in finals.distance.iter().enumerate() {
             if d < ARRIVAL_RADIUS {
                 continue;
             }
             failures += 1;
+            by_distance[DISTANCE_BINS.partition_point(|&edge| edge <= d) - 1] += 1;
             let q = &finals.joints[e * dof..(e + 1) * dof];
             let mut any = false;
             for (j, count) in per_joint.iter_mut().enumerate() {
@@ -68,6 +75,7 @@ impl FailureBreakdown {
             failures,
             at_limit: held,
             per_joint: chain.joints.iter().map(|j| j.name.clone()).zip(per_joint).collect(),
+            by_distance,
             arrived: steps.len(),
             mean_arrival_step: (!steps.is_empty()).then(|| steps.iter().sum::<f64>() / steps.len() as f64),
             escapes: None,
@@ -92,6 +100,17 @@ impl fmt::Display for FailureBreakdown {
             self.per_joint.iter().filter(|(_, c)| *c > 0).map(|(name, c)| format!("{name} {c}")).collect();
         if !joints.is_empty() {
             writeln!(f, "  at a limit, per joint: {}", joints.join(", "))?;
+        }
+        if self.failures > 0 {
+            let cm = |m: Real| 100.0 * m;
+            let mut bins: Vec<String> = DISTANCE_BINS
+                .windows(2)
+                .zip(&self.by_distance)
+                .map(|(w, n)| format!("{}–{} cm {n}", cm(w[0]), cm(w[1])))
+                .collect();
+            let last = DISTANCE_BINS.len() - 1;
+            bins.push(format!("beyond {} cm {}", cm(DISTANCE_BINS[last]), self.by_distance[last]));
+            writeln!(f, "  ending at: {}", bins.join(", "))?;
         }
         match self.mean_arrival_step {
             Some(s) => writeln!(f, "  {} episodes came within {cm} cm, on average after {s:.1} steps", self.arrived),
@@ -128,9 +147,11 @@ mod tests {
         assert_eq!(b.episodes, 3);
         assert_eq!((b.failures, b.at_limit), (2, 1));
         assert_eq!(b.per_joint, vec![(j0.name.clone(), 1), (j1.name.clone(), 0)]);
+        assert_eq!(b.by_distance, [1, 0, 1, 0, 0]);
         assert_eq!((b.arrived, b.mean_arrival_step), (2, Some(20.0)));
         let text = b.to_string();
         assert!(text.contains("2 of 3 episodes end beyond 5 cm; 1 of them"), "{text}");
+        assert!(text.contains("ending at: 5–10 cm 1, 10–20 cm 0, 20–40 cm 1, 40–80 cm 0, beyond 80 cm 0"), "{text}");
         assert!(text.contains(&format!("{} 1", j0.name)) && !text.contains(&format!("{} 0", j1.name)), "{text}");
     }
 }
