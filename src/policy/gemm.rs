@@ -1,5 +1,5 @@
 //! The one matrix product of the crate: `C = alpha·A·B + beta·C` over strided `f32` views,
-//! dispatched to the `gemm` crate (which selects AVX2/FMA or NEON kernels at run time).
+//! dispatched to the `gemm` crate (which selects AVX-512, AVX2/FMA or NEON kernels at run time).
 
 /// A strided matrix view: `rows × cols`, element (r, c) at `r * rs + c * cs`.
 #[derive(Clone, Copy, Debug)]
