@@ -7,8 +7,9 @@
 //! the DLS term ends within [`ARRIVAL_RADIUS`] is the escape (at the latest the whole way, where the
 //! error is zero): its length is counted in control steps with the slowest joint at its velocity
 //! limit, and the largest distance to the target on the way tells whether the escape first moves
-//! away from it. Nothing here is available to a controller (the solution is the target's secret);
-//! it measures the traps, not a method.
+//! away from it. Self-collisions are not checked on the way, and success is the position radius
+//! alone, for pose targets too. Nothing here is available to a controller (the solution is the
+//! target's secret); it measures the traps, not a method.
 
 use std::fmt;
 
