@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+use super::runner::first_episodes;
 use crate::backend::EnvBackend;
 use crate::env::EnvParams;
 use crate::error::Result;
@@ -146,7 +147,7 @@ pub fn record_episodes(
     targets: &[u32],
     params: &EnvParams,
     path: &Path,
-    mut act: impl FnMut(&[Real], &mut Vec<Real>),
+    act: impl FnMut(&[Real], &mut Vec<Real>),
 ) -> Result<(PathBuf, RecordCounts)> {
     let n = backend.n_envs();
     let layout = backend.layout();
@@ -160,45 +161,26 @@ pub fn record_episodes(
     };
     let targets_at_start: Vec<_> = (0..n).map(target).collect();
     let mut episodes: Vec<Vec<Frame>> = (0..n).map(|_| Vec::new()).collect();
-    let mut done = vec![false; n];
-    let mut actions = Vec::new();
-    for _ in 0..params.episode_len {
-        act(&backend.outputs().obs, &mut actions);
-        backend.step(&actions);
-        let o = backend.outputs();
-        for e in 0..n {
-            if done[e] {
-                continue;
-            }
-            let ended = o.terminated[e] != 0 || o.truncated[e] != 0;
-            // An ended episode has already restarted: its last state is in the final observation.
-            let obs = if ended { &o.ends.obs[e * dim..(e + 1) * dim] } else { &o.obs[e * dim..(e + 1) * dim] };
-            let dx = &obs[2 * dof..2 * dof + 3];
-            let distance =
-                if ended { o.ends.distance[e] } else { (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]).sqrt() };
-            episodes[e].push(Frame {
-                q: obs[..dof].to_vec(),
-                qd: obs[dof..2 * dof].to_vec(),
-                distance,
-                angle: layout.with_orientation.then(|| {
-                    if ended {
-                        o.ends.angle[e]
-                    } else {
-                        // dq = (w, x, y, z) closes the observation.
-                        let d = &obs[dim - 4..];
-                        rotation_angle(Quat::from_xyzw(d[1], d[2], d[3], d[0]))
-                    }
-                }),
-                reward: o.reward[e],
-                done: ended,
-                collided: o.terminated[e] != 0,
-            });
-            done[e] |= ended;
-        }
-        if done.iter().all(|&d| d) {
-            break;
-        }
-    }
+    first_episodes(backend, params.episode_len, act, |s| {
+        let (e, o, obs) = (s.env, s.outputs, s.obs);
+        episodes[e].push(Frame {
+            q: obs[..dof].to_vec(),
+            qd: obs[dof..2 * dof].to_vec(),
+            distance: if s.ended { o.ends.distance[e] } else { layout.distance(obs) },
+            angle: layout.with_orientation.then(|| {
+                if s.ended {
+                    o.ends.angle[e]
+                } else {
+                    // dq = (w, x, y, z) closes the observation.
+                    let d = &obs[dim - 4..];
+                    rotation_angle(Quat::from_xyzw(d[1], d[2], d[3], d[0]))
+                }
+            }),
+            reward: o.reward[e],
+            done: s.ended,
+            collided: o.terminated[e] != 0,
+        });
+    });
     let mut f = McapJson::create(path)?;
     let ch_joints = f.channel(TOPIC_JOINTS, "reachrl.JointState", &joint_state_schema())?;
     let ch_tf = f.channel(TOPIC_TF, "foxglove.FrameTransforms", &frame_transforms_schema())?;

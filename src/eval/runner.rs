@@ -1,6 +1,6 @@
 //! Runs fixed episodes on any backend and collects each episode's final state.
 
-use crate::backend::EnvBackend;
+use crate::backend::{EnvBackend, StepOutputs};
 use crate::math::Real;
 
 /// Final figures of each evaluated episode, in episode order.
@@ -24,28 +24,32 @@ pub struct EpisodeFinals {
 /// Radius (m) of [`EpisodeFinals::arrival`]: the SR@5cm radius.
 pub const ARRIVAL_RADIUS: Real = 0.05;
 
-/// Runs one episode per environment from `starts`/`targets` (backend sized to match), choosing
-/// actions with `act(obs, actions)`, and records each episode's first end.
-pub fn evaluate(
+/// One step of one environment's first episode, as [`first_episodes`] reports it.
+pub struct EpisodeStep<'a> {
+    /// The environment.
+    pub env: usize,
+    /// The step (1-based).
+    pub step: u32,
+    /// Whether the episode ended with this step.
+    pub ended: bool,
+    /// The observation after the step: the final one if the episode ended (it has already
+    /// restarted).
+    pub obs: &'a [Real],
+    /// Everything the backend reported for the step.
+    pub outputs: &'a StepOutputs,
+}
+
+/// Steps every environment of `backend` (already reset) with actions from `act(obs, actions)`
+/// until each has ended its first episode or `max_steps` have passed, and shows `visit` every
+/// step of every first episode.
+pub fn first_episodes(
     backend: &mut dyn EnvBackend,
-    starts: &[u32],
-    targets: &[u32],
     max_steps: u32,
     mut act: impl FnMut(&[Real], &mut Vec<Real>),
-) -> EpisodeFinals {
+    mut visit: impl FnMut(EpisodeStep),
+) {
     let n = backend.n_envs();
-    assert_eq!(starts.len(), n, "one test episode per environment");
-    backend.reset_to(starts, targets);
-    let layout = backend.layout();
-    let (dof, dim) = (layout.dof, layout.dim());
-    let mut finals = EpisodeFinals {
-        distance: vec![0.0; n],
-        speed: vec![0.0; n],
-        angle: vec![0.0; n],
-        collided: vec![false; n],
-        joints: vec![0.0; n * dof],
-        arrival: vec![None; n],
-    };
+    let dim = backend.layout().dim();
     let mut done = vec![false; n];
     let mut remaining = n;
     let mut actions = Vec::new();
@@ -59,22 +63,53 @@ pub fn evaluate(
             }
             let ended = o.terminated[e] != 0 || o.truncated[e] != 0;
             let obs = if ended { &o.ends.obs[e * dim..(e + 1) * dim] } else { &o.obs[e * dim..(e + 1) * dim] };
-            if finals.arrival[e].is_none() && layout.distance(obs) < ARRIVAL_RADIUS {
-                finals.arrival[e] = Some(step);
-            }
+            visit(EpisodeStep { env: e, step, ended, obs, outputs: o });
             if ended {
-                finals.joints[e * dof..(e + 1) * dof].copy_from_slice(&obs[..dof]);
                 done[e] = true;
                 remaining -= 1;
-                finals.distance[e] = o.ends.distance[e];
-                finals.speed[e] = o.ends.joint_speed[e];
-                finals.angle[e] = o.ends.angle[e];
-                finals.collided[e] = o.terminated[e] != 0;
             }
         }
         if remaining == 0 {
             break;
         }
     }
+}
+
+/// Runs one episode per environment from `starts`/`targets` (backend sized to match), choosing
+/// actions with `act(obs, actions)`, and records each episode's first end.
+pub fn evaluate(
+    backend: &mut dyn EnvBackend,
+    starts: &[u32],
+    targets: &[u32],
+    max_steps: u32,
+    act: impl FnMut(&[Real], &mut Vec<Real>),
+) -> EpisodeFinals {
+    let n = backend.n_envs();
+    assert_eq!(starts.len(), n, "one test episode per environment");
+    backend.reset_to(starts, targets);
+    let layout = backend.layout();
+    let dof = layout.dof;
+    let mut finals = EpisodeFinals {
+        distance: vec![0.0; n],
+        speed: vec![0.0; n],
+        angle: vec![0.0; n],
+        collided: vec![false; n],
+        joints: vec![0.0; n * dof],
+        arrival: vec![None; n],
+    };
+    first_episodes(backend, max_steps, act, |s| {
+        let e = s.env;
+        if finals.arrival[e].is_none() && layout.distance(s.obs) < ARRIVAL_RADIUS {
+            finals.arrival[e] = Some(s.step);
+        }
+        if s.ended {
+            let o = s.outputs;
+            finals.joints[e * dof..(e + 1) * dof].copy_from_slice(&s.obs[..dof]);
+            finals.distance[e] = o.ends.distance[e];
+            finals.speed[e] = o.ends.joint_speed[e];
+            finals.angle[e] = o.ends.angle[e];
+            finals.collided[e] = o.terminated[e] != 0;
+        }
+    });
     finals
 }
