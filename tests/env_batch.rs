@@ -135,8 +135,7 @@ fn pseudo_inverse_failures_end_at_joint_limits_and_a_higher_gain_arrives_sooner(
         let mut env = CpuBackend::new(chain.clone(), p, ws.clone(), n, 0, 2);
         let f = reachrl::eval::evaluate(&mut env, &starts, &targets, p.episode_len, |_, _| {});
         let successes = f.distance.iter().filter(|&&d| d < 0.05).count();
-        let escapes = reachrl::eval::EscapeSurvey::of(&chain, &p, &ws, &targets, &f);
-        let b = reachrl::eval::FailureBreakdown::of(&chain, &f).with_escapes(escapes);
+        let b = reachrl::eval::FailureBreakdown::explain(&chain, &f, Some((&p, &*ws, &targets[..])));
         assert_eq!(b.failures, n - successes);
         assert!(b.arrived >= successes, "{b:?}");
         b

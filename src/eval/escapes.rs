@@ -71,6 +71,11 @@ fn along(chain: &Chain, from: &[Real], to: &[Real], t: Real) -> Vec<Real> {
         .collect()
 }
 
+/// The end-effector's distance to `target` at `q`.
+fn distance(chain: &Chain, p: &EnvParams, q: &[Real], target: (Vec3, Quat)) -> Real {
+    measure(chain, p, q, target.0, target.1).dx.length()
+}
+
 /// Final distance of a DLS-only episode of `p.episode_len` steps from `q`.
 fn dls_final_distance(chain: &Chain, p: &EnvParams, mut q: Vec<Real>, target: (Vec3, Quat)) -> Real {
     let dof = q.len();
@@ -79,7 +84,7 @@ fn dls_final_distance(chain: &Chain, p: &EnvParams, mut q: Vec<Real>, target: (V
         let m = measure(chain, p, &q, target.0, target.1);
         integrate(chain, p.dt, &mut q, &m.qd_pinv[..dof], &mut qd);
     }
-    measure(chain, p, &q, target.0, target.1).dx.length()
+    distance(chain, p, &q, target)
 }
 
 /// The escape from `stuck` toward the solution `solution`.
@@ -90,15 +95,15 @@ fn escape(chain: &Chain, p: &EnvParams, stuck: &[Real], solution: &[Real], targe
         .enumerate()
         .map(|(i, j)| difference(j.is_limited(), solution[i], stuck[i]).abs() / j.velocity)
         .fold(0.0, Real::max);
-    let distance = |q: &[Real]| measure(chain, p, q, target.0, target.1).dx.length();
-    let start = distance(stuck);
+    let start = distance(chain, p, stuck, target);
     let fractions = (1.0 / FRACTION_STEP).round() as u32;
     let t = (1..=fractions)
         .map(|k| k as Real / fractions as Real)
         .find(|&t| dls_final_distance(chain, p, along(chain, stuck, solution, t), target) < ARRIVAL_RADIUS)
         .unwrap_or(1.0);
     let samples = 50;
-    let farthest = (0..=samples).map(|s| distance(&along(chain, stuck, solution, t * s as Real / samples as Real)));
+    let farthest = (0..=samples)
+        .map(|s| distance(chain, p, &along(chain, stuck, solution, t * s as Real / samples as Real), target));
     Escape { fraction: t, steps: (t * seconds / p.dt).ceil() as u32, growth: farthest.fold(start, Real::max) - start }
 }
 

@@ -9,8 +9,10 @@ use serde::Serialize;
 
 use super::escapes::EscapeSurvey;
 use super::runner::{EpisodeFinals, ARRIVAL_RADIUS};
+use crate::env::EnvParams;
 use crate::math::Real;
 use crate::robot::Chain;
+use crate::workspace::Workspace;
 
 /// A joint counts as held at a limit within this distance of it (rad or m).
 pub const AT_LIMIT_TOLERANCE: Real = 1e-3;
@@ -35,7 +37,7 @@ pub struct FailureBreakdown {
     pub arrived: usize,
     /// Mean first step within the radius over those (`None` if none arrived).
     pub mean_arrival_step: Option<f64>,
-    /// What escaping the failures takes, when surveyed ([`FailureBreakdown::with_escapes`]).
+    /// What escaping the failures takes, when surveyed ([`FailureBreakdown::explain`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub escapes: Option<EscapeSurvey>,
 }
@@ -82,9 +84,11 @@ impl FailureBreakdown {
         }
     }
 
-    /// The breakdown with the escape survey of the same failures added.
-    pub fn with_escapes(self, survey: EscapeSurvey) -> Self {
-        FailureBreakdown { escapes: Some(survey), ..self }
+    /// The breakdown of `finals`, with the escape survey of its failures when `survey` gives the
+    /// DLS parameters, the workspace and the episodes' target points.
+    pub fn explain(chain: &Chain, finals: &EpisodeFinals, survey: Option<(&EnvParams, &Workspace, &[u32])>) -> Self {
+        let escapes = survey.map(|(params, ws, targets)| EscapeSurvey::of(chain, params, ws, targets, finals));
+        FailureBreakdown { escapes, ..Self::of(chain, finals) }
     }
 }
 

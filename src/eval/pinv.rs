@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::recording::record_episodes;
-use super::{evaluate, test_episodes, EscapeSurvey, FailureBreakdown, Metrics};
+use super::{evaluate, test_episodes, FailureBreakdown, Metrics};
 use crate::backend::{make_backend, BackendKind};
 use crate::collision::CollisionModel;
 use crate::env::{Control, EnvParams, Task};
@@ -71,9 +71,7 @@ pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &Pinv
     }
     let metrics =
         Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, s.task == Task::Pose, s.collisions);
-    let mut failures = FailureBreakdown::of(&robot.chain, &f);
-    if s.survey_escapes {
-        failures = failures.with_escapes(EscapeSurvey::of(&robot.chain, &params, &ws, &targets, &f));
-    }
+    let survey = s.survey_escapes.then_some((&params, &*ws, &targets[..]));
+    let failures = FailureBreakdown::explain(&robot.chain, &f, survey);
     Ok(PinvResult { metrics, failures, params, rejected, device })
 }

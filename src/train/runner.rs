@@ -18,7 +18,7 @@ use crate::config::TrainConfig;
 use crate::env::{EnvParams, ObsLayout};
 use crate::error::{Error, Result};
 use crate::eval::policy::{clip_actions, policy_actions};
-use crate::eval::{evaluate, test_episodes, EpisodeFinals, EscapeSurvey, FailureBreakdown, Metrics};
+use crate::eval::{evaluate, test_episodes, EpisodeFinals, FailureBreakdown, Metrics};
 use crate::io::cache_dir::cache_dir;
 use crate::policy::actor_critic::{output, Caches};
 use crate::policy::normalize::{ObsNorm, CLIP};
@@ -608,13 +608,8 @@ impl Trainer {
         let (starts, targets) = test_episodes(&self.ws, episodes);
         let agent = u8::from(self.cfg.agent);
         let chain = &self.robot.chain;
-        let explain = |label: String, f: &EpisodeFinals| {
-            let b = FailureBreakdown::of(chain, f);
-            (
-                label,
-                if escapes { b.with_escapes(EscapeSurvey::of(chain, &self.params, &self.ws, &targets, f)) } else { b },
-            )
-        };
+        let survey = escapes.then_some((&self.params, &*self.ws, &targets[..]));
+        let explain = |label: String, f: &EpisodeFinals| (label, FailureBreakdown::explain(chain, f, survey));
         let plain = self.finals_on(&starts, &targets, None)?;
         let mut failures = vec![explain(agent.to_string(), &plain)];
         let switching = match switching {
