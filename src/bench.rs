@@ -11,6 +11,7 @@ use crate::backend::{CpuBackend, EnvBackend};
 use crate::collision::spheres::{collides, SphereModel};
 use crate::env::{measure, Control, EnvParams, Task};
 use crate::math::{Quat, Vec3};
+use crate::policy::matmul::Precision;
 use crate::robot::Chain;
 use crate::workspace::Workspace;
 
@@ -159,8 +160,16 @@ pub struct UpdateBench {
 }
 
 impl UpdateBench {
-    /// The rollout and networks; `epochs` passes with minibatches of `batch_size`.
-    pub fn new(n_envs: usize, n_steps: usize, epochs: usize, batch_size: usize, threads: usize) -> Self {
+    /// The rollout and networks; `epochs` passes with minibatches of `batch_size`, products in
+    /// `precision`.
+    pub fn new(
+        n_envs: usize,
+        n_steps: usize,
+        epochs: usize,
+        batch_size: usize,
+        threads: usize,
+        precision: Precision,
+    ) -> Self {
         use crate::policy::{ActorCritic, Adam};
         use crate::ppo::loss::Coefs;
         use crate::ppo::{RolloutBuffer, Updater};
@@ -174,7 +183,7 @@ impl UpdateBench {
         fill(&mut buf.advantages, 2);
         fill(&mut buf.returns, 3);
         buf.log_probs.iter_mut().for_each(|x| *x = -8.0);
-        let ac = ActorCritic::new(obs_dim, act_dim, &[128, 128, 128], 0.0, 0);
+        let ac = ActorCritic::new(obs_dim, act_dim, &[128, 128, 128], 0.0, 0).with_precision(precision);
         let adam = Adam::new(ac.params.len(), 3e-4, 1e-5);
         let updater = Updater::new(epochs, batch_size, Coefs { clip_range: 0.2, vf_coef: 0.5 }, 0.0, 0.5);
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
@@ -199,8 +208,9 @@ pub fn ppo_update_throughput(
     epochs: usize,
     batch_size: usize,
     threads: usize,
+    precision: Precision,
 ) -> (f64, Duration) {
-    let mut b = UpdateBench::new(n_envs, n_steps, epochs, batch_size, threads);
+    let mut b = UpdateBench::new(n_envs, n_steps, epochs, batch_size, threads, precision);
     let start = Instant::now();
     let stats = b.run();
     let elapsed = start.elapsed();
@@ -230,9 +240,10 @@ fn with_scratch_trainer<T>(
 pub fn training_throughput(
     iterations: u32,
     threads: usize,
+    precision: Precision,
     cache: Option<&std::path::PathBuf>,
 ) -> crate::Result<(f64, Duration)> {
-    with_scratch_trainer(&format!("threads = {threads}\n"), cache, |t| {
+    with_scratch_trainer(&format!("threads = {threads}\nprecision = \"{}\"\n", precision.name()), cache, |t| {
         let steps = (iterations as usize * t.cfg.rollout_len()) as f64;
         let out = t.run(Some(iterations), false)?;
         Ok((steps / out.wall_s, Duration::from_secs_f64(out.wall_s)))
@@ -262,12 +273,12 @@ pub fn rollout_throughput(
 }
 
 /// Actor forward throughput (observations per second) of the thesis network for Panda reach
-/// (agent 3 observation and action sizes) at batch `batch`.
-pub fn policy_forward_throughput(batch: usize, min_time: Duration) -> f64 {
+/// (agent 3 observation and action sizes) at batch `batch`, products in `precision`.
+pub fn policy_forward_throughput(batch: usize, precision: Precision, min_time: Duration) -> f64 {
     use crate::env::ObsLayout;
     use crate::policy::{ActorCritic, MlpCache};
     let layout = ObsLayout::new(7, &EnvParams::new(Task::Reach, Control::Hybrid));
-    let ac = ActorCritic::new(layout.dim(), 7, &[128, 128, 128], 0.0, 0);
+    let ac = ActorCritic::new(layout.dim(), 7, &[128, 128, 128], 0.0, 0).with_precision(precision);
     let rng = crate::rng::KeyedRng { seed: 1 };
     let obs: Vec<f32> = (0..batch * layout.dim()).map(|i| rng.normals(i as u32, 0, 0)[0]).collect();
     let mut cache = MlpCache::default();

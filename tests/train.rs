@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use reachrl::config::TrainConfig;
+use reachrl::policy::matmul::Precision;
 use reachrl::train::Trainer;
 
 const CONFIG: &str = r#"
@@ -46,8 +47,16 @@ fn config() -> TrainConfig {
     TrainConfig::parse(CONFIG, Path::new("resume.toml")).unwrap()
 }
 
+/// In each precision; the run directory records the precision and the resumed run keeps it.
 #[test]
 fn resumed_run_ends_with_the_same_weights() {
+    for precision in [Precision::Fp32, Precision::Bf16] {
+        resumed_run_ends_with_the_same_weights_in(precision);
+    }
+}
+
+fn resumed_run_ends_with_the_same_weights_in(precision: Precision) {
+    let config = || TrainConfig { precision: Some(precision), ..config() };
     let cache = tempfile::tempdir().unwrap();
     let cache_dir = cache.path().to_path_buf();
     let straight = tempfile::tempdir().unwrap();
@@ -63,10 +72,11 @@ fn resumed_run_ends_with_the_same_weights() {
     drop(b);
     let mut b = Trainer::resume(&split.path().join("resume"), Some(&cache_dir)).unwrap();
     assert_eq!(b.state.iteration, 2);
+    assert_eq!((b.cfg.precision, b.ac.kernel), (Some(precision), precision.kernel()));
     let out = b.run(None, false).unwrap();
     assert!(out.finished && out.iterations_run == 2);
 
-    assert!(a.ac.params == b.ac.params, "weights differ after resume");
+    assert!(a.ac.params == b.ac.params, "{precision:?}: weights differ after resume");
     assert_eq!(a.state, b.state);
     let rows = |d: &Path| std::fs::read_to_string(d.join("resume/metrics.csv")).unwrap().lines().count();
     assert_eq!(rows(straight.path()), 5);
@@ -102,11 +112,14 @@ fn damaged_or_foreign_checkpoints_are_refused() {
 #[test]
 fn update_does_not_depend_on_thread_count() {
     use reachrl::bench::UpdateBench;
-    let mut one = UpdateBench::new(4, 300, 2, 256, 1);
-    let mut two = UpdateBench::new(4, 300, 2, 256, 2);
-    let (a, b) = (one.run(), two.run());
-    assert!(one.params() == two.params(), "weights differ between 1 and 2 threads");
-    assert_eq!(a, b);
+    use reachrl::policy::matmul::Precision;
+    for precision in [Precision::Fp32, Precision::Bf16] {
+        let mut one = UpdateBench::new(4, 300, 2, 256, 1, precision);
+        let mut two = UpdateBench::new(4, 300, 2, 256, 2, precision);
+        let (a, b) = (one.run(), two.run());
+        assert!(one.params() == two.params(), "{precision:?}: weights differ between 1 and 2 threads");
+        assert_eq!(a, b);
+    }
 }
 
 #[test]

@@ -15,6 +15,7 @@ use crate::bench::{
 use crate::collision::CollisionModel;
 use crate::env::Task;
 use crate::error::{Error, Result};
+use crate::policy::matmul::Precision;
 use crate::report::table::Table;
 use crate::robot::load_robot;
 
@@ -47,6 +48,13 @@ pub struct Args {
     /// and whole training (2 iterations of Panda reach, agent 3).
     #[arg(long)]
     ppo: bool,
+    /// Precisions of the PPO and policy measurements, comma-separated (measured side by side,
+    /// interleaved).
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "fp32,bf16")]
+    precision: Vec<Precision>,
+    /// Times each PPO measurement is repeated (interleaved across the precisions).
+    #[arg(long, default_value_t = 1)]
+    repeat: usize,
     /// Also measure the self-collision test alone and the collision-aware env step (workspace
     /// points filtered to collision-free ones for every row).
     #[arg(long)]
@@ -69,6 +77,9 @@ pub struct Args {
 #[derive(serde::Serialize)]
 struct PpoBench {
     threads: usize,
+    precision: Precision,
+    kernel: &'static str,
+    repeat: usize,
     update_samples_epochs_per_s: f64,
     training_env_steps_per_s: f64,
 }
@@ -77,7 +88,7 @@ struct PpoBench {
 struct BenchJson {
     steps: Vec<Throughput>,
     rollouts: Vec<(BackendKind, usize, f64)>,
-    ppo: Option<PpoBench>,
+    ppo: Vec<PpoBench>,
     /// (measure, setting, figure) rows of `--all`.
     extra: Vec<(String, String, String)>,
 }
@@ -93,6 +104,36 @@ fn cpu_model() -> String {
                 .map(|s| s.trim().to_owned())
         })
         .unwrap_or_else(|| std::env::consts::ARCH.to_owned())
+}
+
+/// Each precision's median figures over the repeats, and their ratio to the first precision's.
+fn speedups(ppo: &[PpoBench]) -> String {
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let mut seen: Vec<Precision> = Vec::new();
+    ppo.iter().for_each(|p| {
+        if !seen.contains(&p.precision) {
+            seen.push(p.precision)
+        }
+    });
+    let of = |pr: Precision, f: fn(&PpoBench) -> f64| median(ppo.iter().filter(|p| p.precision == pr).map(f).collect());
+    let update = |p: &PpoBench| p.update_samples_epochs_per_s;
+    let train = |p: &PpoBench| p.training_env_steps_per_s;
+    let (u0, t0) = (of(seen[0], update), of(seen[0], train));
+    let mut t = Table::new(["precision (kernel)", "PPO update, median", "ratio", "whole training, median", "ratio"]);
+    for &pr in &seen {
+        let (u, tr) = (of(pr, update), of(pr, train));
+        t.row([
+            format!("{} ({})", pr.name(), pr.kernel().name()),
+            format!("{u:.0} samples×epochs/s"),
+            format!("{:.2}×", u / u0),
+            format!("{tr:.0} env-steps/s"),
+            format!("{:.2}×", tr / t0),
+        ]);
+    }
+    t.markdown()
 }
 
 /// `--all`: everything on, the GPU kind picked from what exists.
@@ -118,11 +159,11 @@ fn expand_all(mut a: Args) -> Args {
 /// Measures and prints the table.
 pub fn run(a: Args) -> Result<()> {
     let a = if a.all { expand_all(a) } else { a };
-    if a.envs.contains(&0) || a.threads.contains(&0) {
+    if a.envs.contains(&0) || a.threads.contains(&0) || a.repeat == 0 || a.precision.is_empty() {
         return Err(Error::InvalidValue {
-            what: "--envs/--threads".into(),
-            value: "0".into(),
-            valid: "counts of 1 or more".into(),
+            what: "--envs/--threads/--repeat/--precision".into(),
+            value: "0 or none".into(),
+            valid: "counts of 1 or more, at least one precision".into(),
         });
     }
     if !(a.seconds.is_finite() && a.seconds > 0.0) {
@@ -211,37 +252,57 @@ pub fn run(a: Args) -> Result<()> {
         }
         print!("{}", r.markdown());
     }
-    let mut ppo = None;
+    let mut ppo = Vec::new();
     if a.ppo {
         let threads = *a.threads.iter().max().unwrap_or(&2);
-        let (update_sps, update_t) = ppo_update_throughput(100, 1000, 10, 2048, threads);
-        let (train_sps, train_t) = training_throughput(2, threads, a.ws.cache_dir.as_ref())?;
-        let mut p = Table::new(["measure", "threads", "figure", "time"]);
-        p.row([
-            "PPO update (100×1000 samples, minibatch 2048, 10 epochs)".to_owned(),
-            threads.to_string(),
-            format!("{update_sps:.0} samples×epochs/s"),
-            format!("{:.2} s", update_t.as_secs_f64()),
-        ]);
-        p.row([
-            "whole training (Panda reach, agent 3, 2 iterations)".to_owned(),
-            threads.to_string(),
-            format!("{train_sps:.0} env-steps/s"),
-            format!("{:.2} s", train_t.as_secs_f64()),
-        ]);
+        let mut p = Table::new(["measure", "precision (kernel)", "run", "threads", "figure", "time"]);
+        for run in 1..=a.repeat {
+            for &precision in &a.precision {
+                let kernel = precision.kernel().name();
+                let (update_sps, update_t) = ppo_update_throughput(100, 1000, 10, 2048, threads, precision);
+                let (train_sps, train_t) = training_throughput(2, threads, precision, a.ws.cache_dir.as_ref())?;
+                let setting = format!("{} ({kernel})", precision.name());
+                p.row([
+                    "PPO update (100×1000 samples, minibatch 2048, 10 epochs)".to_owned(),
+                    setting.clone(),
+                    run.to_string(),
+                    threads.to_string(),
+                    format!("{update_sps:.0} samples×epochs/s"),
+                    format!("{:.2} s", update_t.as_secs_f64()),
+                ]);
+                p.row([
+                    "whole training (Panda reach, agent 3, 2 iterations)".to_owned(),
+                    setting,
+                    run.to_string(),
+                    threads.to_string(),
+                    format!("{train_sps:.0} env-steps/s"),
+                    format!("{:.2} s", train_t.as_secs_f64()),
+                ]);
+                ppo.push(PpoBench {
+                    threads,
+                    precision,
+                    kernel,
+                    repeat: run,
+                    update_samples_epochs_per_s: update_sps,
+                    training_env_steps_per_s: train_sps,
+                });
+            }
+        }
         print!("{}", p.markdown());
-        ppo = Some(PpoBench { threads, update_samples_epochs_per_s: update_sps, training_env_steps_per_s: train_sps });
+        print!("{}", speedups(&ppo));
     }
     let mut extra = Vec::new();
     if a.all {
         let threads = *a.threads.iter().max().unwrap_or(&2);
         for batch in [100, 1000] {
-            let ops = policy_forward_throughput(batch, min_time);
-            extra.push((
-                format!("policy forward (actor, batch {batch})"),
-                "Panda reach sizes".to_owned(),
-                format!("{ops:.0} observations/s"),
-            ));
+            for &precision in &a.precision {
+                let ops = policy_forward_throughput(batch, precision, min_time);
+                extra.push((
+                    format!("policy forward (actor, batch {batch})"),
+                    format!("Panda reach sizes, {}", precision.kernel().name()),
+                    format!("{ops:.0} observations/s"),
+                ));
+            }
         }
         let mut kinds = vec![BackendKind::Cpu];
         kinds.extend(a.backend.filter(|k| *k != BackendKind::Cpu));
@@ -274,15 +335,15 @@ pub fn run(a: Args) -> Result<()> {
                 format!("{sps:.0} env-steps/s"),
             ]);
         }
-        if let Some(p) = &ppo {
+        for p in &ppo {
             s.row([
                 "PPO update".to_owned(),
-                format!("thesis sizes, {} threads", p.threads),
+                format!("thesis sizes, {} threads, {}, run {}", p.threads, p.kernel, p.repeat),
                 format!("{:.0} samples×epochs/s", p.update_samples_epochs_per_s),
             ]);
             s.row([
                 "whole training".to_owned(),
-                format!("Panda reach agent 3, {} threads", p.threads),
+                format!("Panda reach agent 3, {} threads, {}, run {}", p.threads, p.kernel, p.repeat),
                 format!("{:.0} env-steps/s", p.training_env_steps_per_s),
             ]);
         }

@@ -41,6 +41,10 @@ pub struct Args {
     /// With --checkpoint: also evaluate with switching (DLS alone within 5 cm).
     #[arg(long, requires = "checkpoint")]
     switching: bool,
+    /// With --checkpoint: operand precision of the policy's matrix products (default: the one
+    /// the run trained in).
+    #[arg(long, value_enum, requires = "checkpoint")]
+    precision: Option<crate::policy::matmul::Precision>,
     /// Evaluate the first N of the 1000 test episodes.
     #[arg(long, default_value_t = N_TEST_EPISODES)]
     episodes: usize,
@@ -186,7 +190,10 @@ pub fn run(a: Args) -> Result<()> {
 
 /// Evaluates a trained run's newest checkpoint.
 fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
-    let t = Trainer::open(dir, a.ws.cache_dir.as_ref())?;
+    let mut t = Trainer::open(dir, a.ws.cache_dir.as_ref())?;
+    if let Some(p) = a.precision {
+        t.ac.kernel = p.kernel();
+    }
     let (e, explained) = t.final_eval_explained(a.episodes, a.switching, a.failures)?;
     if let Some(path) = &a.mcap {
         let (path, c) = t.record_episodes(a.mcap_episodes, a.switching, path)?;

@@ -35,6 +35,11 @@ pub struct Args {
     /// Where the environments run (overrides the config's `backend`); a resumed run keeps its own.
     #[arg(long, value_enum, conflicts_with = "resume")]
     backend: Option<crate::backend::BackendKind>,
+    /// Operand precision of the networks' matrix products (overrides the config's
+    /// `precision`; default: bf16 where the processor has bf16 matrix units, else fp32). A
+    /// resumed run keeps its own.
+    #[arg(long, value_enum, conflicts_with = "resume")]
+    precision: Option<crate::policy::matmul::Precision>,
     /// Collision-aware task (overrides the config's `collisions`): self-collisions are
     /// penalised and end episodes, and starts and targets are collision-free.
     #[arg(long, conflicts_with = "resume")]
@@ -78,13 +83,16 @@ pub fn run(a: Args) -> Result<()> {
             if let Some(b) = a.backend {
                 cfg.backend = b;
             }
+            if let Some(p) = a.precision {
+                cfg.precision = Some(p);
+            }
             cfg.collisions |= a.collisions;
             Trainer::create(cfg, &a.runs_dir, a.cache_dir.as_ref())?
         }
         (None, None) => unreachable!("clap requires --config or --resume"),
     };
     eprintln!(
-        "training {} ({}, {:?}, agent {}): {} steps in {} iterations of {} envs × {} steps, {} threads → {}",
+        "training {} ({}, {:?}, agent {}): {} steps in {} iterations of {} envs × {} steps, {} threads, {} → {}",
         t.cfg.name,
         t.robot.chain.name,
         t.cfg.task,
@@ -94,6 +102,7 @@ pub fn run(a: Args) -> Result<()> {
         t.cfg.ppo.n_envs,
         t.cfg.ppo.n_steps,
         t.cfg.threads,
+        t.ac.kernel.name(),
         t.run_dir.display()
     );
     let outcome = t.run(a.iterations, !a.quiet)?;

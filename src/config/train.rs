@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::env::{Control, EnvParams, RewardWeights, Task};
 use crate::error::{Error, Result};
+use crate::policy::matmul::Precision;
 
 /// The four trainable agents of the thesis (§5.6).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -249,6 +250,11 @@ pub struct TrainConfig {
     /// PPO update run on the CPU.
     #[serde(default = "default_backend")]
     pub backend: crate::backend::BackendKind,
+    /// Operand precision of the networks' matrix products (`fp32` or `bf16`, fp32 accumulation
+    /// either way); by default the fastest this processor has. A run directory's config holds
+    /// the precision the run resolved to, so that it resumes in the same one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub precision: Option<Precision>,
     /// Task numbers.
     #[serde(default)]
     pub env: EnvSection,

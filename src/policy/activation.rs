@@ -1,6 +1,7 @@
 //! The MLP's elementwise passes — bias + tanh forward, tanh gradient and bias-gradient sums —
-//! dispatched at run time to AVX2+FMA code where the processor has it (the portable build
-//! targets baseline x86-64, whose SSE2 vectors are half the width and have no FMA).
+//! compiled for AVX-512 and for AVX2+FMA and dispatched at run time (the portable build targets
+//! baseline x86-64, whose SSE2 vectors are a quarter of AVX-512's width). The same scalar code
+//! is vectorised each time, with no reassociation, so every path gives the same bits.
 
 /// tanh as Eigen's rational approximation (odd degree-13 over even degree-6 polynomial, input
 /// clamped to ±9): within 2e-7 of the exact value and branch-free, so it vectorises. The
@@ -48,57 +49,87 @@ fn tanh_grad_portable(d: &mut [f32], a: &[f32]) {
     d.iter_mut().zip(a).for_each(|(d, a)| *d *= 1.0 - a * a);
 }
 
+/// The portable passes compiled for one instruction set.
 #[cfg(target_arch = "x86_64")]
-mod x86 {
-    #[target_feature(enable = "avx2,fma")]
-    pub unsafe fn bias_tanh(out: &mut [f32], bias: &[f32], activate: bool) {
-        super::bias_tanh_portable(out, bias, activate)
-    }
+macro_rules! compiled_for {
+    ($name:ident, $features:literal) => {
+        mod $name {
+            #[target_feature(enable = $features)]
+            pub unsafe fn bias_tanh(out: &mut [f32], bias: &[f32], activate: bool) {
+                super::bias_tanh_portable(out, bias, activate)
+            }
 
-    #[target_feature(enable = "avx2,fma")]
-    pub unsafe fn column_sums(sums: &mut [f32], rows: &[f32]) {
-        super::column_sums_portable(sums, rows)
-    }
+            #[target_feature(enable = $features)]
+            pub unsafe fn column_sums(sums: &mut [f32], rows: &[f32]) {
+                super::column_sums_portable(sums, rows)
+            }
 
-    #[target_feature(enable = "avx2,fma")]
-    pub unsafe fn tanh_grad(d: &mut [f32], a: &[f32]) {
-        super::tanh_grad_portable(d, a)
-    }
+            #[target_feature(enable = $features)]
+            pub unsafe fn tanh_grad(d: &mut [f32], a: &[f32]) {
+                super::tanh_grad_portable(d, a)
+            }
+        }
+    };
+}
 
-    pub fn has_avx2() -> bool {
-        static HAS: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-        *HAS.get_or_init(|| is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma"))
-    }
+#[cfg(target_arch = "x86_64")]
+compiled_for!(avx512, "avx512f,avx512vl,avx2,fma");
+#[cfg(target_arch = "x86_64")]
+compiled_for!(avx2, "avx2,fma");
+
+/// The widest instruction set the passes are compiled for that this processor has.
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy, PartialEq)]
+enum Width {
+    Avx512,
+    Avx2,
+    Portable,
+}
+
+#[cfg(target_arch = "x86_64")]
+fn width() -> Width {
+    static W: std::sync::OnceLock<Width> = std::sync::OnceLock::new();
+    *W.get_or_init(|| {
+        if is_x86_feature_detected!("avx512f")
+            && is_x86_feature_detected!("avx512vl")
+            && is_x86_feature_detected!("fma")
+        {
+            Width::Avx512
+        } else if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
+            Width::Avx2
+        } else {
+            Width::Portable
+        }
+    })
+}
+
+/// Runs `$pass` of the widest compiled module this processor supports.
+macro_rules! dispatch {
+    ($pass:ident, $portable:ident ($($arg:expr),*)) => {{
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: each module runs only where the processor has its features.
+        match width() {
+            Width::Avx512 => return unsafe { avx512::$pass($($arg),*) },
+            Width::Avx2 => return unsafe { avx2::$pass($($arg),*) },
+            Width::Portable => {}
+        }
+        $portable($($arg),*)
+    }};
 }
 
 /// Adds `bias` to every row of `out` `(rows, bias.len())`, then applies tanh if `activate`.
 pub fn bias_activation(out: &mut [f32], bias: &[f32], activate: bool) {
-    #[cfg(target_arch = "x86_64")]
-    // SAFETY: runs only where the processor supports AVX2 and FMA.
-    if x86::has_avx2() {
-        return unsafe { x86::bias_tanh(out, bias, activate) };
-    }
-    bias_tanh_portable(out, bias, activate)
+    dispatch!(bias_tanh, bias_tanh_portable(out, bias, activate))
 }
 
 /// Adds the column sums of `rows` `(n, sums.len())` into `sums` (the bias gradient).
 pub fn add_column_sums(sums: &mut [f32], rows: &[f32]) {
-    #[cfg(target_arch = "x86_64")]
-    // SAFETY: runs only where the processor supports AVX2 and FMA.
-    if x86::has_avx2() {
-        return unsafe { x86::column_sums(sums, rows) };
-    }
-    column_sums_portable(sums, rows)
+    dispatch!(column_sums, column_sums_portable(sums, rows))
 }
 
 /// `d ← d ⊙ (1 − a²)`: the gradient through tanh given its output `a`.
 pub fn tanh_backward(d: &mut [f32], a: &[f32]) {
-    #[cfg(target_arch = "x86_64")]
-    // SAFETY: runs only where the processor supports AVX2 and FMA.
-    if x86::has_avx2() {
-        return unsafe { x86::tanh_grad(d, a) };
-    }
-    tanh_grad_portable(d, a)
+    dispatch!(tanh_grad, tanh_grad_portable(d, a))
 }
 
 #[cfg(test)]
@@ -122,5 +153,42 @@ mod tests {
         let mut sums = vec![1.0, 1.0];
         add_column_sums(&mut sums, &rows);
         assert_eq!(sums, [25.0, 47.0]);
+    }
+
+    /// The module doc's promise: every compiled width gives the portable code's bits.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn every_width_gives_the_same_bits() {
+        let xs: Vec<f32> = (0..1000).map(|i| ((i * 7919) % 2000) as f32 / 100.0 - 10.0).collect();
+        let bias: Vec<f32> = (0..10).map(|i| i as f32 * 0.1 - 0.5).collect();
+        let mut want = xs.clone();
+        bias_tanh_portable(&mut want, &bias, true);
+        let mut g_want = xs.clone();
+        tanh_grad_portable(&mut g_want, &want);
+        let mut s_want = vec![0.5; 10];
+        column_sums_portable(&mut s_want, &xs);
+        let widths: [(
+            bool,
+            unsafe fn(&mut [f32], &[f32], bool),
+            unsafe fn(&mut [f32], &[f32]),
+            unsafe fn(&mut [f32], &[f32]),
+        ); 2] = [
+            (width() == Width::Avx512, avx512::bias_tanh, avx512::tanh_grad, avx512::column_sums),
+            (width() != Width::Portable, avx2::bias_tanh, avx2::tanh_grad, avx2::column_sums),
+        ];
+        for (_, bias_tanh, tanh_grad, column_sums) in widths.into_iter().filter(|w| w.0) {
+            let mut got = xs.clone();
+            let mut g = xs.clone();
+            let mut sums = vec![0.5; 10];
+            // SAFETY: only the widths this processor has run.
+            unsafe {
+                bias_tanh(&mut got, &bias, true);
+                tanh_grad(&mut g, &got);
+                column_sums(&mut sums, &xs);
+            }
+            assert_eq!(got, want);
+            assert_eq!(g, g_want);
+            assert_eq!(sums, s_want);
+        }
     }
 }

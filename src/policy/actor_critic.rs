@@ -4,6 +4,7 @@
 use std::ops::Range;
 
 use super::init::orthogonal;
+use super::matmul::{Kernel, Precision};
 use super::mlp::{self, MlpCache, MlpShape};
 use crate::rng::KeyedRng;
 
@@ -20,6 +21,8 @@ pub struct ActorCritic {
     pub critic: MlpShape,
     /// All parameters.
     pub params: Vec<f32>,
+    /// The kernel of every matrix product, forward and backward.
+    pub kernel: Kernel,
 }
 
 /// Activations of one batch through both networks.
@@ -33,7 +36,8 @@ pub struct Caches {
 
 impl ActorCritic {
     /// Networks with `hidden` tanh layers, orthogonally initialised (gain √2 hidden, 0.01 policy
-    /// head, 1 value head), zero biases and log-std `log_std_init`, from `seed`.
+    /// head, 1 value head), zero biases and log-std `log_std_init`, from `seed`; products in fp32
+    /// until [`ActorCritic::with_precision`] says otherwise.
     pub fn new(obs_dim: usize, act_dim: usize, hidden: &[usize], log_std_init: f32, seed: u32) -> Self {
         let actor = MlpShape::new(obs_dim, hidden, act_dim);
         let critic = MlpShape::new(obs_dim, hidden, 1);
@@ -49,7 +53,13 @@ impl ActorCritic {
                 params.extend(std::iter::repeat_n(log_std_init, act_dim));
             }
         }
-        ActorCritic { obs_dim, act_dim, actor, critic, params }
+        ActorCritic { obs_dim, act_dim, actor, critic, params, kernel: Kernel::Fp32 }
+    }
+
+    /// The same networks with their products in `precision` (on the kernel it resolves to here).
+    pub fn with_precision(mut self, precision: Precision) -> Self {
+        self.kernel = precision.kernel();
+        self
     }
 
     /// Where the actor's parameters sit.
@@ -84,12 +94,12 @@ impl ActorCritic {
 
     /// Actor forward only.
     pub fn forward_actor(&self, obs: &[f32], batch: usize, cache: &mut MlpCache) {
-        mlp::forward(&self.actor, &self.params[self.actor_range()], obs, batch, cache);
+        mlp::forward(self.kernel, &self.actor, &self.params[self.actor_range()], obs, batch, cache);
     }
 
     /// Critic forward only.
     pub fn forward_critic(&self, obs: &[f32], batch: usize, cache: &mut MlpCache) {
-        mlp::forward(&self.critic, &self.params[self.critic_range()], obs, batch, cache);
+        mlp::forward(self.kernel, &self.critic, &self.params[self.critic_range()], obs, batch, cache);
     }
 }
 

@@ -3,7 +3,7 @@
 //! layout PyTorch's `nn.Linear` uses, so exported weights read the same.
 
 use super::activation::{add_column_sums, bias_activation, tanh_backward};
-use super::gemm::{gemm, View};
+use super::matmul::{gemm, Kernel, View};
 
 /// Layer sizes `[in, hidden..., out]` and where each layer's parameters sit.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -53,8 +53,9 @@ pub struct MlpCache {
     grads: Vec<Vec<f32>>,
 }
 
-/// Forward pass of `batch` rows of `x` `(batch, in)`; the output is `cache.acts.last()`.
-pub fn forward(shape: &MlpShape, params: &[f32], x: &[f32], batch: usize, cache: &mut MlpCache) {
+/// Forward pass of `batch` rows of `x` `(batch, in)` with `kernel`'s products; the output is
+/// `cache.acts.last()`.
+pub fn forward(kernel: Kernel, shape: &MlpShape, params: &[f32], x: &[f32], batch: usize, cache: &mut MlpCache) {
     let layers = shape.layers();
     cache.batch = batch;
     cache.acts.resize_with(layers, Vec::new);
@@ -66,14 +67,23 @@ pub fn forward(shape: &MlpShape, params: &[f32], x: &[f32], batch: usize, cache:
         let mut out = std::mem::take(&mut cache.acts[l]);
         out.resize(batch * n_out, 0.0);
         let input = if l == 0 { x } else { &cache.acts[l - 1] };
-        gemm(1.0, View::rows(&input[..batch * n_in], batch, n_in), w.t(), 0.0, &mut out);
+        gemm(kernel, 1.0, View::rows(&input[..batch * n_in], batch, n_in), w.t(), 0.0, &mut out);
         bias_activation(&mut out, bias, l + 1 < layers);
         cache.acts[l] = out;
     }
 }
 
-/// Backward pass: given `d_out = ∂L/∂output` `(batch, out)`, adds `∂L/∂params` into `grads`.
-pub fn backward(shape: &MlpShape, params: &[f32], x: &[f32], cache: &mut MlpCache, d_out: &[f32], grads: &mut [f32]) {
+/// Backward pass with `kernel`'s products: given `d_out = ∂L/∂output` `(batch, out)`, adds
+/// `∂L/∂params` into `grads`.
+pub fn backward(
+    kernel: Kernel,
+    shape: &MlpShape,
+    params: &[f32],
+    x: &[f32],
+    cache: &mut MlpCache,
+    d_out: &[f32],
+    grads: &mut [f32],
+) {
     let layers = shape.layers();
     let batch = cache.batch;
     cache.grads.resize_with(layers, Vec::new);
@@ -86,14 +96,14 @@ pub fn backward(shape: &MlpShape, params: &[f32], x: &[f32], cache: &mut MlpCach
         let input = if l == 0 { &x[..batch * n_in] } else { &cache.acts[l - 1][..] };
         let (gw, gb) = grads[off..off + n_out * (n_in + 1)].split_at_mut(n_out * n_in);
         // dW += dZᵀ · A_prev
-        gemm(1.0, View::rows(&dz, batch, n_out).t(), View::rows(input, batch, n_in), 1.0, gw);
+        gemm(kernel, 1.0, View::rows(&dz, batch, n_out).t(), View::rows(input, batch, n_in), 1.0, gw);
         add_column_sums(gb, &dz);
         if l > 0 {
             // dA_prev = dZ · W, then through tanh: dZ_prev = dA_prev ⊙ (1 − A_prev²).
             let mut dprev = std::mem::take(&mut cache.grads[l - 1]);
             dprev.resize(batch * n_in, 0.0);
             let w = View::rows(&params[off..off + n_out * n_in], n_out, n_in);
-            gemm(1.0, View::rows(&dz, batch, n_out), w, 0.0, &mut dprev);
+            gemm(kernel, 1.0, View::rows(&dz, batch, n_out), w, 0.0, &mut dprev);
             tanh_backward(&mut dprev, input);
             cache.grads[l] = dz;
             dz = dprev;
@@ -118,13 +128,13 @@ mod tests {
         let c: Vec<f32> = (0..batch * 3).map(|i| rng.normals(i as u32, 2, 0)[0]).collect();
         let loss = |p: &[f32]| {
             let mut cache = MlpCache::default();
-            forward(&shape, p, &x, batch, &mut cache);
+            forward(Kernel::Fp32, &shape, p, &x, batch, &mut cache);
             cache.acts.last().unwrap().iter().zip(&c).map(|(a, b)| (*a as f64) * (*b as f64)).sum::<f64>()
         };
         let mut cache = MlpCache::default();
-        forward(&shape, &params, &x, batch, &mut cache);
+        forward(Kernel::Fp32, &shape, &params, &x, batch, &mut cache);
         let mut grads = vec![0.0; shape.n_params()];
-        backward(&shape, &params, &x, &mut cache, &c, &mut grads);
+        backward(Kernel::Fp32, &shape, &params, &x, &mut cache, &c, &mut grads);
         let h = 1e-2f32;
         for i in 0..shape.n_params() {
             let mut p = params.clone();
@@ -135,5 +145,38 @@ mod tests {
             let fd = (up - down) / (2.0 * h as f64);
             assert!((fd - grads[i] as f64).abs() < 2e-3 * (1.0 + fd.abs()), "param {i}: fd {fd} vs {}", grads[i]);
         }
+    }
+
+    /// bf16 products change outputs and gradients by the operands' rounding (2⁻⁹ relative),
+    /// not more: forward and backward of a 3 × 128 network against fp32.
+    #[test]
+    fn bf16_agrees_with_fp32_to_its_rounding() {
+        let kernel = crate::policy::matmul::Precision::Bf16.kernel();
+        if kernel == Kernel::Fp32 {
+            eprintln!("skipped: no bf16 kernel on this processor");
+            return;
+        }
+        let shape = MlpShape::new(25, &[128, 128, 128], 7);
+        let rng = KeyedRng { seed: 5 };
+        let params: Vec<f32> = (0..shape.n_params()).map(|i| 0.1 * rng.normals(i as u32, 0, 0)[0]).collect();
+        let batch = 256;
+        let x: Vec<f32> = (0..batch * 25).map(|i| rng.normals(i as u32, 1, 0)[0]).collect();
+        let c: Vec<f32> = (0..batch * 7).map(|i| rng.normals(i as u32, 2, 0)[0]).collect();
+        let run = |k: Kernel| {
+            let mut cache = MlpCache::default();
+            forward(k, &shape, &params, &x, batch, &mut cache);
+            let mut grads = vec![0.0; shape.n_params()];
+            backward(k, &shape, &params, &x, &mut cache, &c, &mut grads);
+            (cache.acts.last().unwrap().clone(), grads)
+        };
+        let ((y32, g32), (y16, g16)) = (run(Kernel::Fp32), run(kernel));
+        let rel = |a: &[f32], b: &[f32]| {
+            let num: f64 = a.iter().zip(b).map(|(x, y)| ((x - y) as f64).powi(2)).sum();
+            let den: f64 = a.iter().map(|x| (*x as f64).powi(2)).sum();
+            (num / den).sqrt()
+        };
+        let (ey, eg) = (rel(&y32, &y16), rel(&g32, &g16));
+        assert!(ey < 1e-2 && eg < 2e-2, "relative error: outputs {ey}, gradients {eg}");
+        assert!(ey > 0.0, "the bf16 kernel rounds its operands");
     }
 }

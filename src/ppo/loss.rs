@@ -107,8 +107,16 @@ pub fn chunk_gradient(
     }
     let (actor_g, rest) = w.grads.split_at_mut(ls_range.start);
     let critic_g = &mut rest[ls_range.len()..];
-    mlp::backward(&ac.actor, &ac.params[ac.actor_range()], &w.obs, &mut w.caches.actor, &w.d_mean, actor_g);
-    mlp::backward(&ac.critic, &ac.params[ac.critic_range()], &w.obs, &mut w.caches.critic, &w.d_value, critic_g);
+    mlp::backward(ac.kernel, &ac.actor, &ac.params[ac.actor_range()], &w.obs, &mut w.caches.actor, &w.d_mean, actor_g);
+    mlp::backward(
+        ac.kernel,
+        &ac.critic,
+        &ac.params[ac.critic_range()],
+        &w.obs,
+        &mut w.caches.critic,
+        &w.d_value,
+        critic_g,
+    );
     w.sums = sums;
 }
 

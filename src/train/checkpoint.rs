@@ -16,6 +16,7 @@ use crate::backend::EnvState;
 use crate::error::{Error, Result};
 use crate::io::tensors::{write_tensors, OwnedTensor, TensorFile};
 use crate::io::write_atomic;
+use crate::policy::matmul::Precision;
 use crate::policy::normalize::ObsNorm;
 use crate::policy::{ActorCritic, Adam};
 
@@ -46,6 +47,17 @@ struct TrainerJson {
     n_envs: usize,
     dof: usize,
     obs_dim: usize,
+    /// The precision of the networks' products (checkpoints written before it was a choice
+    /// are fp32).
+    #[serde(default = "fp32")]
+    precision: Precision,
+    /// The kernel that computed them, for the record.
+    #[serde(default)]
+    kernel: String,
+}
+
+fn fp32() -> Precision {
+    Precision::Fp32
 }
 
 const FORMAT: &str = "reachrl-checkpoint-1";
@@ -66,6 +78,8 @@ pub struct Checkpoint {
     pub state: TrainerState,
     /// Observation statistics, for runs that normalise.
     pub obs_norm: Option<ObsNorm>,
+    /// The precision it was trained in.
+    pub precision: Precision,
 }
 
 fn checkpoints_dir(run_dir: &Path) -> PathBuf {
@@ -140,6 +154,8 @@ pub fn save(
         n_envs: n,
         dof,
         obs_dim: ac.obs_dim,
+        precision: ac.kernel.precision(),
+        kernel: ac.kernel.name().to_owned(),
     };
     crate::io::json::write_json(&tmp.join("trainer.json"), &json)?;
     let _ = std::fs::remove_dir_all(&dir);
@@ -220,6 +236,7 @@ pub fn load(
         },
         obs: env.f32("obs", &[n, obs_dim])?,
         state: j.state,
+        precision: j.precision,
         dir,
     })
 }

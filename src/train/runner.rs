@@ -21,6 +21,7 @@ use crate::eval::policy::{clip_actions, policy_actions};
 use crate::eval::{evaluate, test_episodes, EpisodeFinals, FailureBreakdown, Metrics};
 use crate::io::cache_dir::cache_dir;
 use crate::policy::actor_critic::{output, Caches};
+use crate::policy::matmul::Precision;
 use crate::policy::normalize::{ObsNorm, CLIP};
 use crate::policy::{ActorCritic, Adam, MlpCache};
 use crate::ppo::loss::Coefs;
@@ -136,7 +137,8 @@ fn rollout_stats(ends: &[EndedEpisode], episode_len: u32) -> RolloutStats {
 impl Trainer {
     /// A fresh run of `cfg` in `runs_dir/<name>`; refuses to overwrite a run that has
     /// checkpoints.
-    pub fn create(cfg: TrainConfig, runs_dir: &Path, cache: Option<&PathBuf>) -> Result<Self> {
+    pub fn create(mut cfg: TrainConfig, runs_dir: &Path, cache: Option<&PathBuf>) -> Result<Self> {
+        cfg.precision.get_or_insert_with(Precision::fastest);
         let run_dir = runs_dir.join(&cfg.name);
         if run_dir.join("checkpoints/latest").exists() {
             return Err(Error::InvalidValue {
@@ -152,11 +154,14 @@ impl Trainer {
         Ok(t)
     }
 
-    /// The resolved config a run directory holds.
+    /// The resolved config a run directory holds; runs stored before the precision was a
+    /// choice trained in fp32.
     fn read_config(run_dir: &Path) -> Result<TrainConfig> {
         let cfg_path = run_dir.join("config.toml");
         let text = std::fs::read_to_string(&cfg_path).map_err(|e| Error::reading(&cfg_path, e))?;
-        TrainConfig::parse(&text, &cfg_path)
+        let mut cfg = TrainConfig::parse(&text, &cfg_path)?;
+        cfg.precision.get_or_insert(Precision::Fp32);
+        Ok(cfg)
     }
 
     /// Continues the run in `run_dir` from its newest checkpoint.
@@ -170,6 +175,16 @@ impl Trainer {
             t.ac.obs_dim,
             t.cfg.ppo.normalize_observations,
         )?;
+        if Some(ck.precision) != t.cfg.precision {
+            return Err(Error::BadData {
+                path: ck.dir.join("trainer.json"),
+                message: format!(
+                    "the checkpoint was trained in {}, but the run's config.toml says precision = {}",
+                    ck.precision.name(),
+                    t.cfg.precision.map_or("none", Precision::name)
+                ),
+            });
+        }
         t.log = MetricsLog::open(run_dir, ck.state.iteration)?;
         t.ac.params = ck.params;
         t.adam = ck.adam;
@@ -206,7 +221,8 @@ impl Trainer {
         eprintln!("environments on {device}");
         env.set_reset_points(&region);
         env.reset();
-        let ac = ActorCritic::new(layout.dim(), robot.chain.dof(), &cfg.ppo.hidden, cfg.ppo.log_std_init, cfg.seed);
+        let ac = ActorCritic::new(layout.dim(), robot.chain.dof(), &cfg.ppo.hidden, cfg.ppo.log_std_init, cfg.seed)
+            .with_precision(cfg.precision.unwrap_or(Precision::Fp32));
         let adam = Adam::new(ac.params.len(), cfg.ppo.learning_rate, cfg.ppo.adam_eps);
         let p = &cfg.ppo;
         let updater = Updater::new(

@@ -1,43 +1,10 @@
-//! The one matrix product of the crate: `C = alpha·A·B + beta·C` over strided `f32` views,
-//! dispatched to the `gemm` crate (which selects AVX-512, AVX2/FMA or NEON kernels at run time).
+//! The fp32 matrix product `C = alpha·A·B + beta·C` over strided views, on the `gemm` crate
+//! (which selects AVX-512, AVX2/FMA or NEON kernels at run time): the reference precision.
 
-/// A strided matrix view: `rows × cols`, element (r, c) at `r * rs + c * cs`.
-#[derive(Clone, Copy, Debug)]
-pub struct View<'a> {
-    /// The data.
-    pub data: &'a [f32],
-    /// Rows.
-    pub rows: usize,
-    /// Columns.
-    pub cols: usize,
-    /// Row stride.
-    pub rs: usize,
-    /// Column stride.
-    pub cs: usize,
-}
-
-impl<'a> View<'a> {
-    /// A row-major `rows × cols` matrix.
-    pub fn rows(data: &'a [f32], rows: usize, cols: usize) -> Self {
-        View { data, rows, cols, rs: cols, cs: 1 }
-    }
-
-    /// The transpose of this view (no copy).
-    pub fn t(self) -> Self {
-        View { data: self.data, rows: self.cols, cols: self.rows, rs: self.cs, cs: self.rs }
-    }
-
-    fn span(&self) -> usize {
-        if self.rows == 0 || self.cols == 0 {
-            0
-        } else {
-            (self.rows - 1) * self.rs + (self.cols - 1) * self.cs + 1
-        }
-    }
-}
+use super::view::View;
 
 /// `c (row-major a.rows × b.cols) = alpha · a · b + beta · c`.
-pub fn gemm(alpha: f32, a: View, b: View, beta: f32, c: &mut [f32]) {
+pub fn gemm_f32(alpha: f32, a: View, b: View, beta: f32, c: &mut [f32]) {
     assert_eq!(a.cols, b.rows, "inner dimensions");
     assert!(a.span() <= a.data.len() && b.span() <= b.data.len(), "view out of bounds");
     assert!(c.len() >= a.rows * b.cols, "output too small");
@@ -77,10 +44,10 @@ mod tests {
         let a = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]; // 2×3
         let b = [1.0, 0.0, 0.0, 1.0, 1.0, 1.0]; // 3×2
         let mut c = [10.0; 4];
-        gemm(1.0, View::rows(&a, 2, 3), View::rows(&b, 3, 2), 1.0, &mut c);
+        gemm_f32(1.0, View::rows(&a, 2, 3), View::rows(&b, 3, 2), 1.0, &mut c);
         assert_eq!(c, [14.0, 15.0, 20.0, 21.0]);
         let mut ata = [0.0; 9];
-        gemm(1.0, View::rows(&a, 2, 3).t(), View::rows(&a, 2, 3), 0.0, &mut ata);
+        gemm_f32(1.0, View::rows(&a, 2, 3).t(), View::rows(&a, 2, 3), 0.0, &mut ata);
         assert_eq!(ata, [17.0, 22.0, 27.0, 22.0, 29.0, 36.0, 27.0, 36.0, 45.0]);
     }
 }
