@@ -151,3 +151,40 @@ fn checkpoint_failure_breakdown_agrees_with_its_metrics() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("agent 4/Sw: ") && text.contains("episodes end beyond 5 cm"), "{text}");
 }
+
+/// Where stderr is not a terminal (a pipe here, as under nohup or Slurm), `train` prints one
+/// plain line per iteration.
+#[test]
+fn piped_training_logs_one_line_per_iteration() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("tiny.toml");
+    let robot = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/planar2");
+    std::fs::write(
+        &cfg,
+        format!(
+            "robot = \"{}\"\ntask = \"reach\"\nagent = 1\ntotal_steps = 800\n[ppo]\nn_envs = 8\nn_steps = 50\nbatch_size = 100\nhidden = [16, 16]\n[workspace]\nsamples = 2000\n[eval]\nepisodes = 8\n",
+            robot.display()
+        ),
+    )
+    .unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_reachrl"))
+        .args(["train", "--config"])
+        .arg(&cfg)
+        .arg("--runs-dir")
+        .arg(dir.path().join("runs"))
+        .arg("--cache-dir")
+        .arg(dir.path().join("cache"))
+        .output()
+        .unwrap();
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{log}");
+    let lines: Vec<&str> = log.lines().filter(|l| l.starts_with("it ")).collect();
+    assert_eq!(lines.len(), 2, "{log}");
+    for (i, l) in lines.iter().enumerate() {
+        assert!(l.starts_with(&format!("it {}/2  steps {}  ", i + 1, 400 * (i + 1))), "{l}");
+        for field in [" sps  return ", "  SR@1cm ", "  SR@5cm ", "  elapsed 0:00:", "  eta 0:00:"] {
+            assert!(l.contains(field), "{field} missing: {l}");
+        }
+        assert!(!l.contains("region"), "no curriculum, no region: {l}");
+    }
+}

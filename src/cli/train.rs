@@ -105,6 +105,15 @@ pub fn run(a: Args) -> Result<()> {
         t.ac.kernel.name(),
         t.run_dir.display()
     );
+    let rollout = t.cfg.rollout_len() as u64;
+    if !t.cfg.total_steps().is_multiple_of(rollout) {
+        eprintln!(
+            "note: {} steps is not a whole number of iterations of {rollout} steps: training {} iterations = {} steps",
+            t.cfg.total_steps(),
+            t.total_iterations(),
+            t.total_iterations() as u64 * rollout
+        );
+    }
     let outcome = t.run(a.iterations, !a.quiet)?;
     eprintln!("{} iterations in {:.1} s ({} steps so far)", outcome.iterations_run, outcome.wall_s, t.state.env_steps);
     let png = draw_learning_curve(&t)?;

@@ -16,6 +16,24 @@ pub struct EvalRow {
     pub thesis: Option<ThesisRow>,
 }
 
+impl EvalRow {
+    /// One line for a log: agent, then every measured figure by name (pose and collision
+    /// figures where there are any).
+    pub fn summary(&self) -> String {
+        let m = &self.metrics;
+        let mut s = format!(
+            "agent {}: MAE {:.2} cm  RMSE {:.2} cm  SR@1cm {:.3}  SR@5cm {:.3}  MJV {:.3} rad/s",
+            self.agent, m.mae_cm, m.rmse_cm, m.sr_1cm, m.sr_5cm, m.mjv
+        );
+        for (name, v) in [("SR 10cm30", m.sr_10cm30), ("SR 5cm10", m.sr_5cm10), ("collision rate", m.collision_rate)] {
+            if let Some(v) = v {
+                s.push_str(&format!("  {name} {v:.3}"));
+            }
+        }
+        s
+    }
+}
+
 fn f(v: Option<f64>, digits: usize) -> String {
     v.map_or("–".to_owned(), |x| format!("{x:.digits$}"))
 }

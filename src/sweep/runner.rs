@@ -8,12 +8,15 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
+use std::io::IsTerminal;
+
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use serde::Serialize;
 
 use super::spec::SweepRun;
 use crate::error::Result;
 use crate::train::finish::{draw_learning_curve, finish, is_finished};
+use crate::train::progress::Progress;
 use crate::train::Trainer;
 
 /// How the runs are run.
@@ -103,12 +106,32 @@ fn run_one(run: &SweepRun, o: &RunOptions, bar: &ProgressBar) -> Result<RunStatu
         Trainer::create(cfg, &o.runs_dir, o.cache_dir.as_ref())?
     };
     let resumed_from = resumable.then_some(t.state.iteration);
-    let outcome = t.run_with_bar(None, bar)?;
+    // A terminal shows the worker's bar; a log (Slurm, nohup) gets one line per iteration.
+    let progress = if !o.progress {
+        Progress::Silent
+    } else if std::io::stderr().is_terminal() {
+        Progress::Bar(bar.clone())
+    } else {
+        Progress::Lines { prefix: format!("{}: ", run.config.name) }
+    };
+    let outcome = t.run_reporting(None, &progress)?;
     let start = std::time::Instant::now();
     draw_learning_curve(&t)?;
     bar.set_message(format!("{}: final evaluation", run.config.name));
-    finish(&t)?;
+    let e = finish(&t)?;
+    for row in e.rows(t.cfg.task == crate::env::Task::Pose, u8::from(t.cfg.agent)) {
+        let _ = multi_line(bar, &format!("{}: result {}", run.config.name, row.summary()));
+    }
     Ok(RunStatus::Finished { resumed_from, wall_s: outcome.wall_s, eval_s: start.elapsed().as_secs_f64() })
+}
+
+/// Prints `line` above the bars on a terminal, or on stderr (a log) where there are none.
+fn multi_line(bar: &ProgressBar, line: &str) {
+    if bar.is_hidden() {
+        eprintln!("{line}");
+    } else {
+        bar.println(line);
+    }
 }
 
 fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {

@@ -5,6 +5,7 @@ pub mod checkpoint;
 pub mod curriculum;
 pub mod finish;
 pub mod log;
+pub mod progress;
 pub mod runner;
 
 pub use runner::{FinalEval, TrainOutcome, Trainer};

@@ -5,12 +5,12 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
 use super::checkpoint::{self, TrainerState};
 use super::curriculum::Curriculum;
 use super::log::{IterationLog, MetricsLog};
+use super::progress::{Progress, RunShape};
 use crate::backend::gpu::policy::GpuRollout;
 use crate::backend::{make_backend, EnvBackend};
 use crate::collision::{CollisionModel, SphereModel};
@@ -265,37 +265,39 @@ impl Trainer {
     }
 
     /// Trains until the run's total steps, or for at most `max_iterations` more iterations,
-    /// checkpointing every `checkpoint.every` iterations and at the end of the call.
+    /// checkpointing every `checkpoint.every` iterations and at the end of the call; with
+    /// `progress`, a bar on a terminal or one line per iteration elsewhere.
     pub fn run(&mut self, max_iterations: Option<u32>, progress: bool) -> Result<TrainOutcome> {
-        let bar = if progress { ProgressBar::new(self.cfg.total_steps()) } else { ProgressBar::hidden() };
-        bar.set_style(
-            ProgressStyle::with_template("{bar:30} {pos}/{len} steps  {msg}  eta {eta}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        let outcome = self.run_with_bar(max_iterations, &bar);
-        bar.finish_and_clear();
+        let p = Progress::for_stderr(progress);
+        let outcome = self.run_reporting(max_iterations, &p);
+        p.finish();
         outcome
     }
 
-    /// [`Trainer::run`] reporting to `bar` (its length is set to the run's total steps).
-    pub fn run_with_bar(&mut self, max_iterations: Option<u32>, bar: &ProgressBar) -> Result<TrainOutcome> {
+    /// The shape of the whole run, for progress reports.
+    pub fn shape(&self) -> RunShape {
+        RunShape {
+            total_iterations: self.total_iterations(),
+            total_steps: self.cfg.total_steps(),
+            curriculum: self.cfg.agent.curriculum(),
+        }
+    }
+
+    /// [`Trainer::run`] reporting to `progress`.
+    pub fn run_reporting(&mut self, max_iterations: Option<u32>, progress: &Progress) -> Result<TrainOutcome> {
         let start = Instant::now();
         let total = self.total_iterations();
-        bar.set_length(self.cfg.total_steps());
-        bar.set_position(self.state.env_steps);
+        let shape = self.shape();
+        progress.start(&shape, self.state.env_steps);
         let mut ran = 0;
         while self.state.iteration < total && max_iterations.is_none_or(|m| ran < m) {
             let row = self.iteration();
             self.log.append(&row)?;
-            bar.set_position(self.state.env_steps);
-            bar.set_message(format!(
-                "{:.0} sps  return {:.1}  SR@5cm {:.2}  region {}",
-                row.sps, row.episode_return, row.success_5cm, row.region
-            ));
+            ran += 1;
+            progress.iteration(&shape, &row, start, ran);
             if self.state.curriculum.due(self.state.env_steps) {
                 self.curriculum_check()?;
             }
-            ran += 1;
             if self.state.iteration.is_multiple_of(self.cfg.checkpoint.every) || self.state.iteration == total {
                 self.checkpoint()?;
             }
