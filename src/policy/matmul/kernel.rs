@@ -21,9 +21,11 @@ pub enum Precision {
 }
 
 impl Precision {
-    /// bf16 where the processor has bf16 matrix units, else fp32.
+    /// bf16 where the processor has AMX tiles, else fp32: the AVX-512 BF16 kernel computes in
+    /// bf16 but is no faster than the fp32 SGEMM at the networks' sizes (`cargo bench --bench
+    /// matmul`: 0.7× on these machines), so it runs only when bf16 is asked for.
     pub fn fastest() -> Self {
-        if Kernel::Amx.available() || Kernel::Avx512Bf16.available() {
+        if Kernel::Amx.available() {
             Precision::Bf16
         } else {
             Precision::Fp32
@@ -238,6 +240,6 @@ mod tests {
         assert_eq!(Precision::Fp32.kernel(), Kernel::Fp32);
         let k = Precision::Bf16.kernel();
         assert!(k.available());
-        assert_eq!(Precision::fastest() == Precision::Bf16, k != Kernel::Fp32);
+        assert_eq!(Precision::fastest() == Precision::Bf16, k == Kernel::Amx);
     }
 }
