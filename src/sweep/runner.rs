@@ -179,9 +179,10 @@ pub fn run_sweep(runs: &[&SweepRun], o: &RunOptions) -> Vec<RunReport> {
                         RunStatus::Finished { wall_s, .. } => format!("{}: finished in {wall_s:.0} s", run.config.name),
                         RunStatus::Failed { error } => format!("{}: FAILED: {error}", run.config.name),
                     };
-                    let _ = multi.println(&line);
-                    if !o.progress {
+                    if multi.is_hidden() {
                         eprintln!("{line}");
+                    } else {
+                        let _ = multi.println(&line);
                     }
                     overall.inc(1);
                     let dir = o.runs_dir.join(&run.config.name);
