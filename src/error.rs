@@ -50,6 +50,15 @@ pub enum Error {
         ee: String,
     },
 
+    /// The joints do not form a tree: a link with two parent joints, or a cycle.
+    #[error("{path}: {what}; the links and joints of a URDF must form a tree")]
+    NotATree {
+        /// The URDF file.
+        path: PathBuf,
+        /// Where the tree breaks, naming the link and joints.
+        what: String,
+    },
+
     /// The chain from base to end-effector has no revolute, continuous or prismatic joint.
     #[error("{path}: the chain from '{base}' to '{ee}' has no movable joint (revolute, continuous or prismatic)")]
     NoMovableJoint {
@@ -270,6 +279,56 @@ pub enum Error {
         summary: PathBuf,
     },
 
+    /// A joint origin that is not finite or absurdly far.
+    #[error("{path}: joint '{joint}' has origin {what}; {valid}")]
+    BadOrigin {
+        /// The URDF file.
+        path: PathBuf,
+        /// The joint.
+        joint: String,
+        /// What is wrong ("xyz [NaN, 0, 0]").
+        what: String,
+        /// What would be valid.
+        valid: String,
+    },
+
+    /// A run or sweep directory that another process is working in.
+    #[error("{path} is locked by process {holder}: another reachrl is working on this {what}; wait for it to end (a lock left by a process that has ended is taken over)")]
+    Locked {
+        /// The lock file.
+        path: PathBuf,
+        /// "run" or "sweep".
+        what: &'static str,
+        /// The holder's PID as its lock file gives it ("unknown" when unreadable).
+        holder: String,
+    },
+
+    /// Training produced a non-finite loss, gradient or weight.
+    #[error("run '{run}' diverged at iteration {iteration}: {what}; training stopped, and the newest finite checkpoint ({kept}) stays `latest`. Lower ppo.learning_rate or ppo.max_grad_norm, or check log_std_init")]
+    Diverged {
+        /// The run.
+        run: String,
+        /// The iteration whose update diverged (1-based).
+        iteration: u64,
+        /// Which quantity is non-finite, e.g. "value_loss = NaN".
+        what: String,
+        /// The checkpoint `latest` names, or "none yet".
+        kept: String,
+    },
+
+    /// An allocation larger than the machine's available memory.
+    #[error("{what} needs about {} of memory, but {} is available; {advice}", gib(*needed), gib(*available))]
+    TooLarge {
+        /// What would be allocated ("training buffers of 1000000000 environments").
+        what: String,
+        /// Estimated bytes.
+        needed: u64,
+        /// The machine's available memory (bytes).
+        available: u64,
+        /// What to reduce.
+        advice: String,
+    },
+
     /// A plot could not be drawn.
     #[error("drawing {path}: {message}")]
     Plot {
@@ -278,6 +337,11 @@ pub enum Error {
         /// The drawing backend's message.
         message: String,
     },
+}
+
+/// Bytes as GiB with two decimals (memory estimates).
+fn gib(bytes: u64) -> String {
+    format!("{:.2} GiB", bytes as f64 / (1u64 << 30) as f64)
 }
 
 /// The crate's result type.

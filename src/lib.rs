@@ -21,6 +21,7 @@ pub mod ik;
 pub mod io;
 pub mod kinematics;
 pub mod math;
+pub mod memory;
 pub mod policy;
 pub mod ppo;
 pub mod report;

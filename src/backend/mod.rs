@@ -5,6 +5,7 @@ pub mod cpu;
 pub mod gpu;
 pub mod layout;
 pub mod select;
+pub mod threads;
 
 pub use cpu::CpuBackend;
 pub use layout::{EnvState, EpisodeEnds, StepOutputs};

@@ -1,9 +1,13 @@
-//! File formats and safe writing: atomic replace, safetensors tensors, JSON figures, cache paths.
+//! File formats and safe writing: atomic replace, safetensors tensors, JSON figures, cache paths,
+//! directory locks, names safe as file names, fixed-length TOML arrays.
 
 pub mod atomic;
 pub mod cache_dir;
+pub mod fixed_array;
 pub mod json;
+pub mod lock;
 pub mod mcap_json;
+pub mod names;
 pub mod tensors;
 
 pub use atomic::write_atomic;
