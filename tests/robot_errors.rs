@@ -152,3 +152,27 @@ fn the_binary_reports_errors_without_panicking() {
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.starts_with("error: --q has 2 values") && !stderr.contains("panicked"), "{stderr}");
 }
+
+#[test]
+fn joints_that_do_not_form_a_tree_are_refused_not_followed_forever() {
+    // j2 is its own parent: the walk up from the tip went round it until memory ran out.
+    let e = load_err(
+        &two_link(&joint("j1", "revolute", "base", "l1", ""), &joint("j2", "revolute", "tip", "tip", ""), ""),
+        "base",
+        "tip",
+    );
+    assert!(e.contains("form a cycle") && e.contains("tree"), "{e}");
+    // The base hangs below l1, which hangs below the base: the walk down never ended.
+    let e = load_err(
+        &two_link(&joint("j1", "revolute", "base", "l1", ""), &joint("j2", "fixed", "l1", "base", ""), ""),
+        "base",
+        "l1",
+    );
+    assert!(e.contains("reached twice") && e.contains("'base'"), "{e}");
+    let e = load_err(
+        &two_link(&joint("j1", "revolute", "base", "tip", ""), &joint("j2", "revolute", "l1", "tip", ""), ""),
+        "base",
+        "tip",
+    );
+    assert!(e.contains("link 'tip' is the child of two joints, 'j1' and 'j2'"), "{e}");
+}

@@ -31,6 +31,7 @@ pub enum Reason {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AllowedPair {
     /// The two link names.
+    #[serde(deserialize_with = "crate::io::fixed_array::exact")]
     pub links: [String; 2],
     /// Why.
     pub reason: Reason,

@@ -19,6 +19,7 @@ pub struct LinkSpheres {
     /// The URDF link name.
     pub link: String,
     /// Spheres `[x, y, z, radius]` in the link frame (m).
+    #[serde(deserialize_with = "crate::io::fixed_array::exact_each")]
     pub spheres: Vec<[f32; 4]>,
     /// How well they cover the link's surface.
     pub quality: FitQuality,

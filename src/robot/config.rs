@@ -7,6 +7,8 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
+use crate::io::fixed_array::{exact, exact_each};
+use crate::io::names::is_plain_file_name;
 
 /// Contents of a `robot.toml`.
 #[derive(Clone, Debug, Deserialize)]
@@ -21,6 +23,7 @@ pub struct RobotConfig {
     /// End-effector link.
     pub ee_link: String,
     /// Workspace height range [z_min, z_max] in metres (SPEC §3).
+    #[serde(deserialize_with = "exact")]
     pub workspace_z: [f64; 2],
     /// Values (rad or m) at which joints off the base→end-effector chain are held. Off-chain
     /// joints not listed are held at 0, or at the nearest limit when 0 is outside their limits;
@@ -43,10 +46,10 @@ pub struct CollisionConfig {
     /// fit`; without one the model is fitted to the URDF's own collision geometry and cached.
     pub model: Option<PathBuf>,
     /// Link pairs never to test, on top of the model's allowed-collision matrix.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "exact_each")]
     pub allow: Vec<[String; 2]>,
     /// Link pairs to test even though the model's matrix allows them.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "exact_each")]
     pub check: Vec<[String; 2]>,
 }
 
@@ -55,6 +58,16 @@ impl RobotConfig {
     pub fn from_toml(text: &str, path: &Path) -> Result<Self> {
         let cfg: RobotConfig =
             toml::from_str(text).map_err(|e| Error::Config { path: path.to_owned(), message: e.to_string() })?;
+        if !is_plain_file_name(&cfg.name) {
+            return Err(Error::Config {
+                path: path.to_owned(),
+                message: format!(
+                    "key 'name' = {:?}: the name becomes part of cache file names; use {}",
+                    cfg.name,
+                    crate::io::names::VALID_NAME
+                ),
+            });
+        }
         let [lo, hi] = cfg.workspace_z;
         if !(lo.is_finite() && hi.is_finite() && lo < hi) {
             return Err(Error::Config {

@@ -7,7 +7,8 @@ use crate::math::Real;
 
 /// Parses comma-separated joint values for `chain`; `what` names the input in errors.
 pub fn parse_joint_values(chain: &Chain, what: &str, text: &str) -> Result<Vec<Real>> {
-    let parts: Vec<&str> = text.split(',').map(str::trim).filter(|s| !s.is_empty()).collect();
+    // Empty fields count: "0,,0.1" is three values, one of them missing, never two.
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     if parts.len() != chain.dof() {
         return Err(Error::WrongLength {
             what: what.to_owned(),

@@ -55,22 +55,54 @@ fn axis_frame(j: &urdf_rs::Joint, path: &Path) -> Result<(DVec3, DAffine3)> {
     Ok((a, DAffine3::from_quat(DQuat::from_rotation_arc(DVec3::Z, a))))
 }
 
+/// The largest magnitude a length (m), angle (rad) or velocity limit may have: far beyond any
+/// arm, and small enough that forward kinematics in f32 never overflows.
+pub const MAX_MAGNITUDE: f64 = 1e4;
+
+fn sane(v: f64) -> bool {
+    v.is_finite() && v.abs() <= MAX_MAGNITUDE
+}
+
 fn check_limits(j: &urdf_rs::Joint, path: &Path) -> Result<()> {
     let bad = |what: String, valid| Err(Error::BadLimit { path: path.to_owned(), joint: j.name.clone(), what, valid });
     let l = &j.limit;
-    if !(l.velocity.is_finite() && l.velocity > 0.0) {
+    if !(sane(l.velocity) && l.velocity > 0.0) {
         return bad(
             format!("velocity limit {}", l.velocity),
-            "a movable joint needs <limit velocity=\"v\"/> with v > 0",
+            "a movable joint needs <limit velocity=\"v\"/> with 0 < v <= 1e4",
         );
     }
-    if j.joint_type != urdf_rs::JointType::Continuous
-        && !(l.lower.is_finite() && l.upper.is_finite() && l.lower < l.upper)
-    {
+    if j.joint_type != urdf_rs::JointType::Continuous && !(sane(l.lower) && sane(l.upper) && l.lower < l.upper) {
         return bad(
             format!("position limits lower {} / upper {}", l.lower, l.upper),
-            "revolute and prismatic joints need finite lower < upper",
+            "revolute and prismatic joints need finite lower < upper, each within ±1e4",
         );
+    }
+    Ok(())
+}
+
+/// Refuses a joint whose origin, or whose mimic factors, are not finite or absurdly large:
+/// every joint of the URDF, on the chain or not, since held joints place links too.
+fn check_numbers(j: &urdf_rs::Joint, path: &Path) -> Result<()> {
+    let (xyz, rpy) = (j.origin.xyz.0, j.origin.rpy.0);
+    if !(xyz.iter().all(|&v| sane(v)) && rpy.iter().all(|&v| sane(v))) {
+        return Err(Error::BadOrigin {
+            path: path.to_owned(),
+            joint: j.name.clone(),
+            what: format!("xyz {xyz:?} rpy {rpy:?}"),
+            valid: format!("finite values within ±{MAX_MAGNITUDE} (m, rad)"),
+        });
+    }
+    if let Some(m) = &j.mimic {
+        let (k, o) = (m.multiplier.unwrap_or(1.0), m.offset.unwrap_or(0.0));
+        if !(sane(k) && sane(o)) {
+            return Err(Error::BadLimit {
+                path: path.to_owned(),
+                joint: j.name.clone(),
+                what: format!("mimic multiplier {k} / offset {o}"),
+                valid: "mimic factors must be finite, within ±1e4",
+            });
+        }
     }
     Ok(())
 }
@@ -109,8 +141,16 @@ pub fn build_chain(robot: &urdf_rs::Robot, cfg: &RobotConfig, path: &Path) -> Re
             });
         }
     }
-    let parent_joint: HashMap<&str, &urdf_rs::Joint> =
-        robot.joints.iter().map(|j| (j.child.link.as_str(), j)).collect();
+    let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
+    for j in &robot.joints {
+        check_numbers(j, path)?;
+        if let Some(other) = parent_joint.insert(j.child.link.as_str(), j) {
+            return Err(Error::NotATree {
+                path: path.to_owned(),
+                what: format!("link '{}' is the child of two joints, '{}' and '{}'", j.child.link, other.name, j.name),
+            });
+        }
+    }
     let mut children: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
     for j in &robot.joints {
         children.entry(j.parent.link.as_str()).or_default().push(j);
@@ -120,6 +160,13 @@ pub fn build_chain(robot: &urdf_rs::Robot, cfg: &RobotConfig, path: &Path) -> Re
     let mut path_joints: Vec<&urdf_rs::Joint> = Vec::new();
     let mut link = cfg.ee_link.as_str();
     while link != cfg.base_link {
+        // With one parent per link, a walk longer than the joint list goes round a cycle.
+        if path_joints.len() == robot.joints.len() {
+            return Err(Error::NotATree {
+                path: path.to_owned(),
+                what: format!("the joints above link '{}' form a cycle", cfg.ee_link),
+            });
+        }
         match parent_joint.get(link) {
             Some(j) => {
                 path_joints.push(j);
@@ -226,6 +273,16 @@ pub fn build_chain(robot: &urdf_rs::Robot, cfg: &RobotConfig, path: &Path) -> Re
     let mut links = Vec::new();
     let mut stack: Vec<(&str, Option<usize>, DAffine3)> = vec![(cfg.base_link.as_str(), None, DAffine3::IDENTITY)];
     while let Some((name, after, offset)) = stack.pop() {
+        // Every link has one parent, so meeting one again means the base sits on a cycle.
+        if links.iter().any(|l: &LinkFrame| l.name == name) {
+            return Err(Error::NotATree {
+                path: path.to_owned(),
+                what: format!(
+                    "link '{name}' is reached twice from base link '{}': its joints form a cycle",
+                    cfg.base_link
+                ),
+            });
+        }
         links.push(LinkFrame { name: name.to_owned(), after_joint: after, offset: to_real(&offset) });
         for j in children.get(name).map(Vec::as_slice).unwrap_or(&[]) {
             let child = j.child.link.as_str();
