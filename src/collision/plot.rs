@@ -9,7 +9,8 @@ use plotters::prelude::*;
 
 use super::geometry::RobotGeometry;
 use super::model::CollisionModel;
-use crate::error::{Error, Result};
+use crate::error::Result;
+use crate::io::atomic::draw_atomic;
 use crate::kinematics::link_frames;
 use crate::math::{Iso, Real, Vec3};
 use crate::report::palette::PALETTE;
@@ -104,15 +105,7 @@ pub fn plot_spheres(
         model.spheres.spheres.len(),
         model.spheres.groups.len()
     );
-    for p in [png, svg] {
-        if let Some(d) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(d).map_err(|e| Error::writing(d, e))?;
-        }
-    }
     let size = (1500, 560);
-    draw(BitMapBackend::new(png, size).into_drawing_area(), &title, &s)
-        .map_err(|message| Error::Plot { path: png.to_owned(), message })?;
-    draw(SVGBackend::new(svg, size).into_drawing_area(), &title, &s)
-        .map_err(|message| Error::Plot { path: svg.to_owned(), message })?;
-    Ok(())
+    draw_atomic(png, |tmp| draw(BitMapBackend::new(tmp, size).into_drawing_area(), &title, &s))?;
+    draw_atomic(svg, |tmp| draw(SVGBackend::new(tmp, size).into_drawing_area(), &title, &s))
 }

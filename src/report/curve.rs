@@ -6,7 +6,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::palette::PALETTE;
-use crate::error::{Error, Result};
+use crate::error::Result;
+use crate::io::atomic::draw_atomic;
 
 /// One panel: a title, a y-axis label and named series of (x, y) points.
 pub struct Panel {
@@ -75,8 +76,6 @@ fn draw<DB: DrawingBackend>(
 pub fn plot_panels(title: &str, xlabel: &str, panels: &[Panel], png: &Path, svg: &Path) -> Result<()> {
     crate::report::font::register();
     let size = (560 * panels.len().max(1) as u32, 420);
-    draw(BitMapBackend::new(png, size).into_drawing_area(), title, xlabel, panels)
-        .map_err(|message| Error::Plot { path: png.to_owned(), message })?;
-    draw(SVGBackend::new(svg, size).into_drawing_area(), title, xlabel, panels)
-        .map_err(|message| Error::Plot { path: svg.to_owned(), message })
+    draw_atomic(png, |tmp| draw(BitMapBackend::new(tmp, size).into_drawing_area(), title, xlabel, panels))?;
+    draw_atomic(svg, |tmp| draw(SVGBackend::new(tmp, size).into_drawing_area(), title, xlabel, panels))
 }

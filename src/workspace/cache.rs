@@ -5,7 +5,8 @@
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use super::sample::{Rejections, Workspace, WorkspaceSpec};
+use super::regions::N_REGIONS;
+use super::sample::{Rejections, Workspace, WorkspaceSpec, MIN_REGION_POINTS};
 use crate::collision::SphereModel;
 use crate::error::{Error, Result};
 use crate::io::tensors::{write_tensors, OwnedTensor, TensorFile};
@@ -55,7 +56,8 @@ fn keyed_path(dir: &Path, chain: &Chain, key: u64) -> PathBuf {
     dir.join("workspace").join(format!("{}-{key:016x}.safetensors", chain.name))
 }
 
-/// Reads the workspace from the cache, or samples and caches it.
+/// Reads the workspace from the cache, or samples and caches it; refuses a sampling that would
+/// not fit in memory and a workspace whose main region holds too few points.
 pub fn load_or_sample(
     chain: &Chain,
     spec: &WorkspaceSpec,
@@ -66,11 +68,22 @@ pub fn load_or_sample(
     let path = keyed_path(dir, chain, key);
     if path.is_file() {
         match read(&path, chain, key) {
-            Ok(ws) => return Ok((ws, CacheStatus::Hit, path)),
+            Ok(ws) => {
+                ws.checked_region(&chain.name, N_REGIONS, MIN_REGION_POINTS)?;
+                return Ok((ws, CacheStatus::Hit, path));
+            }
             Err(e) => eprintln!("warning: ignoring unusable workspace cache ({e}); sampling again"),
         }
     }
+    crate::memory::check(
+        || format!("sampling {} joint vectors of robot '{}'", spec.samples, chain.name),
+        Workspace::sampling_bytes(spec.samples, chain.dof()),
+        "lower --samples (workspace.samples in a training config)",
+    )?;
     let ws = Workspace::sample(chain, spec, collision);
+    // Every command draws its episodes or targets from the main workspace: an empty one (a
+    // height range no point reaches) is an error here, not an index out of bounds later.
+    ws.checked_region(&chain.name, N_REGIONS, MIN_REGION_POINTS)?;
     write(&path, chain, spec, key, &ws)?;
     Ok((ws, CacheStatus::Written, path))
 }

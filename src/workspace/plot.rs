@@ -8,7 +8,8 @@ use plotters::prelude::*;
 
 use super::regions::N_REGIONS;
 use super::sample::Workspace;
-use crate::error::{Error, Result};
+use crate::error::Result;
+use crate::io::atomic::draw_atomic;
 
 /// Points drawn per panel and layer (a deterministic stride subsample keeps files small).
 const MAX_POINTS: usize = 3000;
@@ -30,6 +31,9 @@ fn draw<DB: DrawingBackend>(
         .map_err(err)?;
     let r = ws.pos.iter().map(|p| (p[0] * p[0] + p[1] * p[1]).sqrt()).fold(0.3f32, f32::max) + 0.05;
     let (z0, z1) = ws.pos.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), p| (a.min(p[2]), b.max(p[2])));
+    // plotters never finishes laying out ticks on an empty or non-finite range.
+    let (z0, z1) = if z0.is_finite() && z1.is_finite() && z0 <= z1 { (z0, z1) } else { (0.0, 1.0) };
+    let r = if r.is_finite() { r } else { 1.0 };
     let all: Vec<usize> = subsample(&(0..ws.len()).collect::<Vec<_>>());
     let panels = root.split_evenly((2, N_REGIONS));
     for region in 1..=N_REGIONS {
@@ -69,14 +73,6 @@ fn draw<DB: DrawingBackend>(
 pub fn plot_regions(robot: &str, ws: &Workspace, png: &Path, svg: &Path) -> Result<()> {
     crate::report::font::register();
     let size = (1600, 820);
-    for p in [png, svg] {
-        if let Some(d) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(d).map_err(|e| Error::writing(d, e))?;
-        }
-    }
-    draw(BitMapBackend::new(png, size).into_drawing_area(), robot, ws)
-        .map_err(|message| Error::Plot { path: png.to_owned(), message })?;
-    draw(SVGBackend::new(svg, size).into_drawing_area(), robot, ws)
-        .map_err(|message| Error::Plot { path: svg.to_owned(), message })?;
-    Ok(())
+    draw_atomic(png, |tmp| draw(BitMapBackend::new(tmp, size).into_drawing_area(), robot, ws))?;
+    draw_atomic(svg, |tmp| draw(SVGBackend::new(tmp, size).into_drawing_area(), robot, ws))
 }

@@ -11,6 +11,9 @@ use crate::math::{Quat, Real, MAX_DOF};
 use crate::rng::{unit_f32, KeyedRng, Stream};
 use crate::robot::Chain;
 
+/// Points a region must hold for episodes to be drawn from it (distinct starts and targets).
+pub const MIN_REGION_POINTS: usize = 2;
+
 /// How the workspace of a robot is sampled.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WorkspaceSpec {
@@ -117,6 +120,13 @@ fn draw(chain: &Chain, spec: &WorkspaceSpec, collision: Option<&SphereModel>, rn
 }
 
 impl Workspace {
+    /// Bytes that sampling `samples` joint vectors of a `dof`-joint chain takes at its peak:
+    /// every draw's outcome, then the kept points.
+    pub fn sampling_bytes(samples: u32, dof: usize) -> f64 {
+        let kept = dof * size_of::<Real>() + size_of::<[Real; 3]>() + size_of::<[Real; 4]>() + 1;
+        samples as f64 * (size_of::<Draw>() + kept) as f64
+    }
+
     /// Samples the workspace of `chain` (deterministic in `spec`, whatever the thread count);
     /// with a collision model, joint vectors in self-collision are rejected.
     pub fn sample(chain: &Chain, spec: &WorkspaceSpec, collision: Option<&SphereModel>) -> Workspace {
