@@ -326,109 +326,14 @@ impl TrainConfig {
         p
     }
 
-    /// Samples per rollout (n_envs × n_steps).
+    /// Samples per rollout (n_envs × n_steps; validation has checked that it fits).
     pub fn rollout_len(&self) -> usize {
         self.ppo.n_envs * self.ppo.n_steps
     }
 
-    fn validate(&self, path: &Path) -> Result<()> {
-        let fail = |key: &str, value: String, valid: &str| {
-            Err(Error::Config {
-                path: path.to_owned(),
-                message: format!("key '{key}' = {value} is invalid; valid: {valid}"),
-            })
-        };
-        let pos = |v: f32| v.is_finite() && v > 0.0;
-        let unit = |v: f32| v.is_finite() && v > 0.0 && v <= 1.0;
-        let p = &self.ppo;
-        if p.n_envs == 0 {
-            return fail("ppo.n_envs", p.n_envs.to_string(), "1 or more");
-        }
-        if p.n_steps == 0 {
-            return fail("ppo.n_steps", p.n_steps.to_string(), "1 or more");
-        }
-        if p.batch_size < 2 || p.batch_size > self.rollout_len() {
-            return fail(
-                "ppo.batch_size",
-                p.batch_size.to_string(),
-                &format!("2 to ppo.n_envs × ppo.n_steps = {}", self.rollout_len()),
-            );
-        }
-        if p.epochs == 0 {
-            return fail("ppo.epochs", "0".into(), "1 or more");
-        }
-        for (k, v) in [
-            ("ppo.learning_rate", p.learning_rate),
-            ("ppo.adam_eps", p.adam_eps),
-            ("ppo.clip_range", p.clip_range),
-            ("ppo.max_grad_norm", p.max_grad_norm),
-        ] {
-            if !pos(v) {
-                return fail(k, v.to_string(), "a finite number > 0");
-            }
-        }
-        for (k, v) in [("ppo.gamma", p.gamma), ("ppo.gae_lambda", p.gae_lambda)] {
-            if !unit(v) {
-                return fail(k, v.to_string(), "in (0, 1]");
-            }
-        }
-        for (k, v) in [("ppo.vf_coef", p.vf_coef), ("ppo.ent_coef", p.ent_coef)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return fail(k, v.to_string(), "a finite number ≥ 0");
-            }
-        }
-        if p.hidden.is_empty() || p.hidden.contains(&0) {
-            return fail("ppo.hidden", format!("{:?}", p.hidden), "one or more layer widths ≥ 1");
-        }
-        if !p.log_std_init.is_finite() {
-            return fail("ppo.log_std_init", p.log_std_init.to_string(), "a finite number");
-        }
-        let e = &self.env;
-        for (k, v) in [("env.dt", e.dt), ("env.damping", e.damping), ("env.gain", e.gain)] {
-            if !pos(v) {
-                return fail(k, v.to_string(), "a finite number > 0");
-            }
-        }
-        if e.episode_len == 0 {
-            return fail("env.episode_len", "0".into(), "1 or more");
-        }
-        let w = &e.reward;
-        for (k, v) in [
-            ("env.reward.position", w.position),
-            ("env.reward.velocity", w.velocity),
-            ("env.reward.orientation", w.orientation),
-            ("env.reward.collision", w.collision),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return fail(k, v.to_string(), "a finite number ≥ 0");
-            }
-        }
-        let c = &self.curriculum;
-        if c.eval_every == 0 || c.collision_every == 0 {
-            return fail("curriculum.eval_every / collision_every", "0".into(), "1 or more steps");
-        }
-        if c.eval_episodes == 0 || c.eval_episodes > 100_000 {
-            return fail("curriculum.eval_episodes", c.eval_episodes.to_string(), "1 to 100000");
-        }
-        if self.eval.episodes == 0 || self.eval.episodes > crate::eval::episodes::N_TEST_EPISODES {
-            return fail("eval.episodes", self.eval.episodes.to_string(), "1 to 1000");
-        }
-        if !pos(self.eval.switching_radius) {
-            return fail("eval.switching_radius", self.eval.switching_radius.to_string(), "a finite number > 0 (m)");
-        }
-        if self.workspace.samples < 1000 {
-            return fail("workspace.samples", self.workspace.samples.to_string(), "1000 or more");
-        }
-        if self.checkpoint.every == 0 || self.checkpoint.keep == 0 {
-            return fail("checkpoint.every / checkpoint.keep", "0".into(), "1 or more");
-        }
-        if self.threads == 0 {
-            return fail("threads", "0".into(), "1 or more");
-        }
-        if self.total_steps == Some(0) {
-            return fail("total_steps", "0".into(), "1 or more");
-        }
-        Ok(())
+    /// Iterations the run takes: total steps over the rollout length, rounded up.
+    pub fn total_iterations(&self) -> u64 {
+        self.total_steps().div_ceil(self.rollout_len() as u64)
     }
 
     /// The config as TOML, with every default written out (stored in the run directory).
@@ -437,9 +342,11 @@ impl TrainConfig {
     }
 }
 
-/// The run directory of a config: `<runs_dir>/<name>`.
-pub fn run_dir(runs_dir: &Path, cfg: &TrainConfig) -> PathBuf {
-    runs_dir.join(&cfg.name)
+/// The run directory of a run named `name`: `<runs_dir>/<name>`, refused when the name is not
+/// one plain path component (it would write outside `runs_dir`).
+pub fn run_dir(runs_dir: &Path, name: &str) -> Result<PathBuf> {
+    crate::io::names::check_file_name("run name", name)?;
+    Ok(runs_dir.join(name))
 }
 
 #[cfg(test)]
