@@ -59,6 +59,7 @@ pub fn make_backend(
     seed: u32,
     threads: usize,
 ) -> Result<(Box<dyn EnvBackend>, String)> {
+    let threads = super::threads::capped(threads);
     if params.collisions && collision.is_none() {
         return Err(Error::InvalidValue {
             what: "collisions".into(),

@@ -50,6 +50,11 @@ impl WorkspaceArgs {
     }
 }
 
+/// Checks a `--json` target before the work whose figures it will hold.
+pub fn check_json(path: Option<&Path>) -> Result<()> {
+    path.map_or(Ok(()), crate::io::json::check_writable)
+}
+
 /// Writes `value` to `path` when `--json` was given, and says so.
 pub fn maybe_json<T: serde::Serialize>(path: Option<&Path>, value: &T) -> Result<()> {
     if let Some(p) = path {

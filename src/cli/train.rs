@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use super::common::maybe_json;
+use super::common::{check_json, maybe_json};
 use crate::config::TrainConfig;
 use crate::env::Task;
 use crate::error::{Error, Result};
@@ -45,7 +45,7 @@ pub struct Args {
     #[arg(long, conflicts_with = "resume")]
     collisions: bool,
     /// Stop after this many iterations in this call (checkpointed; continue with --resume).
-    #[arg(long)]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     iterations: Option<u32>,
     /// Cache directory for workspaces.
     #[arg(long)]
@@ -60,6 +60,7 @@ pub struct Args {
 
 /// Trains, then evaluates and draws the learning curve.
 pub fn run(a: Args) -> Result<()> {
+    check_json(a.json.as_deref())?;
     let mut t = match (&a.config, &a.resume) {
         (_, Some(dir)) => Trainer::resume(dir, a.cache_dir.as_ref())?,
         (Some(path), None) => {
@@ -75,6 +76,7 @@ pub fn run(a: Args) -> Result<()> {
                 cfg.total_steps = Some(s);
             }
             if let Some(n) = &a.name {
+                crate::io::names::check_file_name("--name", n)?;
                 cfg.name = n.clone();
             }
             if let Some(s) = a.seed {
@@ -87,6 +89,8 @@ pub fn run(a: Args) -> Result<()> {
                 cfg.precision = Some(p);
             }
             cfg.collisions |= a.collisions;
+            // The overrides are checked like the file's own values.
+            cfg.validate(path)?;
             Trainer::create(cfg, &a.runs_dir, a.cache_dir.as_ref())?
         }
         (None, None) => unreachable!("clap requires --config or --resume"),
@@ -111,7 +115,7 @@ pub fn run(a: Args) -> Result<()> {
             "note: {} steps is not a whole number of iterations of {rollout} steps: training {} iterations = {} steps",
             t.cfg.total_steps(),
             t.total_iterations(),
-            t.total_iterations() as u64 * rollout
+            t.total_iterations() * rollout
         );
     }
     let outcome = t.run(a.iterations, !a.quiet)?;

@@ -45,7 +45,7 @@ pub enum RunStatus {
     /// It trained to the end and was evaluated in this call.
     Finished {
         /// The iteration it resumed from, if it had checkpoints.
-        resumed_from: Option<u32>,
+        resumed_from: Option<u64>,
         /// Wall time of this call's training (s).
         wall_s: f64,
         /// Wall time of the learning curve and the final evaluation (s).
@@ -103,6 +103,7 @@ fn run_one(run: &SweepRun, o: &RunOptions, bar: &ProgressBar) -> Result<RunStatu
         if let Some(t) = o.threads {
             cfg.threads = t;
         }
+        cfg.validate(Path::new("the sweep's --steps/--threads"))?;
         Trainer::create(cfg, &o.runs_dir, o.cache_dir.as_ref())?
     };
     let resumed_from = resumable.then_some(t.state.iteration);

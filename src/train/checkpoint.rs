@@ -5,6 +5,10 @@
 //! observations) and `trainer.json` (iteration, steps, random-number clock, curriculum, Adam's
 //! settings). Each checkpoint is written into a temporary folder and renamed into place, then
 //! `checkpoints/latest` is replaced atomically, so a crash never leaves a half-written one.
+//!
+//! Reading takes the checkpoint `latest` names and, when that one is unreadable, damaged or holds
+//! non-finite numbers, falls back to the newest intact one, with a warning. Checkpoints are
+//! ordered by their iteration number, never by their names as text.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -19,12 +23,13 @@ use crate::io::write_atomic;
 use crate::policy::matmul::Precision;
 use crate::policy::normalize::ObsNorm;
 use crate::policy::{ActorCritic, Adam};
+use crate::workspace::regions::N_REGIONS;
 
 /// The trainer's own counters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrainerState {
     /// Iterations completed.
-    pub iteration: u32,
+    pub iteration: u64,
     /// Environment steps taken.
     pub env_steps: u64,
     /// Vector steps taken: the `step` of the action-noise key.
@@ -99,7 +104,7 @@ pub fn save(
     state: &TrainerState,
 ) -> Result<PathBuf> {
     let root = checkpoints_dir(run_dir);
-    let name = format!("it-{:06}", state.iteration);
+    let name = format!("{PREFIX}{:06}", state.iteration);
     let tmp = root.join(format!(".tmp-{name}"));
     let dir = root.join(&name);
     let _ = std::fs::remove_dir_all(&tmp);
@@ -161,22 +166,76 @@ pub fn save(
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::rename(&tmp, &dir).map_err(|e| Error::writing(&dir, e))?;
     write_atomic(&root.join("latest"), format!("{name}\n").as_bytes())?;
-    prune(&root, keep)?;
+    prune(&root, keep, &name)?;
     Ok(dir)
 }
 
-fn prune(root: &Path, keep: usize) -> Result<()> {
-    let mut names: Vec<String> = std::fs::read_dir(root)
+/// The prefix of checkpoint folder names; the iteration follows.
+const PREFIX: &str = "it-";
+
+/// The checkpoint folders under `root` as (iteration, name), oldest first.
+fn checkpoint_dirs(root: &Path) -> Result<Vec<(u64, String)>> {
+    let mut found: Vec<(u64, String)> = std::fs::read_dir(root)
         .map_err(|e| Error::reading(root, e))?
         .filter_map(|e| e.ok())
         .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with("it-"))
+        .filter_map(|n| Some((n.strip_prefix(PREFIX)?.parse().ok()?, n)))
         .collect();
-    names.sort();
-    for old in names.iter().rev().skip(keep) {
+    found.sort();
+    Ok(found)
+}
+
+/// Removes all but the newest `keep` checkpoints, never `current` (the one just written, which
+/// a newer, unusable leftover must not push out).
+fn prune(root: &Path, keep: usize, current: &str) -> Result<()> {
+    for (_, old) in checkpoint_dirs(root)?.iter().rev().skip(keep).filter(|(_, n)| n != current) {
         let _ = std::fs::remove_dir_all(root.join(old));
     }
     Ok(())
+}
+
+/// The checkpoint `checkpoints/latest` names, if it names one.
+pub fn latest_name(run_dir: &Path) -> Option<String> {
+    let name = std::fs::read_to_string(checkpoints_dir(run_dir).join("latest")).ok()?;
+    let name = name.trim();
+    name.strip_prefix(PREFIX)?.parse::<u64>().ok()?;
+    Some(name.to_owned())
+}
+
+/// Reads the newest usable checkpoint of `run_dir` with `read` (given its folder and its
+/// `trainer.json`): the one `latest` names, else the others from the newest down, warning about
+/// each one skipped. When none is usable, the error is the newest one's.
+fn newest_intact<T>(run_dir: &Path, read: impl Fn(&Path, TrainerJson) -> Result<T>) -> Result<T> {
+    let root = checkpoints_dir(run_dir);
+    let latest = latest_name(run_dir);
+    let mut names: Vec<String> = latest.iter().cloned().collect();
+    if let Ok(dirs) = checkpoint_dirs(&root) {
+        names.extend(dirs.into_iter().rev().map(|(_, n)| n).filter(|n| Some(n) != latest.as_ref()));
+    }
+    let mut skipped: Vec<(String, Error)> = Vec::new();
+    if latest.is_none() {
+        let path = root.join("latest");
+        let why = match std::fs::read_to_string(&path) {
+            Err(e) => Error::reading(&path, e),
+            Ok(text) => {
+                Error::BadData { path, message: format!("names {:?}, not a checkpoint folder it-N", text.trim()) }
+            }
+        };
+        skipped.push(("latest".into(), why));
+    }
+    for name in names {
+        let dir = root.join(&name);
+        match read_json(&dir).and_then(|j| read(&dir, j)) {
+            Ok(value) => {
+                for (what, why) in &skipped {
+                    eprintln!("warning: skipping checkpoint {what} ({why}); using {}", dir.display());
+                }
+                return Ok(value);
+            }
+            Err(e) => skipped.push((name, e)),
+        }
+    }
+    Err(skipped.into_iter().next().map(|(_, e)| e).expect("`latest` or a folder was tried"))
 }
 
 /// The newest checkpoint of `run_dir`, checked against the expected sizes.
@@ -188,16 +247,25 @@ pub fn load(
     obs_dim: usize,
     normalized: bool,
 ) -> Result<Checkpoint> {
-    let (dir, json_path, j) = newest(run_dir)?;
+    newest_intact(run_dir, |dir, j| read_checkpoint(dir, j, (n_params, n_envs, dof, obs_dim), normalized))
+}
+
+/// One checkpoint folder, checked against the expected sizes (parameters, environments, joints,
+/// observation size) and for non-finite numbers.
+fn read_checkpoint(
+    dir: &Path,
+    j: TrainerJson,
+    sizes: (usize, usize, usize, usize),
+    normalized: bool,
+) -> Result<Checkpoint> {
+    let (n_params, n_envs, dof, obs_dim) = sizes;
+    let json_path = dir.join("trainer.json");
     let mismatch = |what: &str, got: usize, want: usize| Error::BadData {
         path: json_path.clone(),
         message: format!(
             "checkpoint has {what} = {got}, but the run's config gives {want}; it belongs to another configuration"
         ),
     };
-    if j.format != FORMAT {
-        return Err(Error::BadData { path: json_path, message: format!("format '{}', expected '{FORMAT}'", j.format) });
-    }
     for (what, got, want) in [
         ("parameters", j.n_params, n_params),
         ("environments", j.n_envs, n_envs),
@@ -208,8 +276,10 @@ pub fn load(
             return Err(mismatch(what, got, want));
         }
     }
-    let model = TensorFile::read(&dir.join("model.safetensors"))?;
-    let env = TensorFile::read(&dir.join("env.safetensors"))?;
+    let model_path = dir.join("model.safetensors");
+    let model = TensorFile::read(&model_path)?;
+    let env_path = dir.join("env.safetensors");
+    let env = TensorFile::read(&env_path)?;
     let n = n_envs;
     let adam = Adam {
         lr: j.adam_lr,
@@ -217,48 +287,71 @@ pub fn load(
         beta2: j.adam_beta2,
         eps: j.adam_eps,
         t: j.adam_t,
-        m: model.f32("adam.m", &[n_params])?,
-        v: model.f32("adam.v", &[n_params])?,
+        m: finite(&model_path, "adam.m", model.f32("adam.m", &[n_params])?)?,
+        v: finite(&model_path, "adam.v", model.f32("adam.v", &[n_params])?)?,
     };
+    let f = |name: &str, shape: &[usize]| finite(&env_path, name, env.f32(name, shape)?);
     Ok(Checkpoint {
-        params: model.f32("params", &[n_params])?,
-        obs_norm: if normalized { Some(read_norm(&model, obs_dim)?) } else { None },
+        params: finite(&model_path, "params", model.f32("params", &[n_params])?)?,
+        obs_norm: if normalized { Some(read_norm(&model, &model_path, obs_dim)?) } else { None },
         adam,
         env: EnvState {
-            q: env.f32("q", &[dof, n])?,
-            qd: env.f32("qd", &[dof, n])?,
-            qd_pinv: env.f32("qd_pinv", &[dof, n])?,
-            target_pos: env.f32("target_pos", &[3, n])?,
-            target_quat: env.f32("target_quat", &[4, n])?,
+            q: f("q", &[dof, n])?,
+            qd: f("qd", &[dof, n])?,
+            qd_pinv: f("qd_pinv", &[dof, n])?,
+            target_pos: f("target_pos", &[3, n])?,
+            target_quat: f("target_quat", &[4, n])?,
             t: env.u32("t", &[n])?,
             clock: env.u32("clock", &[n])?,
-            ep_return: env.f32("ep_return", &[n])?,
+            ep_return: f("ep_return", &[n])?,
         },
-        obs: env.f32("obs", &[n, obs_dim])?,
+        obs: f("obs", &[n, obs_dim])?,
         state: j.state,
         precision: j.precision,
-        dir,
+        dir: dir.to_owned(),
     })
 }
 
-/// The newest checkpoint's folder, the path of its `trainer.json` and its contents.
-fn newest(run_dir: &Path) -> Result<(PathBuf, PathBuf, TrainerJson)> {
-    let root = checkpoints_dir(run_dir);
-    let latest = root.join("latest");
-    let name = std::fs::read_to_string(&latest).map_err(|e| Error::reading(&latest, e))?;
-    let dir = root.join(name.trim());
+/// `trainer.json` of the checkpoint in `dir`, its format and counters checked.
+fn read_json(dir: &Path) -> Result<TrainerJson> {
     let json_path = dir.join("trainer.json");
     let text = std::fs::read_to_string(&json_path).map_err(|e| Error::reading(&json_path, e))?;
-    let j: TrainerJson =
-        serde_json::from_str(&text).map_err(|e| Error::BadData { path: json_path.clone(), message: e.to_string() })?;
-    Ok((dir, json_path, j))
+    let bad = |message: String| Error::BadData { path: json_path.clone(), message };
+    let j: TrainerJson = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+    if j.format != FORMAT {
+        return Err(bad(format!("format '{}', expected '{FORMAT}'", j.format)));
+    }
+    let adam = [j.adam_lr, j.adam_beta1, j.adam_beta2, j.adam_eps];
+    if !adam.iter().all(|v| v.is_finite()) {
+        return Err(bad(format!("Adam settings (lr, beta1, beta2, eps) = {adam:?} are not all finite")));
+    }
+    let region = j.state.curriculum.region;
+    if !(1..=N_REGIONS).contains(&region) {
+        return Err(bad(format!("curriculum region {region}; valid: 1 to {N_REGIONS}")));
+    }
+    Ok(j)
 }
 
-fn read_norm(model: &TensorFile, obs_dim: usize) -> Result<ObsNorm> {
+/// `values` of tensor `name` in `path`, refused when one is not a finite number (a diverged or
+/// damaged checkpoint would otherwise train, evaluate or export NaN).
+fn finite<T: Into<f64> + Copy>(path: &Path, name: &str, values: Vec<T>) -> Result<Vec<T>> {
+    match values.iter().position(|v| !(*v).into().is_finite()) {
+        None => Ok(values),
+        Some(i) => Err(Error::BadData {
+            path: path.to_owned(),
+            message: format!(
+                "tensor '{name}' holds {} at index {i}: the run diverged or the file is damaged",
+                values[i].into()
+            ),
+        }),
+    }
+}
+
+fn read_norm(model: &TensorFile, path: &Path, obs_dim: usize) -> Result<ObsNorm> {
     Ok(ObsNorm {
-        mean: model.f64("obs_norm.mean", &[obs_dim])?,
-        var: model.f64("obs_norm.var", &[obs_dim])?,
-        count: model.f64("obs_norm.count", &[1])?[0],
+        mean: finite(path, "obs_norm.mean", model.f64("obs_norm.mean", &[obs_dim])?)?,
+        var: finite(path, "obs_norm.var", model.f64("obs_norm.var", &[obs_dim])?)?,
+        count: finite(path, "obs_norm.count", model.f64("obs_norm.count", &[1])?)?[0],
         clip: crate::policy::normalize::CLIP,
     })
 }
@@ -272,8 +365,11 @@ pub fn load_params(
     obs_dim: usize,
     normalized: bool,
 ) -> Result<(Vec<f32>, Option<ObsNorm>, TrainerState, PathBuf)> {
-    let (dir, _, j) = newest(run_dir)?;
-    let model = TensorFile::read(&dir.join("model.safetensors"))?;
-    let norm = if normalized { Some(read_norm(&model, obs_dim)?) } else { None };
-    Ok((model.f32("params", &[n_params])?, norm, j.state, dir))
+    newest_intact(run_dir, |dir, j| {
+        let path = dir.join("model.safetensors");
+        let model = TensorFile::read(&path)?;
+        let norm = if normalized { Some(read_norm(&model, &path, obs_dim)?) } else { None };
+        let params = finite(&path, "params", model.f32("params", &[n_params])?)?;
+        Ok((params, norm, j.state, dir.to_owned()))
+    })
 }

@@ -12,7 +12,7 @@ use crate::ppo::LossStats;
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct IterationLog {
     /// Iteration (1-based).
-    pub iteration: u32,
+    pub iteration: u64,
     /// Environment steps so far.
     pub env_steps: u64,
     /// Environment steps per second over this iteration, update included.
@@ -83,13 +83,13 @@ pub struct MetricsLog {
 impl MetricsLog {
     /// Opens the log of `run_dir`, keeping only rows up to `iteration` (those a resumed run has
     /// already accounted for); a fresh run passes 0.
-    pub fn open(run_dir: &Path, iteration: u32) -> Result<Self> {
+    pub fn open(run_dir: &Path, iteration: u64) -> Result<Self> {
         let path = run_dir.join("metrics.csv");
         let kept: Vec<String> = match std::fs::read_to_string(&path) {
             Ok(text) => text
                 .lines()
                 .skip(1)
-                .filter(|l| l.split(',').next().and_then(|v| v.parse::<u32>().ok()).is_some_and(|i| i <= iteration))
+                .filter(|l| l.split(',').next().and_then(|v| v.parse::<u64>().ok()).is_some_and(|i| i <= iteration))
                 .map(str::to_owned)
                 .collect(),
             Err(_) => Vec::new(),

@@ -25,7 +25,7 @@ pub enum Progress {
 /// What every progress line needs besides the iteration's row.
 pub struct RunShape {
     /// Iterations of the whole run.
-    pub total_iterations: u32,
+    pub total_iterations: u64,
     /// Environment steps of the whole run.
     pub total_steps: u64,
     /// Whether a curriculum is on (only then is the region shown).
@@ -59,7 +59,7 @@ impl Progress {
 
     /// Reports one finished iteration; `started` is when this call began and `done` how many
     /// iterations it has run (for the elapsed time and the estimate of what is left).
-    pub fn iteration(&self, shape: &RunShape, row: &IterationLog, started: Instant, done: u32) {
+    pub fn iteration(&self, shape: &RunShape, row: &IterationLog, started: Instant, done: u64) {
         let elapsed = started.elapsed();
         let left = shape.total_iterations.saturating_sub(row.iteration);
         let eta = elapsed.mul_f64(left as f64 / done.max(1) as f64);

@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use super::checkpoint::{self, TrainerState};
 use super::curriculum::Curriculum;
+use super::divergence::diverged;
 use super::log::{IterationLog, MetricsLog};
 use super::progress::{Progress, RunShape};
 use crate::backend::gpu::policy::GpuRollout;
@@ -19,7 +20,9 @@ use crate::env::{EnvParams, ObsLayout};
 use crate::error::{Error, Result};
 use crate::eval::policy::{clip_actions, policy_actions};
 use crate::eval::{evaluate, test_episodes, EpisodeFinals, FailureBreakdown, Metrics};
+use crate::io::atomic::remove_stale_temps;
 use crate::io::cache_dir::cache_dir;
+use crate::io::lock::{DirLock, RUN_LOCK};
 use crate::policy::actor_critic::{output, Caches};
 use crate::policy::matmul::Precision;
 use crate::policy::normalize::{ObsNorm, CLIP};
@@ -31,6 +34,7 @@ use crate::rng::{index, KeyedRng, Stream};
 use crate::robot::{load_robot, Robot};
 use crate::thesis::{thesis_row, thesis_row_collisions};
 use crate::workspace::cache::load_or_sample;
+use crate::workspace::sample::MIN_REGION_POINTS;
 use crate::workspace::{Workspace, WorkspaceSpec};
 
 /// A training run in memory.
@@ -59,13 +63,15 @@ pub struct Trainer {
     log: MetricsLog,
     obs_norm: Option<ObsNorm>,
     gpu_rollout: Option<GpuRollout>,
+    /// The run directory's lock while this trainer may write it (none when opened to evaluate).
+    _lock: Option<DirLock>,
 }
 
 /// How a call to [`Trainer::run`] ended.
 #[derive(Clone, Debug, Serialize)]
 pub struct TrainOutcome {
     /// Iterations run by this call.
-    pub iterations_run: u32,
+    pub iterations_run: u64,
     /// Whether the run reached its total steps.
     pub finished: bool,
     /// Wall time of this call (s).
@@ -134,12 +140,22 @@ fn rollout_stats(ends: &[EndedEpisode], episode_len: u32) -> RolloutStats {
     }
 }
 
+/// Takes the lock of `run_dir`, then removes the temporaries a killed writer left there.
+fn lock_run(run_dir: &Path) -> Result<DirLock> {
+    let lock = DirLock::acquire(run_dir, RUN_LOCK, "run")?;
+    remove_stale_temps(run_dir);
+    remove_stale_temps(&run_dir.join("checkpoints"));
+    Ok(lock)
+}
+
 impl Trainer {
-    /// A fresh run of `cfg` in `runs_dir/<name>`; refuses to overwrite a run that has
-    /// checkpoints.
+    /// A fresh run of `cfg` in `runs_dir/<name>`, holding the run directory's lock; refuses a
+    /// name that is not a plain file name, a run another process holds, and overwriting a run
+    /// that has checkpoints.
     pub fn create(mut cfg: TrainConfig, runs_dir: &Path, cache: Option<&PathBuf>) -> Result<Self> {
         cfg.precision.get_or_insert_with(Precision::fastest);
-        let run_dir = runs_dir.join(&cfg.name);
+        let run_dir = crate::config::train::run_dir(runs_dir, &cfg.name)?;
+        let lock = lock_run(&run_dir)?;
         if run_dir.join("checkpoints/latest").exists() {
             return Err(Error::InvalidValue {
                 what: "run directory".into(),
@@ -151,6 +167,7 @@ impl Trainer {
         crate::io::write_atomic(&run_dir.join("config.toml"), cfg.to_toml().as_bytes())?;
         let mut t = Self::build(cfg, run_dir, cache)?;
         t.log = MetricsLog::open(&t.run_dir, 0)?;
+        t._lock = Some(lock);
         Ok(t)
     }
 
@@ -164,9 +181,13 @@ impl Trainer {
         Ok(cfg)
     }
 
-    /// Continues the run in `run_dir` from its newest checkpoint.
+    /// Continues the run in `run_dir` from its newest intact checkpoint, holding the run
+    /// directory's lock.
     pub fn resume(run_dir: &Path, cache: Option<&PathBuf>) -> Result<Self> {
-        let mut t = Self::build(Self::read_config(run_dir)?, run_dir.to_owned(), cache)?;
+        let cfg = Self::read_config(run_dir)?;
+        let lock = lock_run(run_dir)?;
+        let mut t = Self::build(cfg, run_dir.to_owned(), cache)?;
+        t._lock = Some(lock);
         let ck = checkpoint::load(
             run_dir,
             t.ac.params.len(),
@@ -191,7 +212,7 @@ impl Trainer {
         t.env.restore(ck.env, ck.obs);
         t.state = ck.state;
         t.obs_norm = ck.obs_norm;
-        let region = t.ws.checked_region(&t.robot.chain.name, t.state.curriculum.region, 2)?;
+        let region = t.ws.checked_region(&t.robot.chain.name, t.state.curriculum.region, MIN_REGION_POINTS)?;
         t.env.set_reset_points(&region);
         eprintln!(
             "resumed {} at iteration {} ({} steps) from {}",
@@ -207,17 +228,21 @@ impl Trainer {
     /// (`create` and `resume` do that).
     fn build(cfg: TrainConfig, run_dir: PathBuf, cache: Option<&PathBuf>) -> Result<Self> {
         let robot = load_robot(&cfg.robot)?;
+        let params = cfg.env_params();
+        let layout = ObsLayout::new(robot.chain.dof(), &params);
+        cfg.check_memory(layout.dim(), robot.chain.dof())?;
         let spec = WorkspaceSpec::for_robot(&robot.config, cfg.workspace.samples, cfg.workspace.seed);
         let collision = CollisionModel::spheres_if(cfg.collisions, &robot, &cache_dir(cache))?;
         let (ws, _, _) = load_or_sample(&robot.chain, &spec, collision.as_deref(), &cache_dir(cache))?;
         let ws = Arc::new(ws);
-        let params = cfg.env_params();
-        let layout = ObsLayout::new(robot.chain.dof(), &params);
         let n = cfg.ppo.n_envs;
         let curriculum = Curriculum::new(cfg.agent.curriculum(), &cfg.curriculum, cfg.collisions);
-        let region = ws.checked_region(&robot.chain.name, curriculum.region, 2)?;
+        let region = ws.checked_region(&robot.chain.name, curriculum.region, MIN_REGION_POINTS)?;
         let (mut env, device) =
             make_backend(cfg.backend, &robot.chain, params, ws.clone(), collision.clone(), n, cfg.seed, cfg.threads)?;
+        if env.as_gpu().is_some() && !cfg.ppo.normalize_observations {
+            crate::backend::gpu::policy::check_shape(layout.dim(), robot.chain.dof(), &cfg.ppo.hidden)?;
+        }
         eprintln!("environments on {device}");
         env.set_reset_points(&region);
         env.reset();
@@ -233,7 +258,7 @@ impl Trainer {
             p.max_grad_norm,
         );
         let buf = RolloutBuffer::new(p.n_steps, n, layout.dim(), robot.chain.dof());
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(cfg.threads).build().expect("thread pool");
+        let pool = crate::backend::threads::pool(cfg.threads);
         let limits = robot.chain.joints.iter().map(|j| j.velocity).collect();
         let cfg_norm = cfg.ppo.normalize_observations;
         let log = MetricsLog::open_readonly(&run_dir);
@@ -256,17 +281,20 @@ impl Trainer {
             log,
             obs_norm: cfg_norm.then(|| ObsNorm::new(layout.dim(), CLIP)),
             gpu_rollout: None,
+            _lock: None,
         })
     }
 
     /// Iterations the whole run takes.
-    pub fn total_iterations(&self) -> u32 {
-        self.cfg.total_steps().div_ceil(self.cfg.rollout_len() as u64) as u32
+    pub fn total_iterations(&self) -> u64 {
+        self.cfg.total_iterations()
     }
 
     /// Trains until the run's total steps, or for at most `max_iterations` more iterations,
     /// checkpointing every `checkpoint.every` iterations and at the end of the call; with
-    /// `progress`, a bar on a terminal or one line per iteration elsewhere.
+    /// `progress`, a bar on a terminal or one line per iteration elsewhere. A non-finite loss,
+    /// gradient or weight stops the run with [`Error::Diverged`] before the next checkpoint, so
+    /// `latest` keeps the newest finite weights.
     pub fn run(&mut self, max_iterations: Option<u32>, progress: bool) -> Result<TrainOutcome> {
         let p = Progress::for_stderr(progress);
         let outcome = self.run_reporting(max_iterations, &p);
@@ -289,20 +317,33 @@ impl Trainer {
         let total = self.total_iterations();
         let shape = self.shape();
         progress.start(&shape, self.state.env_steps);
-        let mut ran = 0;
-        while self.state.iteration < total && max_iterations.is_none_or(|m| ran < m) {
+        let mut ran = 0u64;
+        while self.state.iteration < total && max_iterations.is_none_or(|m| ran < u64::from(m)) {
             let row = self.iteration();
             self.log.append(&row)?;
             ran += 1;
             progress.iteration(&shape, &row, start, ran);
+            if let Some(what) = diverged(&row.loss, &self.ac, &self.adam) {
+                return Err(Error::Diverged {
+                    run: self.cfg.name.clone(),
+                    iteration: self.state.iteration,
+                    what,
+                    kept: checkpoint::latest_name(&self.run_dir).unwrap_or_else(|| "none yet".into()),
+                });
+            }
             if self.state.curriculum.due(self.state.env_steps) {
                 self.curriculum_check()?;
             }
-            if self.state.iteration.is_multiple_of(self.cfg.checkpoint.every) || self.state.iteration == total {
+            if self.state.iteration.is_multiple_of(u64::from(self.cfg.checkpoint.every))
+                || self.state.iteration == total
+            {
                 self.checkpoint()?;
             }
         }
-        if ran > 0 && !self.state.iteration.is_multiple_of(self.cfg.checkpoint.every) && self.state.iteration != total {
+        if ran > 0
+            && !self.state.iteration.is_multiple_of(u64::from(self.cfg.checkpoint.every))
+            && self.state.iteration != total
+        {
             self.checkpoint()?;
         }
         Ok(TrainOutcome {
@@ -356,7 +397,9 @@ impl Trainer {
             &mut self.adam,
             &self.buf,
             &self.rng,
-            self.state.iteration,
+            // The minibatch draw is keyed on the iteration's low 32 bits, wrapping like the
+            // clock does.
+            self.state.iteration as u32,
             &self.pool,
         );
         let t2 = Instant::now();
@@ -591,7 +634,8 @@ impl Trainer {
             m.mjv,
         );
         if moved {
-            let next = self.ws.checked_region(&self.robot.chain.name, self.state.curriculum.region, 2)?;
+            let next =
+                self.ws.checked_region(&self.robot.chain.name, self.state.curriculum.region, MIN_REGION_POINTS)?;
             self.env.set_reset_points(&next);
         }
         eprintln!(

@@ -34,12 +34,13 @@ pub struct CpuBackend {
 
 impl CpuBackend {
     /// `n_envs` environments of `chain` under `params`, resetting from all points of `ws` until
-    /// [`EnvBackend::set_reset_points`] narrows them, on `threads` worker threads.
+    /// [`EnvBackend::set_reset_points`] narrows them, on `threads` worker threads (capped by
+    /// [`super::threads::capped`]).
     pub fn new(chain: Chain, params: EnvParams, ws: Arc<Workspace>, n_envs: usize, seed: u32, threads: usize) -> Self {
         let layout = ObsLayout::new(chain.dof(), &params);
         let dof = chain.dof();
         let reset_points = (0..ws.len() as u32).collect();
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build().expect("thread pool");
+        let pool = super::threads::pool(threads);
         CpuBackend {
             kernel: EnvKernel { chain, collision: None, params, layout, rng: KeyedRng { seed }, ws },
             n: n_envs,

@@ -13,6 +13,30 @@ use crate::ppo::RolloutBuffer;
 pub const SHADER: &str =
     concat!(include_str!("../../../shaders/rng.wgsl"), include_str!("../../../shaders/policy.wgsl"));
 
+/// The widest layer the kernel's per-invocation buffers hold (`MAX_WIDTH` in the shader): the
+/// observation, every hidden layer and the action.
+pub const MAX_WIDTH: usize = 256;
+
+/// The most layers (hidden layers + the head) the uniform's 16 widths describe.
+pub const MAX_LAYERS: usize = 15;
+
+/// Refuses networks the kernel cannot hold: wider layers or more of them would be read past
+/// the end of its fixed arrays, which wgpu clamps silently into wrong actions.
+pub fn check_shape(obs_dim: usize, act_dim: usize, hidden: &[usize]) -> crate::Result<()> {
+    let widest = hidden.iter().copied().chain([obs_dim, act_dim]).max().unwrap_or(0);
+    if widest > MAX_WIDTH || hidden.len() + 1 > MAX_LAYERS {
+        return Err(crate::Error::InvalidValue {
+            what: "ppo.hidden".into(),
+            value: format!("{hidden:?} (observation {obs_dim}, action {act_dim})"),
+            valid: format!(
+                "for the GPU rollout, at most {} hidden layers of at most {MAX_WIDTH} units; wider or deeper networks need backend = \"cpu\" or normalize_observations = true",
+                MAX_LAYERS - 1
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// Mirror of the WGSL `PolicyParams` uniform: 28 four-byte fields, then 16 layer widths
 /// (offset 112, 16-byte aligned); 176 bytes.
 #[repr(C)]
@@ -247,6 +271,15 @@ mod tests {
         assert_eq!(std::mem::size_of::<PolicyParams>(), 176);
         assert_eq!(std::mem::offset_of!(PolicyParams, gamma), 100);
         assert_eq!(std::mem::offset_of!(PolicyParams, widths), 112);
+    }
+
+    #[test]
+    fn shape_limits_match_the_shader() {
+        assert!(SHADER.contains(&format!("const MAX_WIDTH: u32 = {MAX_WIDTH}u;")));
+        assert_eq!(MAX_LAYERS + 1, PolicyParams::default().widths.len());
+        check_shape(25, 7, &[256; 14]).unwrap();
+        assert!(check_shape(25, 7, &[257]).is_err());
+        assert!(check_shape(25, 7, &[16; 15]).is_err());
     }
 
     #[test]
