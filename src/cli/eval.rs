@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use super::common::{maybe_json, robots, WorkspaceArgs};
+use super::common::{check_json, maybe_json, robots, WorkspaceArgs};
 use crate::backend::BackendKind;
 use crate::env::{EnvParams, Task};
 use crate::error::{Error, Result};
@@ -79,9 +79,16 @@ pub struct Args {
     /// the DLS term alone converges).
     #[arg(long)]
     failures: bool,
-    /// Episodes to record with --mcap.
-    #[arg(long, default_value_t = 5, requires = "mcap")]
-    mcap_episodes: usize,
+    /// Episodes to record with --mcap (default: 5, or --episodes when fewer; at most --episodes).
+    #[arg(long, requires = "mcap")]
+    mcap_episodes: Option<usize>,
+}
+
+impl Args {
+    /// The episodes `--mcap` records.
+    fn mcap_episodes(&self) -> usize {
+        self.mcap_episodes.unwrap_or(self.episodes.min(5))
+    }
 }
 
 /// The MCAP file for `robot` when `count` robots are evaluated.
@@ -131,7 +138,10 @@ fn check(a: &Args) -> Result<()> {
     if a.threads == 0 {
         return bad("--threads", "0".into(), "1 or more");
     }
-    Ok(())
+    if !(1..=a.episodes).contains(&a.mcap_episodes()) {
+        return bad("--mcap-episodes", a.mcap_episodes().to_string(), &format!("1 to --episodes = {}", a.episodes));
+    }
+    check_json(a.json.as_deref())
 }
 
 /// Runs the evaluation and prints the table.
@@ -156,7 +166,7 @@ pub fn run(a: Args) -> Result<()> {
         threads: a.threads,
     };
     for robot in &robots {
-        setup.record = a.mcap.as_ref().map(|m| (mcap_path(m, &robot.chain.name, robots.len()), a.mcap_episodes));
+        setup.record = a.mcap.as_ref().map(|m| (mcap_path(m, &robot.chain.name, robots.len()), a.mcap_episodes()));
         let r = evaluate_pinv(robot, &a.ws.spec(robot), &a.ws.cache(), &setup)?;
         if let Some((path, k)) = &setup.record {
             eprintln!("{}: recorded {k} episodes to {}", robot.chain.name, path.display());
@@ -196,7 +206,7 @@ fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
     }
     let (e, explained) = t.final_eval_explained(a.episodes, a.switching, a.failures)?;
     if let Some(path) = &a.mcap {
-        let (path, c) = t.record_episodes(a.mcap_episodes, a.switching, path)?;
+        let (path, c) = t.record_episodes(a.mcap_episodes(), a.switching, path)?;
         eprintln!("recorded {} episodes ({} steps) to {}", c.episodes, c.steps, path.display());
     }
     let pose = t.cfg.task == Task::Pose;

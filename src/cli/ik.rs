@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::common::{maybe_json, WorkspaceArgs};
+use super::common::{check_json, maybe_json, WorkspaceArgs};
 use crate::backend::{make_backend, BackendKind};
 use crate::error::{Error, Result};
 use crate::ik::{best_of, ik_params, solve, IkOptions, IkTarget};
@@ -109,12 +109,38 @@ fn parse_targets(path: &Path) -> Result<Vec<IkTarget>> {
         .collect()
 }
 
+/// Refuses `targets` × `restarts` problems of a `dof`-joint chain that would not fit in memory:
+/// per problem a start, a target, an environment and a solution row.
+fn check_problems(targets: usize, restarts: usize, dof: usize) -> Result<()> {
+    let problems = targets as f64 * restarts as f64;
+    let bytes = problems * (4.0 * (24.0 * dof as f64 + 64.0));
+    crate::memory::check(
+        || format!("{targets} IK targets × {restarts} starts"),
+        bytes,
+        "lower --random or --restarts, or split the targets file",
+    )
+}
+
 /// Solves and writes the solutions.
 pub fn run(a: Args) -> Result<()> {
+    check_json(a.json.as_deref())?;
+    if a.restarts == 0 {
+        return Err(Error::InvalidValue { what: "--restarts".into(), value: "0".into(), valid: "1 or more".into() });
+    }
     let robot = load_robot(&a.robot)?;
     let chain = &robot.chain;
     let (ws, _, _) = a.ws.load(&robot, None)?;
     let ws = Arc::new(ws);
+    if let Some(n) = a.random {
+        if u32::try_from(n).is_err() {
+            return Err(Error::InvalidValue {
+                what: "--random".into(),
+                value: n.to_string(),
+                valid: format!("1 to {}", u32::MAX),
+            });
+        }
+        check_problems(n, a.restarts, chain.dof())?;
+    }
     let targets = match (&a.targets, a.random) {
         (Some(p), _) => parse_targets(p)?,
         (None, Some(n)) if n > 0 => (0..n as u32)
@@ -146,9 +172,7 @@ pub fn run(a: Args) -> Result<()> {
         damping: a.damping,
         ..Default::default()
     };
-    if a.restarts == 0 {
-        return Err(Error::InvalidValue { what: "--restarts".into(), value: "0".into(), valid: "1 or more".into() });
-    }
+    check_problems(targets.len(), a.restarts, chain.dof())?;
     let dof = chain.dof();
     let mut starts = Vec::with_capacity(targets.len() * a.restarts * dof);
     let mut expanded = Vec::with_capacity(targets.len() * a.restarts);

@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
+use crate::io::lock::DirLock;
 use crate::report::table::Table;
 use crate::sweep::runner::{run_sweep, write_summary, RunOptions, RunStatus};
 use crate::sweep::slurm::{script, Shard, SlurmOptions};
@@ -166,6 +167,12 @@ fn run_runs(a: RunArgs) -> Result<()> {
             valid: "1 or more".into(),
         });
     }
+    // Shards of one sweep run side by side (Slurm array tasks), each on its own runs.
+    let lock_name = match shard {
+        Some(s) => format!("sweep.shard{}of{}.lock", s.index, s.count),
+        None => "sweep.lock".to_owned(),
+    };
+    let _lock = DirLock::acquire(&runs_dir, &lock_name, "sweep")?;
     eprintln!(
         "sweep {}: {} runs{} → {}, {} at a time",
         sweep.name,
@@ -221,6 +228,9 @@ fn absolute(p: &Path) -> Result<PathBuf> {
 
 fn slurm(a: SlurmArgs) -> Result<()> {
     let (sweep, runs) = a.select.load()?;
+    let o =
+        SlurmOptions { cpus: a.cpus, mem: a.mem, time: a.time, partition: a.partition, max_parallel: a.max_parallel };
+    o.validate()?;
     let runs_dir = absolute(&a.select.runs_dir(&a.runs_dir, &sweep))?;
     std::fs::create_dir_all(&runs_dir).map_err(|e| Error::writing(&runs_dir, e))?;
     let exe = std::env::current_exe().map_err(|e| Error::reading("the running executable", e))?;
@@ -232,9 +242,7 @@ fn slurm(a: SlurmArgs) -> Result<()> {
         extra.extend(["--steps".to_owned(), s.to_string()]);
     }
     extra.push("--quiet".to_owned());
-    let o =
-        SlurmOptions { cpus: a.cpus, mem: a.mem, time: a.time, partition: a.partition, max_parallel: a.max_parallel };
-    let text = script(&exe, &absolute(&a.select.sweep)?, &runs_dir, runs.len(), &extra, &o);
+    let text = script(&exe, &absolute(&a.select.sweep)?, &runs_dir, runs.len(), &extra, &o)?;
     crate::io::write_atomic(&a.out, text.as_bytes())?;
     println!("wrote {} ({} array tasks); submit with: sbatch {}", a.out.display(), runs.len(), a.out.display());
     Ok(())

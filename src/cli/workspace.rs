@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use super::common::{maybe_json, robots, WorkspaceArgs};
+use super::common::{check_json, maybe_json, robots, WorkspaceArgs};
 use crate::error::Result;
 use crate::report::table::Table;
 use crate::thesis::workspace_row;
@@ -33,6 +33,7 @@ fn range(r: [f32; 2]) -> String {
 
 /// Samples, prints and draws.
 pub fn run(a: Args) -> Result<()> {
+    check_json(a.json.as_deref())?;
     let mut summaries = Vec::new();
     let mut t = Table::new([
         "robot",

@@ -42,6 +42,12 @@ pub struct FailureBreakdown {
     pub escapes: Option<EscapeSurvey>,
 }
 
+/// The [`DISTANCE_BINS`] bin of a failure's final distance `d` (≥ [`ARRIVAL_RADIUS`]); a
+/// non-finite distance counts as beyond the last edge instead of indexing before the first.
+fn distance_bin(d: Real) -> usize {
+    DISTANCE_BINS.iter().rposition(|&edge| edge <= d).unwrap_or(DISTANCE_BINS.len() - 1)
+}
+
 /// Whether joint `j` of `chain` sits within [`AT_LIMIT_TOLERANCE`] of one of its limits at `q`.
 fn at_limit(chain: &Chain, j: usize, q: Real) -> bool {
     let joint = &chain.joints[j];
@@ -60,7 +66,7 @@ impl FailureBreakdown {
                 continue;
             }
             failures += 1;
-            by_distance[DISTANCE_BINS.partition_point(|&edge| edge <= d) - 1] += 1;
+            by_distance[distance_bin(d)] += 1;
             let q = &finals.joints[e * dof..(e + 1) * dof];
             let mut any = false;
             for (j, count) in per_joint.iter_mut().enumerate() {
@@ -157,5 +163,20 @@ mod tests {
         assert!(text.contains("2 of 3 episodes end beyond 5 cm; 1 of them"), "{text}");
         assert!(text.contains("ending at: 5–10 cm 1, 10–20 cm 0, 20–40 cm 1, 40–80 cm 0, beyond 80 cm 0"), "{text}");
         assert!(text.contains(&format!("{} 1", j0.name)) && !text.contains(&format!("{} 0", j1.name)), "{text}");
+    }
+
+    #[test]
+    fn non_finite_distances_count_as_far_failures() {
+        let chain = load_robot(concat!(env!("CARGO_MANIFEST_DIR"), "/robots/planar2")).unwrap().chain;
+        let finals = EpisodeFinals {
+            distance: vec![Real::NAN, Real::INFINITY, 0.15],
+            speed: vec![0.0; 3],
+            angle: vec![0.0; 3],
+            collided: vec![false; 3],
+            joints: vec![0.0; 6],
+            arrival: vec![None; 3],
+        };
+        let b = FailureBreakdown::of(&chain, &finals);
+        assert_eq!((b.failures, b.by_distance), (3, [0, 1, 0, 0, 2]));
     }
 }

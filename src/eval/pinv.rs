@@ -31,7 +31,7 @@ pub struct PinvSetup {
     pub backend: BackendKind,
     /// CPU threads.
     pub threads: usize,
-    /// Also record the first this-many test episodes to this MCAP file.
+    /// Also record the first this-many test episodes (at most `episodes`) to this MCAP file.
     pub record: Option<(PathBuf, usize)>,
     /// Also survey what escaping the failures takes ([`EscapeSurvey`]).
     pub survey_escapes: bool,

@@ -57,11 +57,20 @@ fn run_names(sweep: &Sweep) -> BTreeMap<(String, bool, u8, bool), (String, Strin
         .collect()
 }
 
-/// The run's final evaluation, or why there is none.
+/// The run's final evaluation, or why there is none. A run without one is simply missing; one
+/// whose file exists but cannot be read also shows as missing, and that is worth a warning.
 fn read_eval(dir: &Path) -> std::result::Result<FinalEval, String> {
     let path = dir.join(EVAL_FILE);
-    let text = std::fs::read_to_string(&path).map_err(|_| format!("no {EVAL_FILE}"))?;
-    serde_json::from_str(&text).map_err(|e| format!("{} is unreadable: {e}", path.display()))
+    let parsed = match std::fs::read_to_string(&path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Err(format!("no {EVAL_FILE}")),
+        Err(e) => Err(e.to_string()),
+        Ok(text) => serde_json::from_str(&text).map_err(|e| e.to_string()),
+    };
+    parsed.map_err(|e| {
+        let why = format!("{} is unreadable: {e}", path.display());
+        eprintln!("warning: {why}; the run shows as missing");
+        why
+    })
 }
 
 /// Builds the tables of the sweep; robots and which tables come from the sweep's runs.

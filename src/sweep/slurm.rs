@@ -20,6 +20,31 @@ pub struct SlurmOptions {
     pub max_parallel: Option<u32>,
 }
 
+impl SlurmOptions {
+    /// Checks every option: counts of at least 1, and values that are one plain word, so that
+    /// no value can end the `#SBATCH` line and add lines of its own to the script.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |what: &str, value: String, valid: &str| {
+            Err(Error::InvalidValue { what: what.into(), value, valid: valid.into() })
+        };
+        if self.cpus == 0 {
+            return bad("--cpus", "0".into(), "1 or more");
+        }
+        if self.max_parallel == Some(0) {
+            return bad("--max-parallel", "0".into(), "1 or more (or leave it out for no limit)");
+        }
+        let word = |v: &str| !v.is_empty() && v.chars().all(|c| c.is_ascii_alphanumeric() || "-_.:,+".contains(c));
+        let words =
+            [("--mem", Some(&self.mem)), ("--time", Some(&self.time)), ("--partition", self.partition.as_ref())];
+        for (what, value) in words {
+            if let Some(v) = value.filter(|v| !word(v)) {
+                return bad(what, format!("{v:?}"), "letters, digits and - _ . : , + only (e.g. 4G, 12:00:00, gpu)");
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Shard `i` of `n`: runs at positions i, i + n, i + 2n, …
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Shard {
@@ -60,8 +85,17 @@ impl Shard {
     }
 }
 
-/// The job-array script: `runs` tasks, each `exe sweep run --sweep ... --shard $ID/runs`.
-pub fn script(exe: &Path, sweep: &Path, runs_dir: &Path, runs: usize, extra: &[String], o: &SlurmOptions) -> String {
+/// The job-array script: `runs` tasks, each `exe sweep run --sweep ... --shard $ID/runs`;
+/// refuses options [`SlurmOptions::validate`] refuses.
+pub fn script(
+    exe: &Path,
+    sweep: &Path,
+    runs_dir: &Path,
+    runs: usize,
+    extra: &[String],
+    o: &SlurmOptions,
+) -> Result<String> {
+    o.validate()?;
     let q = |p: &Path| format!("'{}'", p.display().to_string().replace('\'', r"'\''"));
     let mut s = String::from("#!/bin/bash\n");
     let name = sweep.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "sweep".into());
@@ -84,7 +118,7 @@ pub fn script(exe: &Path, sweep: &Path, runs_dir: &Path, runs: usize, extra: &[S
         o.cpus,
         extra.iter().map(|a| format!(" '{}'", a.replace('\'', r"'\''"))).collect::<String>()
     );
-    s
+    Ok(s)
 }
 
 #[cfg(test)]
@@ -109,7 +143,8 @@ mod tests {
             48,
             &["--steps".into(), "1000".into()],
             &o,
-        );
+        )
+        .unwrap();
         assert!(s.contains("#SBATCH --array=0-47%8\n"), "{s}");
         assert!(s.contains("exec '/bin/reachrl' sweep run --sweep '/x/sweep.toml' --runs-dir '/x/runs' --shard \"$SLURM_ARRAY_TASK_ID/48\""), "{s}");
         assert!(s.contains(" '--steps' '1000'"), "{s}");
