@@ -16,6 +16,9 @@ task = "pose"
 agent = 3
 total_steps = 1600
 threads = 1
+# The ONNX graph is the fp32 actor; a bf16 forward pass (the default where AMX tiles are)
+# differs from it by ~1e-4.
+precision = "fp32"
 [env]
 episode_len = 50
 [ppo]

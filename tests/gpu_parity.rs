@@ -164,8 +164,10 @@ fn lockstep_gpu_rollout_matches_the_cpu_rollout() {
     let mut buffers = Vec::new();
     for backend in ["cpu", "gpu-software"] {
         // Panda pose, hybrid: every observation part, the 6×n DLS and the truncation bootstrap.
+        // The policy kernel computes in fp32, so the CPU side does too (bf16 is the default
+        // where AMX tiles are).
         let text = format!(
-            "name = \"{backend}\"\nrobot = \"panda\"\ntask = \"pose\"\nagent = 3\nthreads = 2\nbackend = \"{backend}\"\n[env]\nepisode_len = 30\n[ppo]\nn_envs = 16\nn_steps = 80\nbatch_size = 200\nepochs = 1\n[workspace]\nsamples = 5000\n"
+            "name = \"{backend}\"\nrobot = \"panda\"\ntask = \"pose\"\nagent = 3\nthreads = 2\nbackend = \"{backend}\"\nprecision = \"fp32\"\n[env]\nepisode_len = 30\n[ppo]\nn_envs = 16\nn_steps = 80\nbatch_size = 200\nepochs = 1\n[workspace]\nsamples = 5000\n"
         );
         let cfg = TrainConfig::parse(&text, std::path::Path::new("gpu.toml")).unwrap();
         let mut t = Trainer::create(cfg, runs.path(), Some(&cache)).unwrap();
