@@ -274,3 +274,91 @@ fn a_finished_run_of_another_length_is_not_taken_as_the_result() {
     let e = s[0]["error"].as_str().unwrap();
     assert!(e.contains("finished with 800 steps") && e.contains("1600 steps"), "{e}");
 }
+
+/// `sweep ship` keeps what a reader needs: the report rebuilds the same tables from the shipped
+/// folder, the shipped policy evaluates to its eval.json without retraining, and it is not
+/// mistaken for a resumable run.
+#[test]
+fn shipped_runs_rebuild_the_tables_and_evaluate_without_retraining() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = tiny_sweep(dir.path(), &["planar2"], 2);
+    let (runs, shipped, cache) = (dir.path().join("runs"), dir.path().join("shipped"), dir.path().join("cache"));
+    let run = |args: &[&str], runs_dir: &Path| {
+        let mut c = Command::new(EXE);
+        c.args(args).arg("--sweep").arg(&sweep).arg("--runs-dir").arg(runs_dir);
+        if !args.starts_with(&["sweep", "ship"]) {
+            c.arg("--cache-dir").arg(&cache);
+        }
+        let out = c.output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    run(&["sweep", "run", "--quiet", "--only", "reach-a3"], &runs);
+    let said = run(&["sweep", "ship", "--to", shipped.to_str().unwrap()], &runs);
+    assert!(said.contains("1 of 4 runs shipped"), "{said}");
+    let name = "planar2-reach-a3";
+    let files: Vec<String> = walk(&shipped.join(name));
+    assert_eq!(
+        files,
+        [
+            "checkpoints/it-000002/model.safetensors",
+            "checkpoints/it-000002/trainer.json",
+            "checkpoints/latest",
+            "config.toml",
+            "eval.json",
+            "learning_curve.png",
+            "metrics.csv"
+        ],
+        "nothing bulky, nothing missing"
+    );
+    run(&["report"], &runs);
+    run(&["report"], &shipped);
+    // The same tables; only the heading names the folder.
+    let tables = |d: &Path| {
+        std::fs::read_to_string(d.join("report/tables.md")).unwrap().lines().skip(1).collect::<Vec<_>>().join("\n")
+    };
+    assert_eq!(tables(&runs), tables(&shipped));
+
+    let json = dir.path().join("again.json");
+    let out = Command::new(EXE)
+        .args(["eval", "--switching", "--episodes", "50", "--checkpoint"])
+        .arg(shipped.join(name))
+        .arg("--cache-dir")
+        .arg(&cache)
+        .arg("--json")
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let read = |p: &Path| serde_json::from_str::<serde_json::Value>(&std::fs::read_to_string(p).unwrap()).unwrap();
+    let (again, stored) = (read(&json), read(&shipped.join(name).join("eval.json")));
+    assert_eq!(again["policy"], stored["policy"]);
+    assert_eq!(again["switching"], stored["switching"]);
+
+    let out = Command::new(EXE)
+        .args(["train", "--resume"])
+        .arg(shipped.join(name))
+        .arg("--cache-dir")
+        .arg(&cache)
+        .output()
+        .unwrap();
+    assert!(!out.status.success(), "a shipped policy has no optimiser state to resume from");
+}
+
+/// Files under `root`, relative, sorted.
+fn walk(root: &Path) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut stack = vec![root.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.push(p.strip_prefix(root).unwrap().to_string_lossy().into_owned());
+            }
+        }
+    }
+    out.sort();
+    out
+}

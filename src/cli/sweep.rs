@@ -25,6 +25,21 @@ enum Command {
     Run(RunArgs),
     /// Write an sbatch job-array script: one array task per run.
     Slurm(SlurmArgs),
+    /// Copy the finished runs as shippable results: config, eval.json, metrics.csv, learning
+    /// curve and the trained policy (no optimiser state), e.g. into results/sweep.
+    Ship(ShipArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct ShipArgs {
+    #[command(flatten)]
+    select: Select,
+    /// Where the run directories are (default: runs/<sweep name>).
+    #[arg(long)]
+    runs_dir: Option<PathBuf>,
+    /// Where the shipped runs go, one folder per run.
+    #[arg(long, default_value = "results/sweep")]
+    to: PathBuf,
 }
 
 /// Which runs.
@@ -121,6 +136,7 @@ pub fn run(a: Args) -> Result<()> {
         Command::List(s) => list(&s),
         Command::Run(r) => run_runs(r),
         Command::Slurm(s) => slurm(s),
+        Command::Ship(s) => ship(s),
     }
 }
 
@@ -245,5 +261,28 @@ fn slurm(a: SlurmArgs) -> Result<()> {
     let text = script(&exe, &absolute(&a.select.sweep)?, &runs_dir, runs.len(), &extra, &o)?;
     crate::io::write_atomic(&a.out, text.as_bytes())?;
     println!("wrote {} ({} array tasks); submit with: sbatch {}", a.out.display(), runs.len(), a.out.display());
+    Ok(())
+}
+
+/// Ships every selected run that has finished; says which ones have not.
+fn ship(a: ShipArgs) -> Result<()> {
+    let (sweep, runs) = a.select.load()?;
+    let runs_dir = a.select.runs_dir(&a.runs_dir, &sweep);
+    let (mut shipped, mut waiting) = (0, Vec::new());
+    for run in &runs {
+        let dir = runs_dir.join(&run.config.name);
+        if !crate::train::finish::is_finished(&dir) {
+            waiting.push(run.config.name.as_str());
+            continue;
+        }
+        let to = a.to.join(&run.config.name);
+        crate::sweep::ship::ship_run(&dir, &to)?;
+        println!("{}: shipped to {}", run.config.name, to.display());
+        shipped += 1;
+    }
+    println!("{shipped} of {} runs shipped to {}", runs.len(), a.to.display());
+    if !waiting.is_empty() {
+        println!("not finished in {}: {}", runs_dir.display(), waiting.join(", "));
+    }
     Ok(())
 }

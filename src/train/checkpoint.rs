@@ -312,6 +312,39 @@ fn read_checkpoint(
     })
 }
 
+/// Writes the trained policy of `run_dir`'s newest intact checkpoint into `to` in the same
+/// layout — `checkpoints/latest`, `checkpoints/it-N/{trainer.json, model.safetensors}` — with
+/// the parameters and observation statistics only: no optimiser moments and no environment
+/// state. [`load_params`] (evaluation, export, recording) reads it as it reads a checkpoint;
+/// resuming it is refused for want of the moments. Returns the folder written.
+pub fn ship_policy(run_dir: &Path, to: &Path) -> Result<PathBuf> {
+    newest_intact(run_dir, |dir, _| {
+        let model_path = dir.join("model.safetensors");
+        let model = TensorFile::read(&model_path)?;
+        let n = model.shape("params")?.iter().product::<usize>();
+        let mut tensors =
+            vec![OwnedTensor::f32("params", vec![n], &finite(&model_path, "params", model.f32("params", &[n])?)?)];
+        if let Ok(shape) = model.shape("obs_norm.mean") {
+            let d = shape.iter().product::<usize>();
+            tensors.push(OwnedTensor::f64("obs_norm.mean", vec![d], &model.f64("obs_norm.mean", &[d])?));
+            tensors.push(OwnedTensor::f64("obs_norm.var", vec![d], &model.f64("obs_norm.var", &[d])?));
+            tensors.push(OwnedTensor::f64("obs_norm.count", vec![1], &model.f64("obs_norm.count", &[1])?));
+        }
+        let name = dir.file_name().expect("a checkpoint folder has a name");
+        let out = checkpoints_dir(to).join(name);
+        let mut metadata = model.metadata()?;
+        metadata.insert(
+            "contents".into(),
+            "trained policy only (no optimiser state): evaluate or export, not resume".into(),
+        );
+        write_tensors(&out.join("model.safetensors"), &tensors, metadata)?;
+        let json = std::fs::read(dir.join("trainer.json")).map_err(|e| Error::reading(dir.join("trainer.json"), e))?;
+        write_atomic(&out.join("trainer.json"), &json)?;
+        write_atomic(&checkpoints_dir(to).join("latest"), name.to_string_lossy().as_bytes())?;
+        Ok(out)
+    })
+}
+
 /// `trainer.json` of the checkpoint in `dir`, its format and counters checked.
 fn read_json(dir: &Path) -> Result<TrainerJson> {
     let json_path = dir.join("trainer.json");
