@@ -1,8 +1,26 @@
-//! Scalar and vector types used everywhere, named once.
+//! Scalar, vector and lane types used everywhere, named once.
 //!
 //! The hot loop runs in `f32` on both backends (WGSL has no `f64` in the baseline), so the batched
 //! state, kinematics and rewards use [`Real`]. URDF parsing and chain construction stay in `f64`
 //! and round once when the flat chain is built.
+//!
+//! The per-environment functions of [`crate::kinematics`] and [`crate::env`] are generic over a
+//! [`Lane`]: `f32` (one environment, glam's vector types: the reference) or a SIMD type holding
+//! one quantity of 8 or 16 environments ([`avx2::F32x8`], [`avx512::F32x16`]), so the CPU backend
+//! runs the same code path at the processor's vector width.
+
+pub mod approx;
+#[cfg(target_arch = "x86_64")]
+pub mod avx2;
+#[cfg(target_arch = "x86_64")]
+pub mod avx512;
+pub mod geometry;
+pub mod lane;
+pub mod lane_geometry;
+mod scalar;
+
+pub use geometry::{Quaternion, Transform, Vector3};
+pub use lane::Lane;
 
 /// The scalar of the batched hot loop (CPU and GPU).
 pub type Real = f32;
@@ -22,11 +40,11 @@ pub const MAX_DOF: usize = 12;
 /// π as [`Real`].
 pub const PI: Real = std::f32::consts::PI;
 
-/// Wraps an angle into [-π, π).
-#[inline]
-pub fn wrap_angle(a: Real) -> Real {
-    let two_pi = 2.0 * PI;
-    a - two_pi * ((a + PI) / two_pi).floor()
+/// Wraps an angle into [-π, π) (lane-wise).
+#[inline(always)]
+pub fn wrap_angle<L: Lane>(a: L) -> L {
+    let two_pi = L::splat(2.0 * PI);
+    a - two_pi * ((a + L::splat(PI)) / two_pi).floor()
 }
 
 #[cfg(test)]
