@@ -2,13 +2,13 @@
 //! clamp to position limits (continuous joints wrap), and report the actual velocity.
 
 use super::params::{Control, EnvParams};
-use crate::math::{wrap_angle, Real, MAX_DOF};
+use crate::math::{wrap_angle, Lane, Real, MAX_DOF};
 use crate::robot::Chain;
 
-/// `qd_cmd` from the DLS velocity and the action, before clamping.
-#[inline]
-pub fn command(p: &EnvParams, qd_pinv: &[Real], action: &[Real], dof: usize) -> [Real; MAX_DOF] {
-    let mut cmd = [0.0; MAX_DOF];
+/// `qd_cmd` from the DLS velocity and the action, before clamping (per lane of `L`).
+#[inline(always)]
+pub fn command<L: Lane>(p: &EnvParams, qd_pinv: &[L], action: &[L], dof: usize) -> [L; MAX_DOF] {
+    let mut cmd = [L::splat(0.0); MAX_DOF];
     for i in 0..dof {
         cmd[i] = match p.control {
             Control::Pure => action[i],
@@ -21,12 +21,13 @@ pub fn command(p: &EnvParams, qd_pinv: &[Real], action: &[Real], dof: usize) -> 
 
 /// Integrates `q` in place under `qd_cmd` for `dt`; writes the actual velocity into `qd`.
 /// A joint held at a position limit has zero actual velocity.
-#[inline]
-pub fn integrate(chain: &Chain, dt: Real, q: &mut [Real], qd_cmd: &[Real], qd: &mut [Real]) {
+#[inline(always)]
+pub fn integrate<L: Lane>(chain: &Chain, dt: Real, q: &mut [L], qd_cmd: &[L], qd: &mut [L]) {
+    let dt = L::splat(dt);
     for (i, j) in chain.joints.iter().enumerate() {
-        let v = qd_cmd[i].clamp(-j.velocity, j.velocity);
+        let v = qd_cmd[i].clamp(L::splat(-j.velocity), L::splat(j.velocity));
         if j.is_limited() {
-            let next = (q[i] + v * dt).clamp(j.lower, j.upper);
+            let next = (q[i] + v * dt).clamp(L::splat(j.lower), L::splat(j.upper));
             qd[i] = (next - q[i]) / dt;
             q[i] = next;
         } else {

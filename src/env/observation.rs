@@ -12,7 +12,10 @@
 
 use super::measure::Measure;
 use super::params::{Control, EnvParams, Task};
-use crate::math::Real;
+use crate::math::{Lane, Quaternion, Real, Vector3, MAX_DOF};
+
+/// Longest observation: three joint blocks, dx, S and dq.
+pub const MAX_OBS_DIM: usize = 3 * MAX_DOF + 8;
 
 /// Where each part of the observation sits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,26 +46,28 @@ impl ObsLayout {
         (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]).sqrt()
     }
 
-    /// Writes the observation for one environment into `out` (len = `dim()`).
-    #[inline]
-    pub fn write(&self, q: &[Real], qd: &[Real], m: &Measure, success_radius: Real, out: &mut [Real]) {
+    /// Writes the observation into `out` (len = `dim()`): one environment's row for `f32`
+    /// lanes, the observation's columns for wider ones.
+    #[inline(always)]
+    pub fn write<L: Lane>(&self, q: &[L], qd: &[L], m: &Measure<L>, success_radius: Real, out: &mut [L]) {
         let n = self.dof;
         out[..n].copy_from_slice(&q[..n]);
         out[n..2 * n].copy_from_slice(&qd[..n]);
-        out[2 * n] = m.dx.x;
-        out[2 * n + 1] = m.dx.y;
-        out[2 * n + 2] = m.dx.z;
-        out[2 * n + 3] = if m.dx.length() < success_radius { 1.0 } else { 0.0 };
+        out[2 * n] = m.dx.x();
+        out[2 * n + 1] = m.dx.y();
+        out[2 * n + 2] = m.dx.z();
+        let success = m.dx.length().lt(L::splat(success_radius));
+        out[2 * n + 3] = L::select(success, L::splat(1.0), L::splat(0.0));
         let mut o = 2 * n + 4;
         if self.with_pinv {
             out[o..o + n].copy_from_slice(&m.qd_pinv[..n]);
             o += n;
         }
         if self.with_orientation {
-            out[o] = m.dq.w;
-            out[o + 1] = m.dq.x;
-            out[o + 2] = m.dq.y;
-            out[o + 3] = m.dq.z;
+            out[o] = m.dq.w();
+            out[o + 1] = m.dq.x();
+            out[o + 2] = m.dq.y();
+            out[o + 3] = m.dq.z();
         }
     }
 }

@@ -2,23 +2,23 @@
 //! positive-definite matrix (3×3 for position targets, 6×6 for poses).
 
 use super::jacobian::Jacobian;
-use crate::math::{Real, Vec3};
+use crate::math::{Lane, Real, Vector3};
 
 /// Solves `a x = b` in place for symmetric positive-definite `a` (only the lower triangle is
 /// read); `b` becomes `x`. `a` is overwritten by its Cholesky factor.
-#[inline]
-pub fn cholesky_solve<const M: usize>(a: &mut [[Real; M]; M], b: &mut [Real; M]) {
+#[inline(always)]
+pub fn cholesky_solve<L: Lane, const M: usize>(a: &mut [[L; M]; M], b: &mut [L; M]) {
     for j in 0..M {
         let mut d = a[j][j];
         for k in 0..j {
-            d -= a[j][k] * a[j][k];
+            d = a[j][k].neg_mul_add(a[j][k], d);
         }
-        let d = d.max(Real::MIN_POSITIVE).sqrt();
+        let d = d.max(L::splat(Real::MIN_POSITIVE)).sqrt();
         a[j][j] = d;
         for i in j + 1..M {
             let mut s = a[i][j];
             for k in 0..j {
-                s -= a[i][k] * a[j][k];
+                s = a[i][k].neg_mul_add(a[j][k], s);
             }
             a[i][j] = s / d;
         }
@@ -26,14 +26,14 @@ pub fn cholesky_solve<const M: usize>(a: &mut [[Real; M]; M], b: &mut [Real; M])
     for i in 0..M {
         let mut s = b[i];
         for k in 0..i {
-            s -= a[i][k] * b[k];
+            s = a[i][k].neg_mul_add(b[k], s);
         }
         b[i] = s / a[i][i];
     }
     for i in (0..M).rev() {
         let mut s = b[i];
         for k in i + 1..M {
-            s -= a[k][i] * b[k];
+            s = a[k][i].neg_mul_add(b[k], s);
         }
         b[i] = s / a[i][i];
     }
@@ -41,51 +41,52 @@ pub fn cholesky_solve<const M: usize>(a: &mut [[Real; M]; M], b: &mut [Real; M])
 
 /// Joint velocities that move the end-effector position at velocity `v` (3×n DLS, damping `k`).
 /// Writes `jac.dof` values into `qd`.
-#[inline]
-pub fn dls_position(jac: &Jacobian, k: Real, v: Vec3, qd: &mut [Real]) {
+#[inline(always)]
+pub fn dls_position<L: Lane>(jac: &Jacobian<L>, k: Real, v: L::Vec3, qd: &mut [L]) {
     let n = jac.dof;
-    let mut a = [[0.0; 3]; 3];
+    let mut a = [[L::splat(0.0); 3]; 3];
     for c in 0..n {
-        let l = jac.lin[c];
-        a[0][0] += l.x * l.x;
-        a[1][0] += l.y * l.x;
-        a[1][1] += l.y * l.y;
-        a[2][0] += l.z * l.x;
-        a[2][1] += l.z * l.y;
-        a[2][2] += l.z * l.z;
+        let (x, y, z) = (jac.lin[c].x(), jac.lin[c].y(), jac.lin[c].z());
+        a[0][0] = x.mul_add(x, a[0][0]);
+        a[1][0] = y.mul_add(x, a[1][0]);
+        a[1][1] = y.mul_add(y, a[1][1]);
+        a[2][0] = z.mul_add(x, a[2][0]);
+        a[2][1] = z.mul_add(y, a[2][1]);
+        a[2][2] = z.mul_add(z, a[2][2]);
     }
-    let k2 = k * k;
+    let k2 = L::splat(k * k);
     for (d, row) in a.iter_mut().enumerate() {
-        row[d] += k2;
+        row[d] = row[d] + k2;
     }
-    let mut y = v.to_array();
+    let mut y = [v.x(), v.y(), v.z()];
     cholesky_solve(&mut a, &mut y);
-    let y = Vec3::from_array(y);
+    let y = L::Vec3::new(y[0], y[1], y[2]);
     for c in 0..n {
         qd[c] = jac.lin[c].dot(y);
     }
 }
 
 /// Joint velocities for end-effector twist (`v_lin`, `v_ang`) (6×n DLS, damping `k`).
-#[inline]
-pub fn dls_pose(jac: &Jacobian, k: Real, v_lin: Vec3, v_ang: Vec3, qd: &mut [Real]) {
+#[inline(always)]
+pub fn dls_pose<L: Lane>(jac: &Jacobian<L>, k: Real, v_lin: L::Vec3, v_ang: L::Vec3, qd: &mut [L]) {
     let n = jac.dof;
-    let mut a = [[0.0; 6]; 6];
+    let mut a = [[L::splat(0.0); 6]; 6];
     for c in 0..n {
-        let col = [jac.lin[c].x, jac.lin[c].y, jac.lin[c].z, jac.ang[c].x, jac.ang[c].y, jac.ang[c].z];
+        let (l, w) = (jac.lin[c], jac.ang[c]);
+        let col = [l.x(), l.y(), l.z(), w.x(), w.y(), w.z()];
         for i in 0..6 {
             for j in 0..=i {
-                a[i][j] += col[i] * col[j];
+                a[i][j] = col[i].mul_add(col[j], a[i][j]);
             }
         }
     }
-    let k2 = k * k;
+    let k2 = L::splat(k * k);
     for (d, row) in a.iter_mut().enumerate() {
-        row[d] += k2;
+        row[d] = row[d] + k2;
     }
-    let mut y = [v_lin.x, v_lin.y, v_lin.z, v_ang.x, v_ang.y, v_ang.z];
+    let mut y = [v_lin.x(), v_lin.y(), v_lin.z(), v_ang.x(), v_ang.y(), v_ang.z()];
     cholesky_solve(&mut a, &mut y);
-    let (yl, ya) = (Vec3::new(y[0], y[1], y[2]), Vec3::new(y[3], y[4], y[5]));
+    let (yl, ya) = (L::Vec3::new(y[0], y[1], y[2]), L::Vec3::new(y[3], y[4], y[5]));
     for c in 0..n {
         qd[c] = jac.lin[c].dot(yl) + jac.ang[c].dot(ya);
     }
@@ -94,13 +95,13 @@ pub fn dls_pose(jac: &Jacobian, k: Real, v_lin: Vec3, v_ang: Vec3, qd: &mut [Rea
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::MAX_DOF;
+    use crate::math::{Vec3, MAX_DOF};
 
     #[test]
     fn cholesky_solves_hand_computed_system() {
         // a = [[4,2,0],[2,5,1],[0,1,3]], x = [1,-1,2] → b = a x = [2, -1, 5]
-        let mut a = [[4.0, 0.0, 0.0], [2.0, 5.0, 0.0], [0.0, 1.0, 3.0]];
-        let mut b = [2.0, -1.0, 5.0];
+        let mut a: [[Real; 3]; 3] = [[4.0, 0.0, 0.0], [2.0, 5.0, 0.0], [0.0, 1.0, 3.0]];
+        let mut b: [Real; 3] = [2.0, -1.0, 5.0];
         cholesky_solve(&mut a, &mut b);
         for (got, want) in b.iter().zip([1.0, -1.0, 2.0]) {
             assert!((got - want).abs() < 1e-5, "{b:?}");

@@ -1,51 +1,51 @@
 //! Forward kinematics: joint frames (position and world axis of every movable joint) and the
 //! end-effector pose, all in the base-link frame.
 
-use crate::math::{Iso, Real, Vec3, MAX_DOF};
+use crate::math::{Iso, Lane, Real, Transform, Vector3, MAX_DOF};
 use crate::robot::{Chain, JointKind};
 
-/// Position and world-aligned axis of each movable joint, as the Jacobian needs them.
+/// Position and world-aligned axis of each movable joint, as the Jacobian needs them (one value
+/// per lane of `L`).
 #[derive(Clone, Copy, Debug)]
-pub struct JointFrames {
+pub struct JointFrames<L: Lane = Real> {
     /// Origin of joint i's frame.
-    pub pos: [Vec3; MAX_DOF],
+    pub pos: [L::Vec3; MAX_DOF],
     /// Joint i's axis (z of its frame), unit length.
-    pub axis: [Vec3; MAX_DOF],
+    pub axis: [L::Vec3; MAX_DOF],
 }
 
-impl Default for JointFrames {
+impl<L: Lane> Default for JointFrames<L> {
+    #[inline(always)]
     fn default() -> Self {
-        JointFrames { pos: [Vec3::ZERO; MAX_DOF], axis: [Vec3::ZERO; MAX_DOF] }
+        JointFrames { pos: [L::Vec3::zero(); MAX_DOF], axis: [L::Vec3::zero(); MAX_DOF] }
     }
 }
 
 /// Applies joint motion `v` about/along the local z axis to frame `t`, in place.
-#[inline]
-fn move_along_z(t: &mut Iso, kind: JointKind, v: Real) {
+#[inline(always)]
+fn move_along_z<L: Lane>(t: &mut L::Iso, kind: JointKind, v: L) {
+    let [x, y, z] = t.axes();
     match kind {
-        JointKind::Prismatic => t.translation += t.matrix3.z_axis * v,
+        JointKind::Prismatic => t.set_translation(z.mul_add(v, t.translation())),
         _ => {
             let (s, c) = v.sin_cos();
-            let x = t.matrix3.x_axis;
-            let y = t.matrix3.y_axis;
-            t.matrix3.x_axis = x * c + y * s;
-            t.matrix3.y_axis = y * c - x * s;
+            t.set_axes([y.mul_add(s, x * c), y.mul_add(c, -(x * s)), z]);
         }
     }
 }
 
 /// Forward kinematics at joint values `q` (len = dof): fills `frames` and returns the
 /// end-effector pose in the base frame.
-#[inline]
-pub fn forward(chain: &Chain, q: &[Real], frames: &mut JointFrames) -> Iso {
-    let mut t = Iso::IDENTITY;
+#[inline(always)]
+pub fn forward<L: Lane>(chain: &Chain, q: &[L], frames: &mut JointFrames<L>) -> L::Iso {
+    let mut t = L::Iso::identity();
     for (i, (origin, joint)) in chain.origins.iter().zip(&chain.joints).enumerate() {
-        t *= *origin;
-        frames.pos[i] = t.translation;
-        frames.axis[i] = t.matrix3.z_axis;
+        t = t.then(origin);
+        frames.pos[i] = t.translation();
+        frames.axis[i] = t.axes()[2];
         move_along_z(&mut t, joint.kind, q[i]);
     }
-    t * chain.ee_offset
+    t.then(&chain.ee_offset)
 }
 
 /// Frames of every link of the chain (and links rigidly attached to it) at `q`, in

@@ -2,24 +2,25 @@
 //! `[a_i × (p_ee − p_i); a_i]` for a revolute joint and `[a_i; 0]` for a prismatic one.
 
 use super::fk::JointFrames;
-use crate::math::{Vec3, MAX_DOF};
+use crate::math::{Lane, Real, Vector3, MAX_DOF};
 use crate::robot::{Chain, JointKind};
 
-/// A 6×dof Jacobian stored by columns: linear part (rows 0–2) and angular part (rows 3–5).
+/// A 6×dof Jacobian stored by columns: linear part (rows 0–2) and angular part (rows 3–5), one
+/// value per lane of `L`.
 #[derive(Clone, Copy, Debug)]
-pub struct Jacobian {
+pub struct Jacobian<L: Lane = Real> {
     /// Linear-velocity rows of each column.
-    pub lin: [Vec3; MAX_DOF],
+    pub lin: [L::Vec3; MAX_DOF],
     /// Angular-velocity rows of each column.
-    pub ang: [Vec3; MAX_DOF],
+    pub ang: [L::Vec3; MAX_DOF],
     /// Number of columns in use.
     pub dof: usize,
 }
 
 /// The Jacobian at the configuration `frames` describes, for an end-effector at `p_ee`.
-#[inline]
-pub fn jacobian(chain: &Chain, frames: &JointFrames, p_ee: Vec3) -> Jacobian {
-    let mut j = Jacobian { lin: [Vec3::ZERO; MAX_DOF], ang: [Vec3::ZERO; MAX_DOF], dof: chain.dof() };
+#[inline(always)]
+pub fn jacobian<L: Lane>(chain: &Chain, frames: &JointFrames<L>, p_ee: L::Vec3) -> Jacobian<L> {
+    let mut j = Jacobian { lin: [L::Vec3::zero(); MAX_DOF], ang: [L::Vec3::zero(); MAX_DOF], dof: chain.dof() };
     for (i, joint) in chain.joints.iter().enumerate() {
         let a = frames.axis[i];
         if joint.kind == JointKind::Prismatic {
