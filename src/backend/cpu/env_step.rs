@@ -1,15 +1,20 @@
-//! One environment's step on the CPU: gather its state from the struct-of-arrays buffers, run
-//! the per-environment functions of [`crate::env`], scatter the results back.
+//! The environment step on the CPU for a block of `L::WIDTH` environments (one for `f32` lanes):
+//! gather their state from the struct-of-arrays buffers, run the per-environment functions of
+//! [`crate::env`] on all lanes at once, scatter the results back. Episode bookkeeping, the
+//! self-collision test and resets run per environment.
 
 use std::sync::Arc;
 
+use super::lanes_io;
 use super::par_slice::ParSlice;
-use crate::backend::layout::{EnvState, StepOutputs};
+use super::views::Views;
 use crate::collision::spheres::{collides, SphereModel};
 use crate::env::integrate::{command, integrate};
+use crate::env::observation::MAX_OBS_DIM;
 use crate::env::reward::reward;
-use crate::env::{measure, EnvParams, Measure, ObsLayout};
-use crate::math::{Quat, Real, Vec3, MAX_DOF};
+use crate::env::{measure, Control, EnvParams, Measure, ObsLayout};
+use crate::math::lane::MAX_LANES;
+use crate::math::{Lane, Quat, Quaternion, Real, Vec3, Vector3, MAX_DOF};
 use crate::rng::{index, KeyedRng, Stream};
 use crate::robot::Chain;
 use crate::workspace::Workspace;
@@ -25,104 +30,41 @@ pub struct EnvKernel {
     pub ws: Arc<Workspace>,
 }
 
-/// Parallel views of the state and output buffers.
-pub struct Views<'a> {
-    n: usize,
-    reset_points: &'a [u32],
-    q: ParSlice<'a, Real>,
-    qd: ParSlice<'a, Real>,
-    qd_pinv: ParSlice<'a, Real>,
-    target_pos: ParSlice<'a, Real>,
-    target_quat: ParSlice<'a, Real>,
-    t: ParSlice<'a, u32>,
-    clock: ParSlice<'a, u32>,
-    ep_return: ParSlice<'a, Real>,
-    obs: ParSlice<'a, Real>,
-    reward: ParSlice<'a, Real>,
-    terminated: ParSlice<'a, u8>,
-    truncated: ParSlice<'a, u8>,
-    end_distance: ParSlice<'a, Real>,
-    end_speed: ParSlice<'a, Real>,
-    end_angle: ParSlice<'a, Real>,
-    end_return: ParSlice<'a, Real>,
-    end_length: ParSlice<'a, u32>,
-    end_obs: ParSlice<'a, Real>,
-}
-
-impl<'a> Views<'a> {
-    pub fn new(s: &'a mut EnvState, o: &'a mut StepOutputs, n: usize, reset_points: &'a [u32]) -> Self {
-        Views {
-            n,
-            reset_points,
-            q: ParSlice::new(&mut s.q),
-            qd: ParSlice::new(&mut s.qd),
-            qd_pinv: ParSlice::new(&mut s.qd_pinv),
-            target_pos: ParSlice::new(&mut s.target_pos),
-            target_quat: ParSlice::new(&mut s.target_quat),
-            t: ParSlice::new(&mut s.t),
-            clock: ParSlice::new(&mut s.clock),
-            ep_return: ParSlice::new(&mut s.ep_return),
-            obs: ParSlice::new(&mut o.obs),
-            reward: ParSlice::new(&mut o.reward),
-            terminated: ParSlice::new(&mut o.terminated),
-            truncated: ParSlice::new(&mut o.truncated),
-            end_distance: ParSlice::new(&mut o.ends.distance),
-            end_speed: ParSlice::new(&mut o.ends.joint_speed),
-            end_angle: ParSlice::new(&mut o.ends.angle),
-            end_return: ParSlice::new(&mut o.ends.ret),
-            end_length: ParSlice::new(&mut o.ends.length),
-            end_obs: ParSlice::new(&mut o.ends.obs),
-        }
+/// Euclidean norm of the vector whose entries are `v`.
+#[inline(always)]
+fn norm<L: Lane>(v: &[L]) -> L {
+    let mut s = L::splat(0.0);
+    for &x in v {
+        s = x.mul_add(x, s);
     }
-}
-
-/// Euclidean norm of the first `n` entries.
-#[inline]
-fn norm(v: &[Real]) -> Real {
-    v.iter().map(|x| x * x).sum::<Real>().sqrt()
+    s.sqrt()
 }
 
 impl EnvKernel {
     /// # Safety (all methods)
-    /// Env `e` is processed by one task only.
-    #[inline]
-    unsafe fn load_joints(&self, buf: &ParSlice<Real>, n: usize, e: usize) -> [Real; MAX_DOF] {
-        let mut x = [0.0; MAX_DOF];
-        for (k, xk) in x.iter_mut().enumerate().take(self.chain.dof()) {
-            *xk = buf.get(k * n + e);
+    /// The environments named are processed by one task only.
+    #[inline(always)]
+    unsafe fn load_joints<L: Lane>(&self, v: &Views, buf: &ParSlice<Real>, e0: usize, valid: usize) -> [L; MAX_DOF] {
+        let mut x = [L::splat(0.0); MAX_DOF];
+        for k in 0..self.chain.dof() {
+            x[k] = v.lanes(buf, k, e0, valid);
         }
         x
     }
 
-    #[inline]
-    unsafe fn store_joints(&self, buf: &ParSlice<Real>, n: usize, e: usize, x: &[Real]) {
-        for (k, &xk) in x.iter().enumerate().take(self.chain.dof()) {
-            buf.set(k * n + e, xk);
+    /// Writes the state of envs `e0..e0 + valid` after a (re)start or step: configuration,
+    /// velocities, DLS velocity and observation.
+    #[inline(always)]
+    unsafe fn publish<L: Lane>(&self, v: &Views, e0: usize, valid: usize, q: &[L], qd: &[L], m: &Measure<L>) {
+        for k in 0..self.chain.dof() {
+            v.set_lanes(&v.q, k, e0, valid, q[k]);
+            v.set_lanes(&v.qd, k, e0, valid, qd[k]);
+            v.set_lanes(&v.qd_pinv, k, e0, valid, m.qd_pinv[k]);
         }
-    }
-
-    #[inline]
-    unsafe fn target(&self, v: &Views, e: usize) -> (Vec3, Quat) {
-        let n = v.n;
-        let p = Vec3::new(v.target_pos.get(e), v.target_pos.get(n + e), v.target_pos.get(2 * n + e));
-        let q = Quat::from_xyzw(
-            v.target_quat.get(e),
-            v.target_quat.get(n + e),
-            v.target_quat.get(2 * n + e),
-            v.target_quat.get(3 * n + e),
-        );
-        (p, q)
-    }
-
-    /// Writes the state after a (re)start or step: configuration, velocities, DLS velocity and
-    /// observation.
-    #[inline]
-    unsafe fn publish(&self, v: &Views, e: usize, q: &[Real], qd: &[Real], m: &Measure) {
-        self.store_joints(&v.q, v.n, e, q);
-        self.store_joints(&v.qd, v.n, e, qd);
-        self.store_joints(&v.qd_pinv, v.n, e, &m.qd_pinv);
         let dim = self.layout.dim();
-        self.layout.write(q, qd, m, self.params.success_radius, v.obs.chunk(e * dim, dim));
+        let mut obs = [L::splat(0.0); MAX_OBS_DIM];
+        self.layout.write(q, qd, m, self.params.success_radius, &mut obs[..dim]);
+        lanes_io::store_rows(&obs[..dim], v.obs.chunk(e0 * dim, valid * dim));
     }
 
     /// Starts env `e` at workspace point `start` with the target of point `target`.
@@ -141,7 +83,7 @@ impl EnvKernel {
         v.t.set(e, 0);
         v.ep_return.set(e, 0.0);
         let m = measure(&self.chain, &self.params, &q[..self.chain.dof()], Vec3::from_array(tp), Quat::from_array(tq));
-        self.publish(v, e, &q, &[0.0; MAX_DOF], &m);
+        self.publish(v, e, 1, &q, &[0.0; MAX_DOF], &m);
     }
 
     /// Starts env `e` at a random start and target from the reset points, keyed on its clock.
@@ -155,44 +97,75 @@ impl EnvKernel {
         self.start_episode(v, e, start, target);
     }
 
-    /// One control step of env `e` under `action` (ignored for pinv control).
-    pub unsafe fn step_env(&self, v: &Views, e: usize, action: &[Real]) {
+    /// Whether each lane's configuration self-collides (all false where the task ignores
+    /// collisions). The sphere test runs per environment: its link loop does not vectorise.
+    #[inline(always)]
+    fn collided<L: Lane>(&self, valid: usize, q: &[L]) -> [bool; MAX_LANES] {
+        let mut out = [false; MAX_LANES];
+        if let Some(model) = self.collision.as_ref().filter(|_| self.params.collisions) {
+            let mut joints = [[0.0; MAX_LANES]; MAX_DOF];
+            for (column, &x) in joints.iter_mut().zip(q) {
+                *column = lanes_io::to_array(x);
+            }
+            for (l, c) in out.iter_mut().enumerate().take(valid) {
+                let mut ql = [0.0; MAX_DOF];
+                for (x, column) in ql.iter_mut().zip(&joints) {
+                    *x = column[l];
+                }
+                *c = collides(&self.chain, model, &ql[..q.len()]);
+            }
+        }
+        out
+    }
+
+    /// One control step of envs `e0..min(e0 + L::WIDTH, n)` under `actions` (`(n_envs, dof)`;
+    /// empty for pinv control, which ignores them).
+    #[inline(always)]
+    pub unsafe fn step_block<L: Lane>(&self, v: &Views, e0: usize, actions: &[Real]) {
         let (n, dof, p) = (v.n, self.chain.dof(), &self.params);
-        let mut q = self.load_joints(&v.q, n, e);
-        let qd_pinv = self.load_joints(&v.qd_pinv, n, e);
-        let cmd = command(p, &qd_pinv, action, dof);
-        let mut qd = [0.0; MAX_DOF];
+        let valid = L::WIDTH.min(n - e0);
+        let mut q: [L; MAX_DOF] = self.load_joints(v, &v.q, e0, valid);
+        let qd_pinv: [L; MAX_DOF] = self.load_joints(v, &v.qd_pinv, e0, valid);
+        let mut action = [L::splat(0.0); MAX_DOF];
+        if p.control != Control::Pinv {
+            lanes_io::load_rows(&actions[e0 * dof..(e0 + valid) * dof], &mut action[..dof]);
+        }
+        let cmd = command(p, &qd_pinv, &action, dof);
+        let mut qd = [L::splat(0.0); MAX_DOF];
         integrate(&self.chain, p.dt, &mut q[..dof], &cmd[..dof], &mut qd[..dof]);
-        let (tp, tq) = self.target(v, e);
-        let m = measure(&self.chain, p, &q[..dof], tp, tq);
+        let [px, py, pz] = v.rows(&v.target_pos, e0, valid);
+        let [qx, qy, qz, qw] = v.rows(&v.target_quat, e0, valid);
+        let m = measure(&self.chain, p, &q[..dof], L::Vec3::new(px, py, pz), L::Quat::from_xyzw(qx, qy, qz, qw));
         let dist = m.dx.length();
         let speed = norm(&qd[..dof]);
-        let collided = match &self.collision {
-            Some(model) if p.collisions => collides(&self.chain, model, &q[..dof]),
-            _ => false,
-        };
-        let r = reward(p, dist, speed, m.beta, collided).total();
-        let t = v.t.get(e) + 1;
-        let ret = v.ep_return.get(e) + r;
-        let terminated = p.collisions && collided;
-        let truncated = !terminated && t >= p.episode_len;
-        v.reward.set(e, r);
-        v.terminated.set(e, terminated as u8);
-        v.truncated.set(e, truncated as u8);
-        v.clock.set(e, v.clock.get(e).wrapping_add(1));
-        if terminated || truncated {
-            v.end_distance.set(e, dist);
-            v.end_speed.set(e, speed);
-            v.end_angle.set(e, m.beta);
-            v.end_return.set(e, ret);
-            v.end_length.set(e, t);
-            let dim = self.layout.dim();
-            self.layout.write(&q, &qd, &m, p.success_radius, v.end_obs.chunk(e * dim, dim));
-            self.reset_env(v, e);
-        } else {
-            v.t.set(e, t);
-            v.ep_return.set(e, ret);
-            self.publish(v, e, &q, &qd, &m);
+        let collided = self.collided(valid, &q[..dof]);
+        let r = reward(p, dist, speed, m.beta, L::mask_from(&collided)).total();
+        self.publish(v, e0, valid, &q, &qd, &m);
+        let (r, dist, speed, beta) =
+            (lanes_io::to_array(r), lanes_io::to_array(dist), lanes_io::to_array(speed), lanes_io::to_array(m.beta));
+        let dim = self.layout.dim();
+        for l in 0..valid {
+            let e = e0 + l;
+            let t = v.t.get(e) + 1;
+            let ret = v.ep_return.get(e) + r[l];
+            let terminated = p.collisions && collided[l];
+            let truncated = !terminated && t >= p.episode_len;
+            v.reward.set(e, r[l]);
+            v.terminated.set(e, terminated as u8);
+            v.truncated.set(e, truncated as u8);
+            v.clock.set(e, v.clock.get(e).wrapping_add(1));
+            if terminated || truncated {
+                v.end_distance.set(e, dist[l]);
+                v.end_speed.set(e, speed[l]);
+                v.end_angle.set(e, beta[l]);
+                v.end_return.set(e, ret);
+                v.end_length.set(e, t);
+                v.end_obs.chunk(e * dim, dim).copy_from_slice(v.obs.chunk(e * dim, dim));
+                self.reset_env(v, e);
+            } else {
+                v.t.set(e, t);
+                v.ep_return.set(e, ret);
+            }
         }
     }
 }

@@ -1,30 +1,36 @@
-//! The CPU backend: the reference implementation of [`EnvBackend`], threaded over environments
-//! with rayon. Results are identical for a given seed whatever the thread count, because every
-//! environment is processed independently and every random draw is keyed on (seed, env, step).
+//! The CPU backend: the reference implementation of [`EnvBackend`], threaded over blocks of
+//! environments with rayon, each block stepped at the processor's vector width ([`Kernel`]).
+//! Results are identical for a given seed whatever the thread count, because every environment
+//! is processed independently (a lane never mixes with its neighbours) and every random draw is
+//! keyed on (seed, env, step).
 
 mod env_step;
+mod kernel;
+mod lanes_io;
+mod measure_batch;
 mod par_slice;
+mod views;
 
 use std::sync::Arc;
-
-use rayon::prelude::*;
 
 use super::layout::{EnvState, StepOutputs};
 use super::EnvBackend;
 use crate::collision::SphereModel;
 use crate::env::{EnvParams, ObsLayout};
-use crate::math::Real;
+use crate::math::{Lane, Real};
 use crate::rng::KeyedRng;
 use crate::robot::Chain;
 use crate::workspace::Workspace;
-use env_step::{EnvKernel, Views};
-
-/// Environments per rayon task: large enough to amortise scheduling, small enough to balance.
-const GRAIN: usize = 64;
+use env_step::EnvKernel;
+use kernel::{for_each_block, BlockOp};
+pub use kernel::{Kernel, KERNEL_VAR};
+pub use measure_batch::measure_batch;
+use views::Views;
 
 /// N environments on the CPU.
 pub struct CpuBackend {
     kernel: EnvKernel,
+    simd: Kernel,
     n: usize,
     state: EnvState,
     out: StepOutputs,
@@ -32,10 +38,25 @@ pub struct CpuBackend {
     pool: rayon::ThreadPool,
 }
 
+/// One control step of a block under `actions`.
+struct StepOp<'a> {
+    kernel: &'a EnvKernel,
+    views: &'a Views<'a>,
+    actions: &'a [Real],
+}
+
+impl BlockOp for StepOp<'_> {
+    #[inline(always)]
+    unsafe fn run<L: Lane>(&self, e0: usize) {
+        // SAFETY: forwarded from the caller.
+        unsafe { self.kernel.step_block::<L>(self.views, e0, self.actions) }
+    }
+}
+
 impl CpuBackend {
     /// `n_envs` environments of `chain` under `params`, resetting from all points of `ws` until
     /// [`EnvBackend::set_reset_points`] narrows them, on `threads` worker threads (capped by
-    /// [`super::threads::capped`]).
+    /// [`super::threads::capped`]), with the widest [`Kernel`] this processor has.
     pub fn new(chain: Chain, params: EnvParams, ws: Arc<Workspace>, n_envs: usize, seed: u32, threads: usize) -> Self {
         let layout = ObsLayout::new(chain.dof(), &params);
         let dof = chain.dof();
@@ -43,6 +64,7 @@ impl CpuBackend {
         let pool = super::threads::pool(threads);
         CpuBackend {
             kernel: EnvKernel { chain, collision: None, params, layout, rng: KeyedRng { seed }, ws },
+            simd: Kernel::detect(),
             n: n_envs,
             state: EnvState::zeros(n_envs, dof),
             out: StepOutputs::zeros(n_envs, layout.dim()),
@@ -58,16 +80,31 @@ impl CpuBackend {
         self
     }
 
+    /// Steps with `kernel` instead of the detected one (parity tests, benchmarks).
+    ///
+    /// # Panics
+    /// If this processor lacks its instructions.
+    pub fn with_kernel(mut self, kernel: Kernel) -> Self {
+        assert!(kernel.available(), "this processor lacks the {} instructions", kernel.name());
+        self.simd = kernel;
+        self
+    }
+
+    /// The kernel the step runs on.
+    pub fn kernel(&self) -> Kernel {
+        self.simd
+    }
+
     /// The current state (for parity tests and inspection).
     pub fn state(&self) -> &EnvState {
         &self.state
     }
 
+    /// Calls `f` for every environment, one at a time (resets: scalar, rare).
     fn for_each_env(&mut self, f: impl Fn(&EnvKernel, &Views, usize) + Sync) {
         let views = Views::new(&mut self.state, &mut self.out, self.n, &self.reset_points);
         let kernel = &self.kernel;
-        let n = self.n;
-        self.pool.install(|| (0..n).into_par_iter().with_min_len(GRAIN).for_each(|e| f(kernel, &views, e)));
+        for_each_block(&self.pool, self.n, 1, |e| f(kernel, &views, e));
     }
 }
 
@@ -107,11 +144,10 @@ impl EnvBackend for CpuBackend {
         let dof = self.kernel.chain.dof();
         let uses_actions = self.kernel.params.control != crate::env::Control::Pinv;
         assert!(!uses_actions || actions.len() == self.n * dof, "actions must be (n_envs, dof)");
-        self.for_each_env(|k, v, e| {
-            let a = if uses_actions { &actions[e * dof..(e + 1) * dof] } else { &[][..] };
-            // SAFETY: env e touches only its own indices.
-            unsafe { k.step_env(v, e, a) }
-        });
+        let views = Views::new(&mut self.state, &mut self.out, self.n, &self.reset_points);
+        let op = StepOp { kernel: &self.kernel, views: &views, actions };
+        // SAFETY: a block touches only its own environments' indices.
+        unsafe { self.simd.run(&self.pool, self.n, &op) }
     }
 
     fn outputs(&self) -> &StepOutputs {
