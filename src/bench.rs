@@ -7,10 +7,10 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::backend::cpu::{measure_batch, Kernel};
 use crate::backend::{CpuBackend, EnvBackend};
 use crate::collision::spheres::{collides, SphereModel};
-use crate::env::{measure, Control, EnvParams, Task};
-use crate::math::{Quat, Vec3};
+use crate::env::{Control, EnvParams, Task};
 use crate::policy::matmul::Precision;
 use crate::robot::Chain;
 use crate::workspace::Workspace;
@@ -56,7 +56,8 @@ fn time_loop(min_time: Duration, per_call: u64, mut f: impl FnMut()) -> (u64, Du
     (steps, start.elapsed())
 }
 
-/// FK + Jacobian + DLS alone, for `n_envs` configurations from the workspace.
+/// FK + Jacobian + DLS alone, for `n_envs` configurations and targets from the workspace, batched
+/// at the processor's vector width like the env step.
 pub fn kinematics_throughput(
     chain: &Chain,
     ws: &Workspace,
@@ -67,17 +68,20 @@ pub fn kinematics_throughput(
 ) -> Throughput {
     let params = EnvParams::new(task, Control::Hybrid);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
+    let (dof, n) = (chain.dof(), n_envs);
     let pick = |e: usize| e * 7919 % ws.len();
-    let (steps, elapsed) = time_loop(min_time, n_envs as u64, || {
-        pool.install(|| {
-            (0..n_envs).into_par_iter().with_min_len(64).for_each(|e| {
-                let i = pick(e);
-                let t = pick(e + 1);
-                let m =
-                    measure(chain, &params, ws.joints(i), Vec3::from_array(ws.pos[t]), Quat::from_array(ws.quat[t]));
-                std::hint::black_box(m.qd_pinv);
-            })
-        })
+    let (mut q, mut target_pos, mut target_quat) = (vec![0.0; dof * n], vec![0.0; 3 * n], vec![0.0; 4 * n]);
+    for e in 0..n {
+        let (i, t) = (pick(e), pick(e + 1));
+        ws.joints(i).iter().enumerate().for_each(|(k, &x)| q[k * n + e] = x);
+        ws.pos[t].iter().enumerate().for_each(|(k, &x)| target_pos[k * n + e] = x);
+        ws.quat[t].iter().enumerate().for_each(|(k, &x)| target_quat[k * n + e] = x);
+    }
+    let mut qd_pinv = vec![0.0; dof * n];
+    let kernel = Kernel::detect();
+    let (steps, elapsed) = time_loop(min_time, n as u64, || {
+        measure_batch(kernel, &pool, chain, &params, &q, &target_pos, &target_quat, &mut qd_pinv);
+        std::hint::black_box(&qd_pinv);
     });
     finish("fk+jacobian+dls", task, n_envs, threads, steps, elapsed)
 }
