@@ -8,6 +8,20 @@ use std::ops::{Add, Mul, Neg, Sub};
 use super::lane::Lane;
 use super::{Iso, Mat3, Quat, Real, Vec3};
 
+/// The component accessors of an implementation whose type has public component fields:
+/// `fn x(self) -> Lane { self.x }` and so on.
+macro_rules! components {
+    ($lane:ty; $($c:ident),+) => {
+        $(
+            #[inline(always)]
+            fn $c(self) -> $lane {
+                self.$c
+            }
+        )+
+    };
+}
+pub(super) use components;
+
 /// A 3-vector of lanes.
 pub trait Vector3:
     Copy + Debug + Add<Output = Self> + Sub<Output = Self> + Neg<Output = Self> + Mul<Self::Lane, Output = Self>
@@ -93,18 +107,7 @@ impl Vector3 for Vec3 {
     fn new(x: Real, y: Real, z: Real) -> Self {
         Vec3::new(x, y, z)
     }
-    #[inline(always)]
-    fn x(self) -> Real {
-        self.x
-    }
-    #[inline(always)]
-    fn y(self) -> Real {
-        self.y
-    }
-    #[inline(always)]
-    fn z(self) -> Real {
-        self.z
-    }
+    components!(Real; x, y, z);
     #[inline(always)]
     fn mul_add(self, s: Real, b: Self) -> Self {
         self * s + b
@@ -134,22 +137,7 @@ impl Quaternion for Quat {
     fn from_rotation_axes(x: Vec3, y: Vec3, z: Vec3) -> Self {
         Quat::from_mat3a(&Mat3::from_cols(x, y, z))
     }
-    #[inline(always)]
-    fn x(self) -> Real {
-        self.x
-    }
-    #[inline(always)]
-    fn y(self) -> Real {
-        self.y
-    }
-    #[inline(always)]
-    fn z(self) -> Real {
-        self.z
-    }
-    #[inline(always)]
-    fn w(self) -> Real {
-        self.w
-    }
+    components!(Real; x, y, z, w);
     #[inline(always)]
     fn conjugate(self) -> Self {
         Quat::conjugate(self)

@@ -20,7 +20,7 @@ use std::fmt::Debug;
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
 use super::geometry::{Quaternion, Transform, Vector3};
-use super::Real;
+use super::{approx, Real};
 
 /// Most environments one lane value holds (the widest implementation).
 pub const MAX_LANES: usize = 16;
@@ -67,7 +67,10 @@ pub trait Lane:
     /// Lane-wise maximum.
     fn max(self, o: Self) -> Self;
     /// `self` limited to `[lo, hi]`.
-    fn clamp(self, lo: Self, hi: Self) -> Self;
+    #[inline(always)]
+    fn clamp(self, lo: Self, hi: Self) -> Self {
+        self.max(lo).min(hi)
+    }
     /// `self < o`.
     fn lt(self, o: Self) -> Self::Mask;
     /// `self ≤ o`.
@@ -77,10 +80,20 @@ pub trait Lane:
     /// `2^n` for integer-valued `n` in [−127, 128] (−127 gives 0, 128 gives ∞).
     fn pow2i(n: Self) -> Self;
 
-    /// Sine and cosine.
-    fn sin_cos(self) -> (Self, Self);
-    /// `e^self`.
-    fn exp(self) -> Self;
-    /// Four-quadrant arctangent of `self / x`.
-    fn atan2(self, x: Self) -> Self;
+    /// Sine and cosine ([`approx::sin_cos`] unless the lane type has its own).
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        approx::sin_cos(self)
+    }
+    /// `e^self` ([`approx::exp`] unless the lane type has its own).
+    #[inline(always)]
+    fn exp(self) -> Self {
+        approx::exp(self)
+    }
+    /// Four-quadrant arctangent of `self / x` ([`approx::atan2`] unless the lane type has its
+    /// own).
+    #[inline(always)]
+    fn atan2(self, x: Self) -> Self {
+        approx::atan2(self, x)
+    }
 }

@@ -5,7 +5,7 @@
 
 use std::ops::{Add, Mul, Neg, Sub};
 
-use super::geometry::{Quaternion, Transform, Vector3};
+use super::geometry::{components, Quaternion, Transform, Vector3};
 use super::lane::Lane;
 use super::Iso;
 
@@ -58,18 +58,7 @@ impl<L: Lane<Vec3 = V3<L>>> Vector3 for V3<L> {
     fn new(x: L, y: L, z: L) -> Self {
         V3 { x, y, z }
     }
-    #[inline(always)]
-    fn x(self) -> L {
-        self.x
-    }
-    #[inline(always)]
-    fn y(self) -> L {
-        self.y
-    }
-    #[inline(always)]
-    fn z(self) -> L {
-        self.z
-    }
+    components!(L; x, y, z);
     #[inline(always)]
     fn mul_add(self, s: L, b: Self) -> Self {
         V3 { x: self.x.mul_add(s, b.x), y: self.y.mul_add(s, b.y), z: self.z.mul_add(s, b.z) }
@@ -161,22 +150,7 @@ impl<L: Lane<Vec3 = V3<L>>> Quaternion for Q4<L> {
             w: pick(cases, [d12, d20, d01, four]) * inv,
         }
     }
-    #[inline(always)]
-    fn x(self) -> L {
-        self.x
-    }
-    #[inline(always)]
-    fn y(self) -> L {
-        self.y
-    }
-    #[inline(always)]
-    fn z(self) -> L {
-        self.z
-    }
-    #[inline(always)]
-    fn w(self) -> L {
-        self.w
-    }
+    components!(L; x, y, z, w);
     #[inline(always)]
     fn conjugate(self) -> Self {
         Q4 { x: -self.x, y: -self.y, z: -self.z, w: self.w }

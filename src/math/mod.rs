@@ -18,6 +18,8 @@ pub mod geometry;
 pub mod lane;
 pub mod lane_geometry;
 mod scalar;
+#[cfg(target_arch = "x86_64")]
+mod simd;
 
 pub use geometry::{Quaternion, Transform, Vector3};
 pub use lane::Lane;
