@@ -135,7 +135,7 @@ mod tests {
         let want = (0..w).map(|i| if flags[i] || X[i] < 0.0 { X[i] } else { Y[i] }).collect();
         same(L::select(L::mask_from(&flags) | x.lt(L::splat(0.0)), x, y), want, "mask_from, or");
         let n = L::load(&[-127.0, -126.0, -1.0, 0.0, 1.0, 5.0, 127.0, 128.0, -3.0, 2.0, 3.0, 4.0, 6.0, 7.0, 8.0, 9.0]);
-        same(L::pow2i(n), lanes(n).into_iter().map(|e| Real::pow2i(e)).collect(), "pow2i");
+        same(L::pow2i(n), lanes(n).into_iter().map(Real::pow2i).collect(), "pow2i");
         let close = |got: L, want: Vec<Real>, what: &str| {
             for (g, w) in lanes(got).into_iter().zip(want) {
                 assert!((g - w).abs() <= 1e-6 * w.abs().max(1.0), "{what}: {g} vs {w}");
