@@ -216,11 +216,14 @@ pub fn run(a: Args) -> Result<()> {
             }
         }
     }
+    let cpu_kernel = crate::backend::cpu::Kernel::detect();
     println!(
-        "robot {} ({} joints), {} logical CPUs",
+        "robot {} ({} joints), {} logical CPUs, CPU env step on {} ({} environments per instruction)",
         robot.chain.name,
         robot.chain.dof(),
-        std::thread::available_parallelism().map_or(0, |n| n.get())
+        std::thread::available_parallelism().map_or(0, |n| n.get()),
+        cpu_kernel.name(),
+        cpu_kernel.lanes()
     );
     let mut t = Table::new(["measure", "task", "envs", "threads", "env-steps/s", "ns/step·thread"]);
     for r in &results {

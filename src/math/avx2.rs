@@ -4,7 +4,7 @@
 //! backend calls after detecting both (see [`super::simd`]).
 
 use std::arch::x86_64::*;
-use std::ops::{BitAnd, BitOr, Neg, Not};
+use std::ops::{BitAnd, Neg, Not};
 
 use super::lane::Lane;
 use super::lane_geometry::{Frame, Q4, V3};
@@ -67,14 +67,6 @@ impl BitAnd for M8 {
     #[inline(always)]
     fn bitand(self, o: Self) -> Self {
         M8(unsafe { _mm256_and_ps(self.0, o.0) })
-    }
-}
-
-impl BitOr for M8 {
-    type Output = Self;
-    #[inline(always)]
-    fn bitor(self, o: Self) -> Self {
-        M8(unsafe { _mm256_or_ps(self.0, o.0) })
     }
 }
 

@@ -53,7 +53,7 @@ pub trait Vector3:
 }
 
 /// A quaternion of lanes, Hamilton convention (glam's).
-pub trait Quaternion: Copy + Debug + Mul<Output = Self> + Neg<Output = Self> {
+pub trait Quaternion: Copy + Debug + Mul<Output = Self> {
     /// The component type.
     type Lane: Lane;
     /// The matching 3-vector.

@@ -17,7 +17,7 @@
 //! compiled for the baseline target and calls every intrinsic it uses.
 
 use std::fmt::Debug;
-use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+use std::ops::{Add, BitAnd, Div, Mul, Neg, Not, Sub};
 
 use super::geometry::{Quaternion, Transform, Vector3};
 use super::{approx, Real};
@@ -32,7 +32,7 @@ pub trait Lane:
     /// Environments per value (≤ [`MAX_LANES`]).
     const WIDTH: usize;
     /// One boolean per environment.
-    type Mask: Copy + BitAnd<Output = Self::Mask> + BitOr<Output = Self::Mask> + Not<Output = Self::Mask>;
+    type Mask: Copy + BitAnd<Output = Self::Mask> + Not<Output = Self::Mask>;
     /// A 3-vector whose components are lanes.
     type Vec3: Vector3<Lane = Self>;
     /// A quaternion whose components are lanes.

@@ -109,14 +109,6 @@ impl<L: Lane> Mul for Q4<L> {
     }
 }
 
-impl<L: Lane> Neg for Q4<L> {
-    type Output = Self;
-    #[inline(always)]
-    fn neg(self) -> Self {
-        Q4 { x: -self.x, y: -self.y, z: -self.z, w: -self.w }
-    }
-}
-
 impl<L: Lane<Vec3 = V3<L>>> Quaternion for Q4<L> {
     type Lane = L;
     type Vec3 = V3<L>;

@@ -132,8 +132,8 @@ mod tests {
             "le, and, not",
         );
         let flags: Vec<bool> = (0..MAX_LANES).map(|i| i % 3 == 0).collect();
-        let want = (0..w).map(|i| if flags[i] || X[i] < 0.0 { X[i] } else { Y[i] }).collect();
-        same(L::select(L::mask_from(&flags) | x.lt(L::splat(0.0)), x, y), want, "mask_from, or");
+        let want = (0..w).map(|i| if flags[i] && X[i] < 0.0 { X[i] } else { Y[i] }).collect();
+        same(L::select(L::mask_from(&flags) & x.lt(L::splat(0.0)), x, y), want, "mask_from");
         let n = L::load(&[-127.0, -126.0, -1.0, 0.0, 1.0, 5.0, 127.0, 128.0, -3.0, 2.0, 3.0, 4.0, 6.0, 7.0, 8.0, 9.0]);
         same(L::pow2i(n), lanes(n).into_iter().map(Real::pow2i).collect(), "pow2i");
         let close = |got: L, want: Vec<Real>, what: &str| {

@@ -39,7 +39,7 @@ pub enum Kernel {
 }
 
 /// The environment variable that overrides [`Kernel::detect`].
-pub const KERNEL_VAR: &str = "REACHRL_CPU_KERNEL";
+const KERNEL_VAR: &str = "REACHRL_CPU_KERNEL";
 
 impl Kernel {
     /// Every kernel, narrowest first.

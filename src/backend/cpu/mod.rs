@@ -22,8 +22,8 @@ use crate::rng::KeyedRng;
 use crate::robot::Chain;
 use crate::workspace::Workspace;
 use env_step::EnvKernel;
+pub use kernel::Kernel;
 use kernel::{for_each_block, BlockOp};
-pub use kernel::{Kernel, KERNEL_VAR};
 pub use measure_batch::measure_batch;
 use views::Views;
 
@@ -88,11 +88,6 @@ impl CpuBackend {
         assert!(kernel.available(), "this processor lacks the {} instructions", kernel.name());
         self.simd = kernel;
         self
-    }
-
-    /// The kernel the step runs on.
-    pub fn kernel(&self) -> Kernel {
-        self.simd
     }
 
     /// The current state (for parity tests and inspection).
