@@ -7,7 +7,7 @@
 //!
 //! - `f32` is one environment with glam's vector types and std's `sin_cos`/`exp`/`atan2`: the
 //!   reference, and the same arithmetic as before lanes existed (bit for bit);
-//! - [`super::avx512::F32x16`] and [`super::avx2::F32x8`] are 16 and 8 environments, with fused
+//! - `avx512::F32x16` and `avx2::F32x8` (crate-private) are 16 and 8 environments, with fused
 //!   multiply-adds and the polynomial approximations of [`super::approx`]; they agree with the
 //!   reference to f32 rounding (the parity tests in `tests/env_simd.rs` state the tolerance).
 //!

@@ -6,14 +6,16 @@
 //!
 //! The per-environment functions of [`crate::kinematics`] and [`crate::env`] are generic over a
 //! [`Lane`]: `f32` (one environment, glam's vector types: the reference) or a SIMD type holding
-//! one quantity of 8 or 16 environments ([`avx2::F32x8`], [`avx512::F32x16`]), so the CPU backend
+//! one quantity of 8 or 16 environments (`avx2::F32x8`, `avx512::F32x16`), so the CPU backend
 //! runs the same code path at the processor's vector width.
 
 pub mod approx;
+// Crate-private: their values are sound only inside the CPU backend's `#[target_feature]`
+// functions, so nothing outside the crate may construct one.
 #[cfg(target_arch = "x86_64")]
-pub mod avx2;
+pub(crate) mod avx2;
 #[cfg(target_arch = "x86_64")]
-pub mod avx512;
+pub(crate) mod avx512;
 pub mod geometry;
 pub mod lane;
 pub mod lane_geometry;
