@@ -40,6 +40,10 @@ struct ShipArgs {
     /// Where the shipped runs go, one folder per run.
     #[arg(long, default_value = "results/sweep")]
     to: PathBuf,
+    /// Ship these finished run directories instead of the sweep's (any training run, e.g. a
+    /// seed of a measurement), each into `--to/<directory name>`.
+    #[arg(long, num_args = 1..)]
+    run: Vec<PathBuf>,
 }
 
 /// Which runs.
@@ -266,6 +270,26 @@ fn slurm(a: SlurmArgs) -> Result<()> {
 
 /// Ships every selected run that has finished; says which ones have not.
 fn ship(a: ShipArgs) -> Result<()> {
+    for dir in &a.run {
+        let name = dir.file_name().ok_or_else(|| Error::InvalidValue {
+            what: "--run".into(),
+            value: dir.display().to_string(),
+            valid: "a run directory".into(),
+        })?;
+        if !crate::train::finish::is_finished(dir) {
+            return Err(Error::InvalidValue {
+                what: "--run".into(),
+                value: dir.display().to_string(),
+                valid: "a finished run (one with eval.json)".into(),
+            });
+        }
+        let to = a.to.join(name);
+        crate::sweep::ship::ship_run(dir, &to)?;
+        println!("{}: shipped to {}", dir.display(), to.display());
+    }
+    if !a.run.is_empty() {
+        return Ok(());
+    }
     let (sweep, runs) = a.select.load()?;
     let runs_dir = a.select.runs_dir(&a.runs_dir, &sweep);
     let (mut shipped, mut waiting) = (0, Vec::new());
