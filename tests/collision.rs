@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use reachrl::backend::{CpuBackend, EnvBackend};
 use reachrl::collision::agreement::compare;
-use reachrl::collision::exact::links_intersect;
+use reachrl::collision::exact::{links_intersect, Shapes};
 use reachrl::collision::fit::{fit_link, FitOptions};
 use reachrl::collision::matrix::{compute, MatrixOptions, Reason};
 use reachrl::collision::spheres::{collides, Sphere, SphereModel};
@@ -99,8 +99,87 @@ fn geometry_of_every_primitive_and_a_mesh() {
     for (theta, touch) in [(0.0, false), (2.7, false), (2.8, true), (-2.8, true)] {
         link_frames(c, &[0.0, theta, 0.0], &mut frames);
         let d = (0.08 * (1.0 + theta.cos())).sqrt();
-        assert_eq!(links_intersect(l1, l2, &frames), touch, "θ = {theta}: {:.1} mm apart", 1000.0 * (d - 0.08));
-        assert!(!links_intersect(&g.links[0], l2, &frames), "the base box stays below the arm");
+        assert_eq!(
+            links_intersect(l1, l2, &frames, Shapes::Mesh),
+            touch,
+            "θ = {theta}: {:.1} mm apart",
+            1000.0 * (d - 0.08)
+        );
+        assert!(!links_intersect(&g.links[0], l2, &frames, Shapes::Mesh), "the base box stays below the arm");
+    }
+}
+
+/// A base with one box (`size` at `xyz`) and, 0.6 m out along x at height 0.1 m, a link whose
+/// mesh is `mesh` (in the link frame).
+fn box_and_mesh_urdf(dir: &Path, xyz: &str, size: &str, mesh: &str) -> reachrl::robot::Robot {
+    std::fs::write(dir.join("part.stl"), mesh).unwrap();
+    let urdf = dir.join("pair.urdf");
+    std::fs::write(
+        &urdf,
+        format!(
+            r#"<robot name="pair">
+  <link name="base"><collision><origin xyz="{xyz}"/><geometry><box size="{size}"/></geometry></collision></link>
+  <link name="link1"><collision><geometry><mesh filename="part.stl"/></geometry></collision></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="link1"/><origin xyz="0.6 0 0.1"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" velocity="1"/></joint>
+</robot>"#
+        ),
+    )
+    .unwrap();
+    load_robot(urdf.to_str().unwrap()).unwrap()
+}
+
+/// Two boxes in one STL: x ∈ [0, 0.05] and x ∈ [0.15, 0.2], |y|, |z| ≤ 0.02 — a concave link
+/// whose convex hull fills the gap between them.
+fn two_boxes_stl() -> String {
+    let body = |s: String| {
+        s.lines().filter(|l| !l.starts_with("solid") && !l.starts_with("endsolid")).collect::<Vec<_>>().join("\n")
+    };
+    format!("solid two\n{}\n{}\nendsolid two\n", body(box_stl(0.0, 0.05, 0.02)), body(box_stl(0.15, 0.2, 0.02)))
+}
+
+#[test]
+fn the_mesh_test_sees_concavities_and_containment_that_hulls_get_wrong() {
+    let dir = tempfile::tempdir().unwrap();
+    let touch = |xyz: &str, size: &str| {
+        let robot = box_and_mesh_urdf(dir.path(), xyz, size, &two_boxes_stl());
+        let (g, _) = RobotGeometry::from_robot(&robot).unwrap();
+        assert!(g.links[1].parts[0].solid, "two closed boxes make a closed surface");
+        let mut frames = vec![Iso::IDENTITY; robot.chain.links.len()];
+        link_frames(&robot.chain, &[0.0], &mut frames);
+        (
+            links_intersect(&g.links[0], &g.links[1], &frames, Shapes::Mesh),
+            links_intersect(&g.links[0], &g.links[1], &frames, Shapes::Hull),
+        )
+    };
+    // A 4 cm cube in the gap (x ∈ [0.68, 0.72] against the boxes' 0.65 and 0.75): only the
+    // hull touches it.
+    assert_eq!(touch("0.7 0 0.1", "0.04 0.04 0.04"), (false, true));
+    // A 3 cm cube wholly inside the first box: no surfaces cross, but it is inside the mesh.
+    assert_eq!(touch("0.625 0 0.1", "0.03 0.03 0.03"), (true, true));
+    // Crossing the first box's face at x = 0.65.
+    assert_eq!(touch("0.66 0 0.1", "0.04 0.01 0.01"), (true, true));
+    // Beyond the hull.
+    assert_eq!(touch("0.9 0 0.1", "0.04 0.04 0.04"), (false, false));
+}
+
+#[test]
+fn spheres_fitted_to_a_concave_mesh_stay_out_of_its_gap() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = box_and_mesh_urdf(dir.path(), "0 0 -0.05", "0.1 0.1 0.1", &two_boxes_stl());
+    let (g, _) = RobotGeometry::from_robot(&robot).unwrap();
+    let opts = FitOptions::default();
+    let (spheres, quality) = fit_link(&g.links[1], &opts);
+    assert!(quality.covered > 0.7, "{quality:?}");
+    // Both boxes are covered, and no sphere reaches into the gap x ∈ [0.05, 0.15] by more than
+    // the margin.
+    assert!(spheres.iter().any(|s| s[0] < 0.05) && spheres.iter().any(|s| s[0] > 0.15));
+    for s in &spheres {
+        let into_gap = (s[0] + s[3] - 0.05).min(0.15 - (s[0] - s[3]));
+        assert!(
+            s[0] < 0.05 && s[0] + s[3] <= 0.05 + opts.margin + 1e-4
+                || s[0] > 0.15 && s[0] - s[3] >= 0.15 - opts.margin - 1e-4,
+            "sphere {s:?} reaches {into_gap} m into the gap"
+        );
     }
 }
 
@@ -125,7 +204,14 @@ fn fitted_spheres_cover_the_link_and_stay_within_the_margin() {
                 let outside = link
                     .parts
                     .iter()
-                    .map(|part| part.shape.distance_to_point(&part.pose, p, true))
+                    .map(|part| {
+                        // (parry's solid distance to a triangle mesh is the surface distance.)
+                        if part.shape.contains_point(&part.pose, p) {
+                            0.0
+                        } else {
+                            part.shape.distance_to_point(&part.pose, p, false)
+                        }
+                    })
                     .fold(f32::MAX, f32::min);
                 assert!(outside <= opts.margin + 1e-4, "{}: sphere {s:?} reaches {outside} m out", link.name);
             }
@@ -139,7 +225,7 @@ fn matrix_finds_adjacent_never_and_sometimes_pairs() {
     let urdf = write_arm(dir.path(), "tip.stl", &box_stl(0.0, 0.1, 0.02), "0.2 0.2 0.1");
     let robot = load_robot(&urdf).unwrap();
     let (g, _) = RobotGeometry::from_robot(&robot).unwrap();
-    let allowed = compute(&robot.chain, &g, &MatrixOptions { samples: 4000, ..Default::default() });
+    let allowed = compute(&robot.chain, &g, &MatrixOptions { samples: 4000, ..Default::default() }, &|_| ());
     let reason = |a: &str, b: &str| allowed.iter().find(|p| p.links == [a.to_owned(), b.to_owned()]).map(|p| p.reason);
     assert_eq!(reason("base", "link1"), Some(Reason::Adjacent));
     assert_eq!(reason("link1", "link2"), Some(Reason::Adjacent));
@@ -231,13 +317,13 @@ fn shipped_models_load_and_match_the_upstream_meshes() {
         let mut exact = robot.clone();
         exact.collision = reachrl::robot::read_collision_elements(Path::new(&upstream)).unwrap();
         let (g, _) = RobotGeometry::from_robot(&exact).unwrap();
-        let c = compare(&robot, &g, &model, 5000, 11).unwrap().total;
+        let c = compare(&robot, &g, &model, 5000, 11, &|_| ()).unwrap().total;
         let (missed, false_alarms) = (c.missed_rate(), c.false_alarm_rate());
         eprintln!("{name}: {} exact collisions, missed {missed:.3}, false alarms {false_alarms:.3}", c.exact_colliding);
         assert!(c.exact_colliding > 0);
-        // Measured on 100,000 configurations: panda .006/.035, jaco7 0/.005, jaco6 .001/.022,
-        // ur5 .038/.106 (docs/collision.md).
-        let (max_missed, max_false) = if name == "ur5" { (0.06, 0.14) } else { (0.015, 0.05) };
+        // Targets on 100,000 configurations: missed ≤ 1 %, false alarms ≤ 3 % (measured in
+        // docs/collision.md); 5000 configurations get some room for their sampling spread.
+        let (max_missed, max_false) = (0.02, 0.04);
         assert!(missed <= max_missed && false_alarms <= max_false, "{name}: {missed} {false_alarms}");
     }
 }

@@ -12,7 +12,7 @@ use reachrl::workspace::{Workspace, WorkspaceSpec};
 
 fn setup(robot: &str) -> (Chain, Arc<Workspace>) {
     let r = load_robot(robot).unwrap();
-    let z = r.config.workspace_z;
+    let z = r.config.z_range();
     let mut spec = WorkspaceSpec::new([z[0] as f32, z[1] as f32]);
     spec.samples = 20_000;
     let ws = Workspace::sample(&r.chain, &spec, None);

@@ -31,7 +31,7 @@ fn robots() -> Vec<(Robot, Arc<Workspace>)> {
         .into_iter()
         .map(|name| {
             let r = load_robot(name).unwrap();
-            let z = r.config.workspace_z;
+            let z = r.config.z_range();
             let mut spec = WorkspaceSpec::new([z[0] as f32, z[1] as f32]);
             spec.samples = 5_000;
             let ws = Arc::new(Workspace::sample(&r.chain, &spec, None));

@@ -41,7 +41,7 @@ fn gpu_rollout_matches_cpu() {
         ("ur5", Task::Reach, Control::Pinv),
     ] {
         let r = load_robot(robot).unwrap();
-        let z = r.config.workspace_z;
+        let z = r.config.z_range();
         let mut spec = WorkspaceSpec::new([z[0] as f32, z[1] as f32]);
         spec.samples = 20_000;
         let ws = Arc::new(Workspace::sample(&r.chain, &spec, None));

@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use super::common::maybe_json;
 use crate::collision::agreement::{compare, Agreement};
-use crate::collision::exact::links_intersect;
+use crate::collision::exact::{links_intersect, Shapes};
 use crate::collision::fit::FitOptions;
 use crate::collision::matrix::{MatrixOptions, Reason};
 use crate::collision::model_file::ModelFile;
@@ -16,6 +16,7 @@ use crate::collision::{CollisionModel, RobotGeometry};
 use crate::error::Result;
 use crate::io::atomic::write_atomic;
 use crate::io::cache_dir::cache_dir;
+use crate::io::task_bar::task_bar;
 use crate::kinematics::link_frames;
 use crate::math::Iso;
 use crate::report::table::Table;
@@ -54,6 +55,10 @@ struct RobotGeometryArgs {
     /// Cache directory for models fitted on the fly.
     #[arg(long)]
     cache_dir: Option<PathBuf>,
+    /// A model file (as `collision fit` writes) to use instead of the robot's own (`check`,
+    /// `validate`, `plot`).
+    #[arg(long)]
+    model: Option<PathBuf>,
 }
 
 impl RobotGeometryArgs {
@@ -76,6 +81,10 @@ impl RobotGeometryArgs {
     }
 
     fn model(&self, robot: &Robot) -> Result<CollisionModel> {
+        if let Some(path) = &self.model {
+            let text = std::fs::read_to_string(path).map_err(|e| crate::error::Error::reading(path, e))?;
+            return CollisionModel::from_file(robot, path.clone(), ModelFile::parse(&text, path)?);
+        }
         // The model belongs to the robot, not to `--geometry`.
         let own = load_robot(&self.robot)?;
         let model = CollisionModel::for_robot(&own, &cache_dir(self.cache_dir.as_ref()))?;
@@ -174,12 +183,19 @@ fn fit(a: FitArgs) -> Result<()> {
     };
     let matrix = MatrixOptions { samples: a.matrix_samples, ..MatrixOptions::default() };
     let source = robot.urdf_path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
-    let model = ModelFile::fit(&robot.chain, &geometry, &source, &opts, &matrix);
-    let mut t = Table::new(["link", "parts", "spheres", "surface covered", "worst gap (mm)"]);
+    let started = std::time::Instant::now();
+    let bar = task_bar(&format!("{}: fitting spheres and the allowed-collision matrix", robot.chain.name), 1);
+    let model = ModelFile::fit(&robot.chain, &geometry, &source, &opts, &matrix, &bar);
+    bar.finish_and_clear();
+    let mut t = Table::new(["link", "parts", "triangles", "closed", "spheres", "surface covered", "worst gap (mm)"]);
     for (l, g) in model.links.iter().zip(&geometry.links) {
+        let triangles: usize = g.parts.iter().map(|p| p.surface.1.len()).sum();
+        let closed = g.parts.iter().filter(|p| p.solid).count();
         t.row([
             l.link.clone(),
             g.parts.len().to_string(),
+            triangles.to_string(),
+            format!("{closed}/{}", g.parts.len()),
             l.spheres.len().to_string(),
             format!("{:.1}%", 100.0 * l.quality.covered),
             format!("{:.1}", 1000.0 * l.quality.worst_gap),
@@ -196,6 +212,7 @@ fn fit(a: FitArgs) -> Result<()> {
         count(Reason::Always),
         n * (n - 1) / 2 - model.allowed.len()
     );
+    println!("fitted in {:.1} s", started.elapsed().as_secs_f64());
     write_atomic(&a.out, model.to_toml().as_bytes())?;
     println!("wrote {}", a.out.display());
     Ok(())
@@ -206,6 +223,7 @@ struct PairJson {
     links: [String; 2],
     sphere_distance: f32,
     exact_contact: Option<bool>,
+    hull_contact: Option<bool>,
 }
 
 fn check(a: CheckArgs) -> Result<()> {
@@ -222,18 +240,25 @@ fn check(a: CheckArgs) -> Result<()> {
         .map(|(p, links)| {
             let d = model.spheres.pair_distance_at(p, &frames);
             let find = |n: &str| geometry.links.iter().find(|l| l.name == n);
-            let exact_contact = match (find(&links[0]), find(&links[1])) {
-                (Some(x), Some(y)) => Some(links_intersect(x, y, &frames)),
+            let contact = |shapes| match (find(&links[0]), find(&links[1])) {
+                (Some(x), Some(y)) => Some(links_intersect(x, y, &frames, shapes)),
                 _ => None,
             };
-            PairJson { links, sphere_distance: d, exact_contact }
+            let (exact_contact, hull_contact) = (contact(Shapes::Mesh), contact(Shapes::Hull));
+            PairJson { links, sphere_distance: d, exact_contact, hull_contact }
         })
         .collect();
     rows.sort_by(|x, y| x.sphere_distance.total_cmp(&y.sphere_distance));
-    let mut t = Table::new(["link a", "link b", "sphere distance (mm)", "exact contact"]);
+    let mut t = Table::new(["link a", "link b", "sphere distance (mm)", "mesh contact", "hull contact"]);
+    let yes_no = |c: Option<bool>| c.map_or("no geometry".to_owned(), |c| if c { "yes" } else { "no" }.to_owned());
     for r in &rows {
-        let exact = r.exact_contact.map_or("no geometry".to_owned(), |c| if c { "yes" } else { "no" }.to_owned());
-        t.row([r.links[0].clone(), r.links[1].clone(), format!("{:.1}", 1000.0 * r.sphere_distance), exact]);
+        t.row([
+            r.links[0].clone(),
+            r.links[1].clone(),
+            format!("{:.1}", 1000.0 * r.sphere_distance),
+            yes_no(r.exact_contact),
+            yes_no(r.hull_contact),
+        ]);
     }
     print!("{}", t.markdown());
     let colliding: Vec<String> =
@@ -256,39 +281,42 @@ struct ValidateJson {
     pairs: Vec<([String; 2], Agreement)>,
     missed_rate: f64,
     false_alarm_rate: f64,
+    hull: Agreement,
+    hull_disagreement_rate: f64,
 }
 
 fn validate(a: ValidateArgs) -> Result<()> {
     let robot = a.robot.load()?;
     let model = a.robot.model(&robot)?;
     let geometry = a.robot.geometry(&robot)?;
-    let bar = indicatif::ProgressBar::new_spinner()
-        .with_message(format!("{}: testing {} configurations", robot.chain.name, a.configs));
-    bar.enable_steady_tick(std::time::Duration::from_millis(200));
-    let cmp = compare(&robot, &geometry, &model, a.configs, a.seed)?;
+    let started = std::time::Instant::now();
+    let bar = task_bar(&format!("{}: testing configurations", robot.chain.name), u64::from(a.configs));
+    let cmp = compare(&robot, &geometry, &model, a.configs, a.seed, &|n| bar.inc(n))?;
     bar.finish_and_clear();
     let c = cmp.total;
-    let mut t = Table::new(["link a", "link b", "exact", "spheres", "missed", "false alarms"]);
+    let mut t = Table::new(["link a", "link b", "mesh", "spheres", "missed", "false alarms"]);
     for ([x, y], p) in &cmp.pairs {
         let pct = |v: u64| format!("{:.2}%", 100.0 * v as f64 / p.configs.max(1) as f64);
         t.row([
             x.clone(),
             y.clone(),
             pct(p.exact_colliding),
-            pct(p.sphere_colliding),
+            pct(p.test_colliding),
             pct(p.missed),
             pct(p.false_alarms),
         ]);
     }
     print!("{}", t.markdown());
+    let pct = |v: u64| 100.0 * v as f64 / c.configs.max(1) as f64;
     println!(
-        "{}: {} configurations; exact test: {} in collision ({:.2}%), spheres: {} ({:.2}%)",
+        "{}: {} configurations in {:.1} s; mesh test: {} in collision ({:.2}%), spheres: {} ({:.2}%)",
         robot.chain.name,
         c.configs,
+        started.elapsed().as_secs_f64(),
         c.exact_colliding,
-        100.0 * c.exact_colliding as f64 / c.configs.max(1) as f64,
-        c.sphere_colliding,
-        100.0 * c.sphere_colliding as f64 / c.configs.max(1) as f64
+        pct(c.exact_colliding),
+        c.test_colliding,
+        pct(c.test_colliding)
     );
     println!(
         "missed collisions: {} ({:.2}% of exact collisions); false alarms: {} ({:.2}% of collision-free configurations)",
@@ -296,6 +324,15 @@ fn validate(a: ValidateArgs) -> Result<()> {
         100.0 * c.missed_rate(),
         c.false_alarms,
         100.0 * c.false_alarm_rate()
+    );
+    let h = cmp.hull;
+    println!(
+        "convex-hull test against the mesh test: {} in collision ({:.2}%); disagrees on {:.2}% of configurations (missed {:.2}%, false alarms {:.2}%)",
+        h.test_colliding,
+        pct(h.test_colliding),
+        100.0 * h.disagreement_rate(),
+        100.0 * h.missed_rate(),
+        100.0 * h.false_alarm_rate()
     );
     maybe_json(
         a.json.as_deref(),
@@ -307,6 +344,8 @@ fn validate(a: ValidateArgs) -> Result<()> {
             pairs: cmp.pairs.clone(),
             missed_rate: c.missed_rate(),
             false_alarm_rate: c.false_alarm_rate(),
+            hull: h,
+            hull_disagreement_rate: h.disagreement_rate(),
         },
     )
 }

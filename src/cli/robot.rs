@@ -31,7 +31,7 @@ struct ChainJson<'a> {
     links: Vec<&'a str>,
     held_joints: &'a [(String, f64)],
     collision_meshes: Vec<(String, String)>,
-    workspace_z: [f64; 2],
+    workspace_z: Option<[f64; 2]>,
 }
 
 /// Prints the chain.
@@ -64,7 +64,12 @@ pub fn run(a: Args) -> Result<()> {
         println!("joints off the chain, held at: {}", held.join(", "));
     }
     println!("collision elements: {} ({} meshes)", r.collision.len(), r.collision_meshes().count());
-    println!("workspace z range: [{}, {}] m", r.config.workspace_z[0], r.config.workspace_z[1]);
+    match r.config.workspace_z {
+        Some([lo, hi]) => println!("workspace z range: [{lo}, {hi}] m"),
+        None => println!(
+            "workspace z range: none (no height filter beyond the sampled workspace; set workspace_z in robot.toml)"
+        ),
+    }
     maybe_json(
         a.json.as_deref(),
         &ChainJson {

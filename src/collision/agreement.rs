@@ -1,11 +1,12 @@
-//! How well the sphere model agrees with the exact test: both run on the same uniformly drawn
-//! configurations and the same tested link pairs; a missed collision is one the exact test
-//! finds and the spheres do not, a false alarm the reverse.
+//! How well the sphere model agrees with the exact mesh test: both run on the same uniformly
+//! drawn configurations and the same tested link pairs; a missed collision is one the exact
+//! test finds and the spheres do not, a false alarm the reverse. The convex-hull test is
+//! measured against the mesh test the same way.
 
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::exact::links_intersect;
+use super::exact::{links_intersect, Shapes};
 use super::geometry::RobotGeometry;
 use super::model::CollisionModel;
 use crate::error::{Error, Result};
@@ -22,11 +23,11 @@ pub struct Agreement {
     pub configs: u64,
     /// In collision by the exact test.
     pub exact_colliding: u64,
-    /// In collision by the sphere model.
-    pub sphere_colliding: u64,
-    /// Exact collision, spheres free.
+    /// In collision by the test compared with it.
+    pub test_colliding: u64,
+    /// Exact collision, the test free.
     pub missed: u64,
-    /// Spheres collide, exact free.
+    /// The test collides, exact free.
     pub false_alarms: u64,
 }
 
@@ -41,21 +42,26 @@ impl Agreement {
         self.false_alarms as f64 / (self.configs - self.exact_colliding).max(1) as f64
     }
 
-    fn of(exact: bool, spheres: bool) -> Agreement {
+    fn of(exact: bool, test: bool) -> Agreement {
         Agreement {
             configs: 1,
             exact_colliding: exact as u64,
-            sphere_colliding: spheres as u64,
-            missed: (exact && !spheres) as u64,
-            false_alarms: (spheres && !exact) as u64,
+            test_colliding: test as u64,
+            missed: (exact && !test) as u64,
+            false_alarms: (test && !exact) as u64,
         }
+    }
+
+    /// Configurations on which the two tests disagree, per configuration.
+    pub fn disagreement_rate(&self) -> f64 {
+        (self.missed + self.false_alarms) as f64 / self.configs.max(1) as f64
     }
 
     fn add(self, o: Agreement) -> Agreement {
         Agreement {
             configs: self.configs + o.configs,
             exact_colliding: self.exact_colliding + o.exact_colliding,
-            sphere_colliding: self.sphere_colliding + o.sphere_colliding,
+            test_colliding: self.test_colliding + o.test_colliding,
             missed: self.missed + o.missed,
             false_alarms: self.false_alarms + o.false_alarms,
         }
@@ -76,50 +82,61 @@ fn exact_pairs(robot: &Robot, geometry: &RobotGeometry, model: &CollisionModel) 
 /// The agreement over all tested pairs and pair by pair.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Comparison {
-    /// Over whole configurations.
+    /// Spheres against the mesh test, over whole configurations.
     pub total: Agreement,
-    /// Per tested link pair (names), in the model's pair order.
+    /// Spheres against the mesh test per tested link pair (names), in the model's pair order.
     pub pairs: Vec<([String; 2], Agreement)>,
+    /// The convex-hull test against the mesh test, over whole configurations.
+    pub hull: Agreement,
 }
 
-/// Compares the sphere model of `robot` with the exact test on `geometry` over `configs`
-/// configurations drawn from `seed`.
+/// Compares the sphere model of `robot` and the hull test with the exact mesh test on
+/// `geometry` over `configs` configurations drawn from `seed`, calling `progress` with the
+/// number of configurations done now and then.
 pub fn compare(
     robot: &Robot,
     geometry: &RobotGeometry,
     model: &CollisionModel,
     configs: u32,
     seed: u32,
+    progress: &(dyn Fn(u64) + Sync),
 ) -> Result<Comparison> {
     let pairs = exact_pairs(robot, geometry, model)?;
     let chain = &robot.chain;
     let rng = KeyedRng { seed };
     let n = pairs.len();
     let add_all = |a: Vec<Agreement>, b: Vec<Agreement>| a.iter().zip(&b).map(|(x, y)| x.add(*y)).collect::<Vec<_>>();
-    // Entry 0: whole configurations; entry 1 + p: pair p.
+    // Entry 0: whole configurations; entry 1 + p: pair p; entry 1 + n: the hull test.
     let counts = (0..configs)
         .into_par_iter()
         .fold(
-            || (vec![Agreement::default(); n + 1], vec![Iso::IDENTITY; chain.links.len()]),
+            || (vec![Agreement::default(); n + 2], vec![Iso::IDENTITY; chain.links.len()]),
             |(mut acc, mut frames), i| {
                 let q = draw_joints(chain, &rng, i);
                 link_frames(chain, &q[..chain.dof()], &mut frames);
-                let (mut any_exact, mut any_spheres) = (false, false);
+                let (mut any_exact, mut any_spheres, mut any_hull) = (false, false, false);
                 for (p, &[a, b]) in pairs.iter().enumerate() {
-                    let exact = links_intersect(&geometry.links[a as usize], &geometry.links[b as usize], &frames);
+                    let (la, lb) = (&geometry.links[a as usize], &geometry.links[b as usize]);
+                    let exact = links_intersect(la, lb, &frames, Shapes::Mesh);
                     let spheres = model.spheres.pair_distance_at(p, &frames) < 0.0;
                     acc[1 + p] = acc[1 + p].add(Agreement::of(exact, spheres));
                     any_exact |= exact;
                     any_spheres |= spheres;
+                    any_hull |= links_intersect(la, lb, &frames, Shapes::Hull);
                 }
                 acc[0] = acc[0].add(Agreement::of(any_exact, any_spheres));
+                acc[1 + n] = acc[1 + n].add(Agreement::of(any_exact, any_hull));
+                if i % 1000 == 999 {
+                    progress(1000);
+                }
                 (acc, frames)
             },
         )
         .map(|(a, _)| a)
-        .reduce(|| vec![Agreement::default(); n + 1], add_all);
+        .reduce(|| vec![Agreement::default(); n + 2], add_all);
     Ok(Comparison {
         total: counts[0],
-        pairs: model.tested_pairs(robot).into_iter().zip(counts[1..].to_vec()).collect(),
+        pairs: model.tested_pairs(robot).into_iter().zip(counts[1..=n].to_vec()).collect(),
+        hull: counts[1 + n],
     })
 }

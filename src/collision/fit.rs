@@ -2,9 +2,10 @@
 //! voxel centres inside it as candidate centres, give each the radius of its inscribed sphere
 //! plus a margin, then pick candidates greedily until the spheres cover the sampled surface.
 //!
-//! A sphere of radius `depth + margin` around an inside point reaches at most `margin` beyond
-//! the convex part that holds it; a surface sample counts as covered within `tolerance` of a
-//! sphere. The model thus raises false alarms only for gaps below about twice the margin and
+//! "Inside" is inside the exact shape — a mesh's own triangles, not its convex hull — so the
+//! spheres follow a concave link into its recesses. A sphere of radius `depth + margin` around
+//! an inside point reaches at most `margin` beyond the part that holds it; a surface sample
+//! counts as covered within `tolerance` of a sphere. The model thus raises false alarms only for gaps below about twice the margin and
 //! misses only contacts shallower than about the tolerance.
 
 use glam::Vec3;
@@ -22,7 +23,7 @@ pub struct FitOptions {
     /// A surface sample counts as covered when it lies within this distance (m) of a sphere:
     /// contacts shallower than this may be missed.
     pub tolerance: f32,
-    /// Voxel edge (m); coarsened for large links so a link has at most 32 voxels per axis.
+    /// Voxel edge (m); coarsened for large links so a link has at most 128 voxels per axis.
     pub voxel: f32,
     /// At most this many spheres per link.
     pub max_spheres: usize,
@@ -34,7 +35,14 @@ pub struct FitOptions {
 
 impl Default for FitOptions {
     fn default() -> Self {
-        FitOptions { margin: 0.01, tolerance: 0.0, voxel: 0.01, max_spheres: 24, coverage: 1.0, surface_samples: 3000 }
+        FitOptions {
+            margin: 0.006,
+            tolerance: 0.002,
+            voxel: 0.005,
+            max_spheres: 32,
+            coverage: 1.0,
+            surface_samples: 3000,
+        }
     }
 }
 
@@ -47,15 +55,18 @@ pub struct FitQuality {
     pub worst_gap: f32,
 }
 
-/// Points on the link's surface: every triangle vertex, then area-weighted random points.
+/// Points on the link's surface: its triangles' vertices (every one, or an even selection of
+/// `count / 2` of them for finer meshes), then area-weighted random points up to `count`.
 fn surface_points(link: &LinkShapes, count: usize) -> Vec<Vec3> {
     let mut tris = Vec::new();
-    let mut pts = Vec::new();
+    let mut vertices = Vec::new();
     for p in &link.parts {
         let (v, idx) = &p.surface;
-        pts.extend_from_slice(v);
+        vertices.extend_from_slice(v);
         tris.extend(idx.iter().map(|t| [v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]]));
     }
+    let step = vertices.len().div_ceil((count / 2).max(1)).max(1);
+    let mut pts: Vec<Vec3> = vertices.into_iter().step_by(step).collect();
     let mut cum = Vec::with_capacity(tris.len());
     let mut total = 0.0f32;
     for [a, b, c] in &tris {
@@ -65,7 +76,7 @@ fn surface_points(link: &LinkShapes, count: usize) -> Vec<Vec3> {
     if total <= 0.0 {
         return pts;
     }
-    for i in 0..count.saturating_sub(pts.len().min(count / 2)) as u32 {
+    for i in 0..count.saturating_sub(pts.len()) as u32 {
         let w = pcg4d(link.link, i, 0x5eed, 0);
         let t = cum.partition_point(|&c| c < unit_f32(w[0]) * total).min(tris.len() - 1);
         let (mut u, mut v) = (unit_f32(w[1]), unit_f32(w[2]));
@@ -78,39 +89,55 @@ fn surface_points(link: &LinkShapes, count: usize) -> Vec<Vec3> {
     pts
 }
 
-/// Inside voxel centres and their inscribed radii (depth inside the deepest part holding them).
-fn candidates(link: &LinkShapes, voxel: f32) -> Vec<(Vec3, f32)> {
-    let all = link.parts.iter().flat_map(|p| p.surface.0.iter().copied());
-    let (lo, hi) = all.fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(p), hi.max(p)));
+/// The voxel grid of a link is coarsened to at most this many voxels along its longest side.
+const MAX_VOXELS_PER_AXIS: f32 = 128.0;
+
+/// The depth of `c` inside the deepest part of `link` holding it (0 outside every part).
+fn depth(link: &LinkShapes, c: Vec3) -> f32 {
+    link.parts
+        .iter()
+        .filter(|p| p.shape.contains_point(&p.pose, c))
+        .map(|p| p.shape.project_point(&p.pose, c, false).point.distance(c))
+        .fold(0.0f32, f32::max)
+}
+
+/// The bounding box of `points`.
+fn bounds(points: impl Iterator<Item = Vec3>) -> (Vec3, Vec3) {
+    points.fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(p), hi.max(p)))
+}
+
+/// Centres of the voxels of edge about `h` (at most `per_axis` per axis) over the box `lo..hi`
+/// that lie inside the link, with their depths.
+fn inside_voxels(link: &LinkShapes, (lo, hi): (Vec3, Vec3), h: f32, per_axis: f32) -> Vec<(Vec3, f32)> {
     let extent = hi - lo;
-    let h = voxel.max(extent.max_element() / 32.0);
+    let h = h.max(extent.max_element() / per_axis);
     let n = (extent / h).ceil().as_uvec3().max(glam::UVec3::ONE);
     let mut out = Vec::new();
     for i in 0..n.x {
         for j in 0..n.y {
             for k in 0..n.z {
                 let c = lo + (Vec3::new(i as f32, j as f32, k as f32) + 0.5) * (extent / n.as_vec3());
-                let depth = link
-                    .parts
-                    .iter()
-                    .filter_map(|p| {
-                        let proj = p.shape.project_point(&p.pose, c, false);
-                        proj.is_inside.then(|| proj.point.distance(c))
-                    })
-                    .fold(0.0f32, f32::max);
-                if depth > 0.0 {
-                    out.push((c, depth));
+                let d = depth(link, c);
+                if d > 0.0 {
+                    out.push((c, d));
                 }
             }
         }
     }
-    // A part thinner than a voxel gets its centre (its parts' vertex mean) as the one candidate.
+    out
+}
+
+/// Inside voxel centres and their inscribed radii (depth inside the deepest part holding them).
+/// A part no voxel centre falls inside (thinner than a voxel) is voxelized again on its own, 8
+/// voxels along its longest side.
+fn candidates(link: &LinkShapes, voxel: f32) -> Vec<(Vec3, f32)> {
+    let all = link.parts.iter().flat_map(|p| p.surface.0.iter().copied());
+    let mut out = inside_voxels(link, bounds(all), voxel, MAX_VOXELS_PER_AXIS);
     for p in &link.parts {
-        let v = &p.surface.0;
-        let c = v.iter().copied().sum::<Vec3>() / v.len().max(1) as f32;
-        let proj = p.shape.project_point(&p.pose, c, false);
-        if proj.is_inside {
-            out.push((c, proj.point.distance(c)));
+        let (lo, hi) = bounds(p.surface.0.iter().copied());
+        let holds = |c: Vec3| c.cmpge(lo).all() && c.cmple(hi).all() && p.shape.contains_point(&p.pose, c);
+        if !out.iter().any(|&(c, _)| holds(c)) {
+            out.extend(inside_voxels(link, (lo, hi), 0.0, 8.0));
         }
     }
     out

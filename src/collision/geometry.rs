@@ -1,24 +1,33 @@
 //! Exact per-link collision shapes, built with parry3d from a robot's `<collision>` elements:
-//! boxes, cylinders, capsules and spheres as parry primitives, meshes (STL, COLLADA, OBJ, read
-//! with `mesh-loader`) as the convex hulls of their scaled vertices. Each part also keeps its
-//! surface as a triangle mesh in the link frame, which the sphere fit samples.
+//! boxes, cylinders, capsules and spheres as parry primitives, meshes (STL, COLLADA, OBJ) as
+//! their own triangles ([`super::mesh`]), with the convex hull of each mesh kept beside it for
+//! comparison. Each part also keeps its surface as a triangle mesh in the link frame, which the
+//! sphere fit samples.
 
 use std::path::Path;
 
 use glam::{DAffine3, Quat, Vec3};
 use parry3d::math::Pose;
-use parry3d::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, SharedShape};
+use parry3d::shape::{Ball, Capsule, Cuboid, Cylinder, SharedShape, TriMesh, TriMeshFlags};
+
+use super::mesh::{LinkMesh, MeshProblem};
 
 use crate::error::{Error, Result};
 use crate::robot::{CollisionElement, CollisionGeometry, Robot};
 
-/// One convex part of a link's geometry.
+/// One part of a link's geometry: a primitive or a mesh.
 #[derive(Clone)]
 pub struct Part {
     /// The part's frame in the link frame.
     pub pose: Pose,
-    /// The shape in its own frame.
+    /// The exact shape in its own frame: the primitive, or the mesh's triangles.
     pub shape: SharedShape,
+    /// The convex hull of the shape (the primitive itself when it is one; for a mesh, the
+    /// hull's triangles, closed).
+    pub hull: SharedShape,
+    /// Whether points can be classified inside or outside the shape: primitives, and meshes
+    /// whose surface is closed.
+    pub solid: bool,
     /// Surface triangles in the link frame: vertices and index triples.
     pub surface: (Vec<Vec3>, Vec<[u32; 3]>),
     /// What the part came from ("box", "mesh meshes/link1.stl"), for messages and figures.
@@ -32,7 +41,7 @@ pub struct LinkShapes {
     pub link: u32,
     /// The link's name.
     pub name: String,
-    /// Its convex parts.
+    /// Its parts.
     pub parts: Vec<Part>,
 }
 
@@ -88,18 +97,21 @@ fn positive(urdf: &Path, el: &CollisionElement, what: &str, values: &[f64]) -> R
 
 fn build_part(urdf: &Path, el: &CollisionElement) -> Result<Part> {
     let origin = to_pose(&el.origin);
-    let (pose, shape, (verts, tris), source) = match &el.geometry {
+    let primitive = |pose: Pose, shape: SharedShape, surface: (Vec<Vec3>, Vec<[u32; 3]>), source: &str| {
+        (pose, shape.clone(), shape, true, surface, source.to_owned())
+    };
+    let (pose, shape, hull, solid, (verts, tris), source) = match &el.geometry {
         CollisionGeometry::Box { size } => {
             positive(urdf, el, "box size", size)?;
             let c = Cuboid::new(Vec3::from_array(size.map(|v| v as f32 / 2.0)));
-            (origin, SharedShape::new(c), c.to_trimesh(), "box".to_owned())
+            primitive(origin, SharedShape::new(c), c.to_trimesh(), "box")
         }
         CollisionGeometry::Cylinder { radius, length } => {
             positive(urdf, el, "cylinder radius and length", &[*radius, *length])?;
             // parry's cylinder runs along y; the URDF's along z.
             let pose = origin * Pose::from_rotation(Quat::from_rotation_x(std::f32::consts::FRAC_PI_2));
             let c = Cylinder::new(*length as f32 / 2.0, *radius as f32);
-            (pose, SharedShape::new(c), c.to_trimesh(32), "cylinder".to_owned())
+            primitive(pose, SharedShape::new(c), c.to_trimesh(32), "cylinder")
         }
         CollisionGeometry::Capsule { radius, length } => {
             positive(urdf, el, "capsule radius", &[*radius])?;
@@ -107,71 +119,57 @@ fn build_part(urdf: &Path, el: &CollisionElement) -> Result<Part> {
                 return Err(bad(urdf, el, format!("capsule length {length}: must be a finite number >= 0")));
             }
             let c = Capsule::new_z(*length as f32 / 2.0, *radius as f32);
-            (origin, SharedShape::new(c), c.to_trimesh(24, 12), "capsule".to_owned())
+            primitive(origin, SharedShape::new(c), c.to_trimesh(24, 12), "capsule")
         }
         CollisionGeometry::Sphere { radius } => {
             positive(urdf, el, "sphere radius", &[*radius])?;
             let b = Ball::new(*radius as f32);
-            (origin, SharedShape::new(b), b.to_trimesh(24, 12), "sphere".to_owned())
+            primitive(origin, SharedShape::new(b), b.to_trimesh(24, 12), "sphere")
         }
         CollisionGeometry::Mesh { filename, file, scale } => {
             positive(urdf, el, &format!("mesh '{filename}' scale"), scale)?;
-            let hull = mesh_hull(urdf, el, filename, file, scale)?;
-            let surface = hull.to_trimesh();
-            (origin, SharedShape::new(hull), surface, format!("mesh {filename}"))
+            let (mesh, hull) = mesh_shapes(urdf, el, filename, file, scale)?;
+            let solid = mesh.closed;
+            let surface = (mesh.vertices.clone(), mesh.triangles.clone());
+            let what = format!("mesh '{filename}' ({})", file.display());
+            let (shape, hull) = (trimesh(urdf, el, &what, mesh)?, trimesh(urdf, el, &what, hull)?);
+            (origin, shape, hull, solid, surface, format!("mesh {filename}"))
         }
     };
     let verts = verts.into_iter().map(|v| pose.transform_point(v)).collect();
-    Ok(Part { pose, shape, surface: (verts, tris), source })
+    Ok(Part { pose, shape, hull, solid, surface: (verts, tris), source })
 }
 
-/// The convex hull of a mesh file's vertices, scaled.
-fn mesh_hull(
+/// A mesh file's triangles, scaled, and their convex hull.
+fn mesh_shapes(
     urdf: &Path,
     el: &CollisionElement,
     filename: &str,
     file: &Path,
     scale: &[f64; 3],
-) -> Result<ConvexPolyhedron> {
-    let scene = mesh_loader::Loader::default().load(file).map_err(|e| {
-        bad(
-            urdf,
-            el,
-            format!(
-                "mesh '{filename}' ({}) cannot be read: {e}; readable formats are STL, COLLADA (.dae) and OBJ",
-                file.display()
-            ),
-        )
-    })?;
+) -> Result<(LinkMesh, LinkMesh)> {
+    let named = |what: String| bad(urdf, el, format!("mesh '{filename}' ({}) {what}", file.display()));
     let s = Vec3::new(scale[0] as f32, scale[1] as f32, scale[2] as f32);
-    let points: Vec<Vec3> =
-        scene.meshes.iter().flat_map(|m| m.vertices.iter()).map(|v| Vec3::from_array(*v) * s).collect();
-    if points.is_empty() {
-        return Err(bad(urdf, el, format!("mesh '{filename}' ({}) has no vertices", file.display())));
-    }
-    if points.iter().any(|p| !p.is_finite()) {
-        return Err(bad(urdf, el, format!("mesh '{filename}' ({}) has non-finite vertices", file.display())));
-    }
-    let flat = || {
-        bad(
-            urdf,
-            el,
-            format!(
-                "mesh '{filename}' ({}) is flat or degenerate: its {} vertices enclose no volume",
-                file.display(),
-                points.len()
-            ),
-        )
-    };
-    let hull = ConvexPolyhedron::from_convex_hull(&points).ok_or_else(flat)?;
-    if hull_volume(&hull) <= 1e-12 {
+    let mesh = LinkMesh::load(file, s).map_err(|p| match p {
+        MeshProblem::Unreadable(e) => {
+            named(format!("cannot be read: {e}; readable formats are STL, COLLADA (.dae) and OBJ"))
+        }
+        MeshProblem::Empty => named("has no vertices".into()),
+        MeshProblem::NonFinite => named("has non-finite vertices".into()),
+        MeshProblem::Flat => named("is flat or degenerate: it has no triangle of non-zero area".into()),
+    })?;
+    let flat = || named(format!("is flat or degenerate: its {} vertices enclose no volume", mesh.vertices.len()));
+    let (hv, ht) = parry3d::transformation::convex_hull(&mesh.vertices);
+    let hull = LinkMesh::from_triangles(hv, ht).map_err(|_| flat())?;
+    if !hull.closed || hull.volume <= 1e-12 {
         return Err(flat());
     }
-    Ok(hull)
+    Ok((mesh, hull))
 }
 
-/// Volume of a convex hull (divergence theorem over its triangles).
-fn hull_volume(hull: &ConvexPolyhedron) -> f32 {
-    let (v, idx) = hull.to_trimesh();
-    idx.iter().map(|t| v[t[0] as usize].dot(v[t[1] as usize].cross(v[t[2] as usize]))).sum::<f32>().abs() / 6.0
+/// A parry triangle mesh with pseudo-normals, for inside/outside tests.
+fn trimesh(urdf: &Path, el: &CollisionElement, what: &str, m: LinkMesh) -> Result<SharedShape> {
+    TriMesh::with_flags(m.vertices, m.triangles, TriMeshFlags::ORIENTED)
+        .map(SharedShape::new)
+        .map_err(|e| bad(urdf, el, format!("{what}: {e}")))
 }

@@ -1,11 +1,12 @@
 //! The allowed-collision matrix: the link pairs the self-collision test skips, found the way the
 //! MoveIt setup assistant finds them — adjacent links, then, over many uniformly drawn
-//! configurations, pairs that never touch and pairs that (almost) always touch.
+//! configurations, pairs that never touch and pairs that (almost) always touch by the exact
+//! mesh test.
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::exact::links_intersect;
+use super::exact::{links_intersect, Shapes};
 use super::geometry::RobotGeometry;
 use crate::kinematics::link_frames;
 use crate::math::Iso;
@@ -70,8 +71,14 @@ pub fn all_pairs(geometry: &RobotGeometry) -> Vec<[u32; 2]> {
     (0..n).flat_map(|a| (a + 1..n).map(move |b| [a, b])).collect()
 }
 
-/// Computes the allowed pairs of `geometry` on `chain`.
-pub fn compute(chain: &Chain, geometry: &RobotGeometry, opts: &MatrixOptions) -> Vec<AllowedPair> {
+/// Computes the allowed pairs of `geometry` on `chain`, calling `progress` with the number of
+/// configurations done now and then.
+pub fn compute(
+    chain: &Chain,
+    geometry: &RobotGeometry,
+    opts: &MatrixOptions,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Vec<AllowedPair> {
     let name = |i: u32| geometry.links[i as usize].name.clone();
     let mut allowed = Vec::new();
     let mut sampled = Vec::new();
@@ -91,7 +98,11 @@ pub fn compute(chain: &Chain, geometry: &RobotGeometry, opts: &MatrixOptions) ->
                 let q = draw_joints(chain, &rng, i);
                 link_frames(chain, &q[..chain.dof()], &mut frames);
                 for (c, &[a, b]) in counts.iter_mut().zip(&sampled) {
-                    *c += links_intersect(&geometry.links[a as usize], &geometry.links[b as usize], &frames) as u32;
+                    let (la, lb) = (&geometry.links[a as usize], &geometry.links[b as usize]);
+                    *c += links_intersect(la, lb, &frames, Shapes::Mesh) as u32;
+                }
+                if i % 1000 == 999 {
+                    progress(1000);
                 }
                 (counts, frames)
             },

@@ -8,10 +8,12 @@ pub mod exact;
 pub mod fit;
 pub mod geometry;
 pub mod matrix;
+pub mod mesh;
 pub mod model;
 pub mod model_file;
 pub mod plot;
 pub mod spheres;
+pub mod triangle;
 
 pub use geometry::RobotGeometry;
 pub use model::CollisionModel;

@@ -12,6 +12,7 @@ use super::model_file::ModelFile;
 use super::spheres::{Sphere, SphereModel, MAX_LINKS, MAX_SPHERES};
 use crate::error::{Error, Result};
 use crate::io::atomic::write_atomic;
+use crate::io::task_bar::task_bar;
 use crate::rng::fnv1a64;
 use crate::robot::Robot;
 
@@ -119,7 +120,7 @@ impl CollisionModel {
 
 /// Hash of the chain's links and every collision element, mesh bytes included.
 fn geometry_key(robot: &Robot, fit: &FitOptions, matrix: &MatrixOptions) -> Result<u64> {
-    let mut b = format!("reachrl-collision-1 {:?} {:?} {:?}", robot.chain, robot.collision, (fit, matrix)).into_bytes();
+    let mut b = format!("reachrl-collision-2 {:?} {:?} {:?}", robot.chain, robot.collision, (fit, matrix)).into_bytes();
     for (_, file) in robot.collision_meshes() {
         b.extend(std::fs::read(file).map_err(|e| Error::reading(file, e))?);
     }
@@ -143,8 +144,12 @@ fn fitted_and_cached(robot: &Robot, cache_dir: &Path) -> Result<(PathBuf, ModelF
             message: "no link of the chain has <collision> geometry, which self-collision checks need; add <collision> elements or name a model in [collision] model".to_owned(),
         });
     }
-    eprintln!("fitting the collision model of '{}' (cached in {})", robot.chain.name, path.display());
-    let file = ModelFile::fit(&robot.chain, &geometry, &robot.urdf_path.display().to_string(), &fit, &matrix);
+    let started = std::time::Instant::now();
+    let bar =
+        task_bar(&format!("fitting the collision model of '{}' (cached in {})", robot.chain.name, path.display()), 1);
+    let file = ModelFile::fit(&robot.chain, &geometry, &robot.urdf_path.display().to_string(), &fit, &matrix, &bar);
+    bar.finish_and_clear();
+    eprintln!("fitted the collision model of '{}' in {:.1} s", robot.chain.name, started.elapsed().as_secs_f64());
     write_atomic(&path, file.to_toml().as_bytes())?;
     Ok((path, file))
 }

@@ -4,6 +4,7 @@
 
 use std::path::Path;
 
+use indicatif::ProgressBar;
 use serde::{Deserialize, Serialize};
 
 use super::fit::{fit_link, FitOptions, FitQuality};
@@ -44,31 +45,30 @@ pub struct ModelFile {
 }
 
 impl ModelFile {
-    /// Fits spheres to every link of `geometry` and computes the allowed-collision matrix.
+    /// Fits spheres to every link of `geometry` and computes the allowed-collision matrix,
+    /// advancing `bar` by one per link fitted and one per 1000 matrix configurations (its
+    /// length is set here).
     pub fn fit(
         chain: &Chain,
         geometry: &RobotGeometry,
         source: &str,
         fit: &FitOptions,
         matrix: &MatrixOptions,
+        bar: &ProgressBar,
     ) -> ModelFile {
         use rayon::prelude::*;
+        bar.set_length(geometry.links.len() as u64 + u64::from(matrix.samples / 1000));
         let links = geometry
             .links
             .par_iter()
             .map(|l| {
                 let (spheres, quality) = fit_link(l, fit);
+                bar.inc(1);
                 LinkSpheres { link: l.name.clone(), spheres, quality }
             })
             .collect();
-        ModelFile {
-            robot: chain.name.clone(),
-            geometry: source.to_owned(),
-            fit: *fit,
-            matrix: *matrix,
-            links,
-            allowed: compute(chain, geometry, matrix),
-        }
+        let allowed = compute(chain, geometry, matrix, &|n| bar.inc(n / 1000));
+        ModelFile { robot: chain.name.clone(), geometry: source.to_owned(), fit: *fit, matrix: *matrix, links, allowed }
     }
 
     /// Parses a model file; `path` names it in errors.

@@ -1,8 +1,10 @@
 //! The sphere model and its test: spheres fixed to link frames, grouped by link, each group
-//! bounded by one sphere; the model lists the link pairs to test. A test first compares the
-//! bounding spheres of a pair and expands it to its sphere pairs only when they are close, so a
-//! stretched arm costs one comparison per pair. A configuration collides when any sphere pair of
-//! a tested link pair overlaps.
+//! bounded by one sphere and split into chunks of at most [`CHUNK`] neighbouring spheres, each
+//! bounded too; the model lists the link pairs to test. A test first compares the bounding
+//! spheres of a pair, then the chunks' bounds, and expands to sphere pairs only where two
+//! chunks are close, so a stretched arm costs one comparison per pair and a near one a few
+//! chunk pairs. A configuration collides when any sphere pair of a tested link pair overlaps.
+//! (The WGSL twin walks groups and spheres only; the chunks skip work, never change a result.)
 
 use crate::kinematics::link_frames;
 use crate::math::{Iso, Real, Vec3};
@@ -30,15 +32,86 @@ pub struct SphereGroup {
     pub bound: Sphere,
 }
 
+/// Neighbouring spheres of one group, laid out by coordinate so that one sphere is tested
+/// against all of them in a vectorisable loop, and the sphere bounding them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SphereChunk {
+    /// Centre coordinates x, y, z and radii (link frame); entries past `count` have a NaN
+    /// radius, which no test passes.
+    pub lanes: [[Real; CHUNK]; 4],
+    /// Number of spheres (at most [`CHUNK`]).
+    pub count: u32,
+    /// The bounding sphere (link frame).
+    pub bound: Sphere,
+}
+
+impl SphereChunk {
+    fn new(spheres: &[Sphere]) -> Self {
+        let mut lanes = [[0.0; CHUNK]; 4];
+        lanes[3] = [Real::NAN; CHUNK];
+        for (i, s) in spheres.iter().enumerate() {
+            for k in 0..3 {
+                lanes[k][i] = s.center[k];
+            }
+            lanes[3][i] = s.radius;
+        }
+        SphereChunk { lanes, count: spheres.len() as u32, bound: bounding_sphere(spheres) }
+    }
+
+    /// The chunk's centres in the frame `f` (radii kept).
+    #[inline(always)]
+    fn placed(&self, f: &Iso) -> [[Real; CHUNK]; 4] {
+        let (m, t) = (f.matrix3, f.translation);
+        let [x, y, z, r] = &self.lanes;
+        let mut out = [[0.0; CHUNK]; 4];
+        for i in 0..CHUNK {
+            out[0][i] = m.x_axis.x * x[i] + m.y_axis.x * y[i] + m.z_axis.x * z[i] + t.x;
+            out[1][i] = m.x_axis.y * x[i] + m.y_axis.y * y[i] + m.z_axis.y * z[i] + t.y;
+            out[2][i] = m.x_axis.z * x[i] + m.y_axis.z * y[i] + m.z_axis.z * z[i] + t.z;
+        }
+        out[3] = *r;
+        out
+    }
+}
+
+/// Spheres per chunk at most.
+pub const CHUNK: usize = 8;
+
+/// Chunks a model may hold (median cuts leave at most a few partly filled chunks per group).
+pub const MAX_CHUNKS: usize = 512;
+
 /// Spheres by link and the link pairs to test.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SphereModel {
-    /// All spheres, group after group.
+    /// All spheres, group after group, each group chunk after chunk.
     pub spheres: Vec<Sphere>,
     /// One group per link that has spheres, in `chain.links` order.
     pub groups: Vec<SphereGroup>,
+    /// All chunks, group after group.
+    pub chunks: Vec<SphereChunk>,
+    /// Group g's chunks are `chunks[group_chunks[g][0]..group_chunks[g][1]]`.
+    pub group_chunks: Vec<[u32; 2]>,
     /// Pairs of group indices to test.
     pub pairs: Vec<[u32; 2]>,
+}
+
+/// Orders `spheres` so that each run of at most [`CHUNK`] is compact: halves them at the median
+/// of their centres along the axis of widest spread, recursively. Returns the run lengths.
+fn chunk_order(spheres: &mut [Sphere]) -> Vec<u32> {
+    if spheres.len() <= CHUNK {
+        return vec![spheres.len() as u32];
+    }
+    let (lo, hi) = spheres.iter().fold((Vec3::splat(Real::MAX), Vec3::splat(Real::MIN)), |(lo, hi), s| {
+        (lo.min(Vec3::from_array(s.center)), hi.max(Vec3::from_array(s.center)))
+    });
+    let axis = (hi - lo).max_position();
+    spheres.sort_by(|a, b| a.center[axis].total_cmp(&b.center[axis]));
+    // Halves of whole chunks where possible, so few chunks are partly filled.
+    let half = spheres.len().div_ceil(2).div_ceil(CHUNK) * CHUNK;
+    let (left, right) = spheres.split_at_mut(half.min(spheres.len() - 1));
+    let mut runs = chunk_order(left);
+    runs.extend(chunk_order(right));
+    runs
 }
 
 /// Whether two spheres whose centres are `d2` apart squared and whose radii sum to `r` have a
@@ -70,15 +143,19 @@ impl SphereModel {
         assert!(links.iter().map(|(_, s)| s.len()).sum::<usize>() <= MAX_SPHERES, "at most {MAX_SPHERES} spheres");
         links.sort_by_key(|(l, _)| *l);
         let mut m = SphereModel::default();
-        for (link, s) in links {
-            m.groups.push(SphereGroup {
-                link,
-                first: m.spheres.len() as u32,
-                count: s.len() as u32,
-                bound: bounding_sphere(&s),
-            });
+        for (link, mut s) in links {
+            let first = m.spheres.len() as u32;
+            m.groups.push(SphereGroup { link, first, count: s.len() as u32, bound: bounding_sphere(&s) });
+            let c0 = m.chunks.len() as u32;
+            let mut at = 0;
+            for n in chunk_order(&mut s) {
+                m.chunks.push(SphereChunk::new(&s[at..at + n as usize]));
+                at += n as usize;
+            }
+            m.group_chunks.push([c0, m.chunks.len() as u32]);
             m.spheres.extend(s);
         }
+        assert!(m.chunks.len() <= MAX_CHUNKS, "at most {MAX_CHUNKS} chunks");
         let group = |l: u32| m.groups.iter().position(|g| g.link == l).map(|g| g as u32);
         let mut pairs: Vec<[u32; 2]> = link_pairs
             .iter()
@@ -97,10 +174,19 @@ impl SphereModel {
     /// the best so far (which starts at `below`); returns `below` when nothing is below it. With
     /// `first_only`, returns −∞ as soon as one pair is below `below`.
     fn scan(&self, pairs: &[[u32; 2]], frames: &[Iso], below: Real, first_only: bool) -> Real {
-        // World-frame sphere centres, transformed once per group when a pair first needs them.
-        let mut centres = [std::mem::MaybeUninit::<Vec3>::uninit(); MAX_SPHERES];
+        // World-frame bounds and chunks, placed when a test first needs them.
         let mut bounds = [std::mem::MaybeUninit::<Vec3>::uninit(); MAX_LINKS];
-        let (mut have_bound, mut have_centres) = (0u64, 0u64);
+        let mut chunk_bounds = [std::mem::MaybeUninit::<Vec3>::uninit(); MAX_CHUNKS];
+        let mut placed = [std::mem::MaybeUninit::<[[Real; CHUNK]; 4]>::uninit(); MAX_CHUNKS];
+        let mut have_bound = 0u64;
+        let mut have_chunk_bound = [0u64; MAX_CHUNKS / 64];
+        let mut have_placed = [0u64; MAX_CHUNKS / 64];
+        let fresh = |bits: &mut [u64], i: u32| {
+            let (w, b) = (i as usize / 64, 1u64 << (i % 64));
+            let new = bits[w] & b == 0;
+            bits[w] |= b;
+            new
+        };
         let mut best = below;
         for &[a, b] in pairs {
             let (ga, gb) = (&self.groups[a as usize], &self.groups[b as usize]);
@@ -116,32 +202,72 @@ impl SphereModel {
             if !closer_than(ba.distance_squared(bb), ga.bound.radius + gb.bound.radius, best) {
                 continue;
             }
-            for (g, i) in [(ga, a), (gb, b)] {
-                if have_centres & (1 << i) == 0 {
-                    have_centres |= 1 << i;
-                    let f = &frames[g.link as usize];
-                    for k in g.first..g.first + g.count {
-                        let c = Vec3::from_array(self.spheres[k as usize].center);
-                        centres[k as usize].write(f.transform_point3a(c));
+            let (fa, fb) = (&frames[ga.link as usize], &frames[gb.link as usize]);
+            let (ca, cb) = (self.group_chunks[a as usize], self.group_chunks[b as usize]);
+            for (range, f) in [(ca, fa), (cb, fb)] {
+                for k in range[0]..range[1] {
+                    if fresh(&mut have_chunk_bound, k) {
+                        let c = Vec3::from_array(self.chunks[k as usize].bound.center);
+                        chunk_bounds[k as usize].write(f.transform_point3a(c));
                     }
                 }
             }
-            for ka in ga.first..ga.first + ga.count {
-                let ra = self.spheres[ka as usize].radius;
-                // SAFETY: the centres of both groups were written above.
-                let ca = unsafe { centres[ka as usize].assume_init() };
-                if !closer_than(ca.distance_squared(bb), ra + gb.bound.radius, best) {
+            // The chunks of b within reach of a's bound.
+            let mut near_b = [0u32; MAX_CHUNKS];
+            let mut n_near = 0;
+            for kb in cb[0]..cb[1] {
+                // SAFETY: every chunk bound of both groups was written above.
+                let pb = unsafe { chunk_bounds[kb as usize].assume_init() };
+                if closer_than(pb.distance_squared(ba), self.chunks[kb as usize].bound.radius + ga.bound.radius, best) {
+                    near_b[n_near] = kb;
+                    n_near += 1;
+                }
+            }
+            for ka in ca[0]..ca[1] {
+                let chunk_a = &self.chunks[ka as usize];
+                let pa = unsafe { chunk_bounds[ka as usize].assume_init() };
+                if !closer_than(pa.distance_squared(bb), chunk_a.bound.radius + gb.bound.radius, best) {
                     continue;
                 }
-                for kb in gb.first..gb.first + gb.count {
-                    let cb = unsafe { centres[kb as usize].assume_init() };
-                    let (d2, r) = (ca.distance_squared(cb), ra + self.spheres[kb as usize].radius);
-                    if closer_than(d2, r, best) {
+                for &kb in &near_b[..n_near] {
+                    let chunk_b = &self.chunks[kb as usize];
+                    let pb = unsafe { chunk_bounds[kb as usize].assume_init() };
+                    if !closer_than(pa.distance_squared(pb), chunk_a.bound.radius + chunk_b.bound.radius, best) {
+                        continue;
+                    }
+                    for (k, chunk, f) in [(ka, chunk_a, fa), (kb, chunk_b, fb)] {
+                        if fresh(&mut have_placed, k) {
+                            placed[k as usize].write(chunk.placed(f));
+                        }
+                    }
+                    // SAFETY: both chunks were placed above.
+                    let (wa, wb) =
+                        unsafe { (placed[ka as usize].assume_init_ref(), placed[kb as usize].assume_init_ref()) };
+                    for i in 0..chunk_a.count as usize {
+                        let (x, y, z, ra) = (wa[0][i], wa[1][i], wa[2][i], wa[3][i]);
+                        if !closer_than(Vec3::new(x, y, z).distance_squared(pb), ra + chunk_b.bound.radius, best) {
+                            continue;
+                        }
+                        // All of chunk b at once (padding's NaN radius never passes).
+                        let mut near = [false; CHUNK];
+                        for j in 0..CHUNK {
+                            let (dx, dy, dz) = (x - wb[0][j], y - wb[1][j], z - wb[2][j]);
+                            near[j] = closer_than(dx * dx + dy * dy + dz * dz, ra + wb[3][j], best);
+                        }
+                        if !near.contains(&true) {
+                            continue;
+                        }
                         if first_only {
                             // The overlap is decided; its size may round to 0 in √d2 − r.
                             return Real::NEG_INFINITY;
                         }
-                        best = d2.sqrt() - r;
+                        for j in (0..CHUNK).filter(|&j| near[j]) {
+                            let (dx, dy, dz) = (x - wb[0][j], y - wb[1][j], z - wb[2][j]);
+                            let (d2, r) = (dx * dx + dy * dy + dz * dz, ra + wb[3][j]);
+                            if closer_than(d2, r, best) {
+                                best = d2.sqrt() - r;
+                            }
+                        }
                     }
                 }
             }
@@ -234,6 +360,54 @@ mod tests {
         // Without the pair there is nothing to test.
         let none = SphereModel::new(vec![(tool, ball(0.0)), (l1, ball(0.05))], &[]);
         assert!(none.pairs.is_empty() && min_distance(c, &none, &[0.0, 3.1]).is_infinite());
+    }
+
+    /// The pruned scan against every sphere pair of every tested pair, on random models and
+    /// frames: the chunks change the work, not the result.
+    #[test]
+    fn the_pruned_scan_finds_the_brute_force_minimum() {
+        use crate::rng::{pcg4d, unit_f32};
+        let u = |i: u32, k: u32| unit_f32(pcg4d(i, k, 0xc0, 0)[0]);
+        for trial in 0..20u32 {
+            let links: Vec<(u32, Vec<Sphere>)> = (0..3u32)
+                .map(|l| {
+                    let n = 1 + (u(trial * 7 + l, 1) * 40.0) as u32;
+                    let spheres = (0..n)
+                        .map(|k| {
+                            let r = |c: u32| u(trial * 1000 + l * 100 + k, c);
+                            Sphere { center: [0.3 * r(2), 0.1 * r(3), 0.1 * r(4)], radius: 0.005 + 0.03 * r(5) }
+                        })
+                        .collect();
+                    (l, spheres)
+                })
+                .collect();
+            let model = SphereModel::new(links, &[[0, 1], [0, 2], [1, 2]]);
+            assert!(model.chunks.iter().all(|c| (1..=CHUNK as u32).contains(&c.count)));
+            assert_eq!(model.chunks.iter().map(|c| c.count as usize).sum::<usize>(), model.spheres.len());
+            for f in 0..10u32 {
+                let frames: Vec<Iso> = (0..3u32)
+                    .map(|l| {
+                        let r = |c: u32| u(trial * 50 + f * 5 + l, 10 + c);
+                        let rot = glam::Quat::from_euler(glam::EulerRot::XYZ, 6.0 * r(0), 6.0 * r(1), 6.0 * r(2));
+                        Iso::from_rotation_translation(rot, Vec3::new(0.4 * r(3), 0.2 * r(4), 0.2 * r(5)).into())
+                    })
+                    .collect();
+                let mut brute = Real::INFINITY;
+                for &[a, b] in &model.pairs {
+                    let (ga, gb) = (&model.groups[a as usize], &model.groups[b as usize]);
+                    for x in &model.spheres[ga.first as usize..(ga.first + ga.count) as usize] {
+                        for y in &model.spheres[gb.first as usize..(gb.first + gb.count) as usize] {
+                            let cx = frames[ga.link as usize].transform_point3a(Vec3::from_array(x.center));
+                            let cy = frames[gb.link as usize].transform_point3a(Vec3::from_array(y.center));
+                            brute = brute.min(cx.distance(cy) - x.radius - y.radius);
+                        }
+                    }
+                }
+                let got = model.min_distance_at(&frames);
+                assert!((got - brute).abs() < 1e-6, "trial {trial} frame {f}: {got} vs {brute}");
+                assert_eq!(model.collides_at(&frames), brute < 0.0, "trial {trial} frame {f}");
+            }
+        }
     }
 
     #[test]

@@ -18,6 +18,15 @@ where
     exact_array::<D, T, N>(Vec::deserialize(d)?)
 }
 
+/// `#[serde(default, deserialize_with = "exact_optional")]` for an `Option<[T; N]>` field.
+pub fn exact_optional<'de, D, T, const N: usize>(d: D) -> Result<Option<[T; N]>, D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    exact(d).map(Some)
+}
+
 /// `#[serde(deserialize_with = "exact_each")]` for a `Vec<[T; N]>` field.
 pub fn exact_each<'de, D, T, const N: usize>(d: D) -> Result<Vec<[T; N]>, D::Error>
 where

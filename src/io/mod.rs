@@ -1,5 +1,5 @@
 //! File formats and safe writing: atomic replace, safetensors tensors, JSON figures, cache paths,
-//! directory locks, names safe as file names, fixed-length TOML arrays.
+//! directory locks, names safe as file names, fixed-length TOML arrays, and progress bars.
 
 pub mod atomic;
 pub mod cache_dir;
@@ -8,6 +8,7 @@ pub mod json;
 pub mod lock;
 pub mod mcap_json;
 pub mod names;
+pub mod task_bar;
 pub mod tensors;
 
 pub use atomic::write_atomic;

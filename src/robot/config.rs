@@ -1,5 +1,6 @@
 //! The robot config (`robot.toml`) that sits beside a URDF: which links bound the chain, where
 //! off-chain joints are held, where `package://` paths point, and the workspace height range.
+//! Only `urdf`, `base_link` and `ee_link` are required.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -7,14 +8,15 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
-use crate::io::fixed_array::{exact, exact_each};
+use crate::io::fixed_array::{exact_each, exact_optional};
 use crate::io::names::is_plain_file_name;
 
 /// Contents of a `robot.toml`.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RobotConfig {
-    /// Short robot name used in tables and file names.
+    /// Short robot name used in tables and file names (default: the URDF's file stem).
+    #[serde(default)]
     pub name: String,
     /// The URDF file, relative to the config file.
     pub urdf: PathBuf,
@@ -22,9 +24,10 @@ pub struct RobotConfig {
     pub base_link: String,
     /// End-effector link.
     pub ee_link: String,
-    /// Workspace height range [z_min, z_max] in metres (SPEC §3).
-    #[serde(deserialize_with = "exact")]
-    pub workspace_z: [f64; 2],
+    /// Workspace height range [z_min, z_max] of the end effector in metres; without it, no
+    /// height filter beyond the sampled workspace itself.
+    #[serde(default, deserialize_with = "exact_optional")]
+    pub workspace_z: Option<[f64; 2]>,
     /// Values (rad or m) at which joints off the base→end-effector chain are held. Off-chain
     /// joints not listed are held at 0, or at the nearest limit when 0 is outside their limits;
     /// `reachrl robot` prints every held value.
@@ -54,22 +57,29 @@ pub struct CollisionConfig {
 }
 
 impl RobotConfig {
+    /// The end effector's allowed height range (m): the config's, else unbounded.
+    pub fn z_range(&self) -> [f64; 2] {
+        self.workspace_z.unwrap_or([f64::NEG_INFINITY, f64::INFINITY])
+    }
+
     /// Parses and validates a config from TOML text; `path` names it in errors.
     pub fn from_toml(text: &str, path: &Path) -> Result<Self> {
-        let cfg: RobotConfig =
+        let mut cfg: RobotConfig =
             toml::from_str(text).map_err(|e| Error::Config { path: path.to_owned(), message: e.to_string() })?;
+        if cfg.name.is_empty() {
+            cfg.name = cfg.urdf.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        }
         if !is_plain_file_name(&cfg.name) {
             return Err(Error::Config {
                 path: path.to_owned(),
                 message: format!(
-                    "key 'name' = {:?}: the name becomes part of cache file names; use {}",
+                    "key 'name' = {:?} (or the URDF's file stem when 'name' is not given): the name becomes part of cache file names; use {}",
                     cfg.name,
                     crate::io::names::VALID_NAME
                 ),
             });
         }
-        let [lo, hi] = cfg.workspace_z;
-        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+        if let Some([lo, hi]) = cfg.workspace_z.filter(|[lo, hi]| !(lo.is_finite() && hi.is_finite() && lo < hi)) {
             return Err(Error::Config {
                 path: path.to_owned(),
                 message: format!("key 'workspace_z' = [{lo}, {hi}]: must be two finite numbers, min < max"),
@@ -87,17 +97,42 @@ impl RobotConfig {
     }
 
     /// The config a bare URDF gets: base = the URDF root, end-effector = its single leaf link,
-    /// and the workspace z range of SPEC §3 for arms standing on a table.
+    /// no workspace height range.
     pub fn for_bare_urdf(name: String, urdf: PathBuf, base_link: String, ee_link: String) -> Self {
         RobotConfig {
             name,
             urdf,
             base_link,
             ee_link,
-            workspace_z: [-0.1, 0.9],
+            workspace_z: None,
             fixed_joints: BTreeMap::new(),
             package_roots: BTreeMap::new(),
             collision: CollisionConfig::default(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn urdf_base_and_end_effector_are_all_a_config_needs() {
+        let path = Path::new("arm/robot.toml");
+        let cfg =
+            RobotConfig::from_toml("urdf = \"urdf/my_arm.urdf\"\nbase_link = \"b\"\nee_link = \"e\"\n", path).unwrap();
+        assert_eq!(cfg.name, "my_arm", "named after the URDF's file stem");
+        assert_eq!(cfg.workspace_z, None);
+        assert_eq!(cfg.z_range(), [f64::NEG_INFINITY, f64::INFINITY], "no height filter");
+        let with = RobotConfig::from_toml(
+            "name = \"x\"\nurdf = \"a.urdf\"\nbase_link = \"b\"\nee_link = \"e\"\nworkspace_z = [0.0, 0.5]\n",
+            path,
+        )
+        .unwrap();
+        assert_eq!((with.name.as_str(), with.z_range()), ("x", [0.0, 0.5]));
+        for missing in ["base_link = \"b\"\nee_link = \"e\"\n", "urdf = \"a.urdf\"\nee_link = \"e\"\n"] {
+            let e = RobotConfig::from_toml(missing, path).unwrap_err().to_string();
+            assert!(e.contains("robot.toml") && e.contains("missing field"), "{e}");
         }
     }
 }

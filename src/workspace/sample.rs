@@ -32,7 +32,7 @@ pub struct WorkspaceSpec {
 impl WorkspaceSpec {
     /// The spec for `robot`'s height range with `samples` draws from `seed`.
     pub fn for_robot(robot: &crate::robot::RobotConfig, samples: u32, seed: u32) -> Self {
-        let z = robot.workspace_z;
+        let z = robot.z_range();
         WorkspaceSpec { samples, seed, ..Self::new([z[0] as f32, z[1] as f32]) }
     }
 
