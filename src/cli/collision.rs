@@ -38,7 +38,7 @@ enum Command {
     Check(CheckArgs),
     /// Compare the sphere model with the exact test on random configurations.
     Validate(ValidateArgs),
-    /// Draw the spheres over the links (PNG and SVG).
+    /// Draw the spheres over the links (PNG; SVG with --svg).
     Plot(PlotArgs),
 }
 
@@ -150,9 +150,12 @@ struct PlotArgs {
     /// Joint values to draw the robot at (default: the middle of every joint range).
     #[arg(long, allow_hyphen_values = true)]
     q: Option<String>,
-    /// Directory for `<robot>_spheres.png` and `.svg`.
+    /// Directory for `<robot>_spheres.png` (and `.svg`).
     #[arg(long, default_value = "figures")]
     out: PathBuf,
+    /// Also write an SVG (one polygon per mesh triangle: large for fine meshes).
+    #[arg(long)]
+    svg: bool,
 }
 
 /// Runs the subcommand.
@@ -361,7 +364,7 @@ fn plot(a: PlotArgs) -> Result<()> {
     };
     let stem = a.out.join(format!("{}_spheres", c.name));
     let (png, svg) = (stem.with_extension("png"), stem.with_extension("svg"));
-    plot_spheres(&robot, &geometry, &model, &q, &png, &svg)?;
-    println!("wrote {} and {}", png.display(), svg.display());
+    plot_spheres(&robot, &geometry, &model, &q, &png, a.svg.then_some(svg.as_path()))?;
+    println!("wrote {}{}", png.display(), if a.svg { format!(" and {}", svg.display()) } else { String::new() });
     Ok(())
 }

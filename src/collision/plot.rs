@@ -1,6 +1,6 @@
 //! The sphere-model figure: the robot at one configuration in three orthographic views (front
 //! x-z, side y-z, top x-y), the exact collision parts as grey silhouettes and each link's
-//! spheres as coloured circles over them. Written as PNG and SVG.
+//! spheres as coloured circles over them. Written as PNG, and as SVG on request.
 
 use std::path::Path;
 
@@ -88,14 +88,15 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, title: &str, s: &Scene
     root.present().map_err(err)
 }
 
-/// Draws `robot` at `q` with its sphere model to `png` and `svg`.
+/// Draws `robot` at `q` with its sphere model to `png` and, when given, `svg` (one polygon per
+/// mesh triangle: tens of megabytes for fine meshes).
 pub fn plot_spheres(
     robot: &Robot,
     geometry: &RobotGeometry,
     model: &CollisionModel,
     q: &[Real],
     png: &Path,
-    svg: &Path,
+    svg: Option<&Path>,
 ) -> Result<()> {
     crate::report::font::register();
     let s = scene(robot, geometry, model, q);
@@ -107,5 +108,8 @@ pub fn plot_spheres(
     );
     let size = (1500, 560);
     draw_atomic(png, |tmp| draw(BitMapBackend::new(tmp, size).into_drawing_area(), &title, &s))?;
-    draw_atomic(svg, |tmp| draw(SVGBackend::new(tmp, size).into_drawing_area(), &title, &s))
+    match svg {
+        Some(svg) => draw_atomic(svg, |tmp| draw(SVGBackend::new(tmp, size).into_drawing_area(), &title, &s)),
+        None => Ok(()),
+    }
 }
