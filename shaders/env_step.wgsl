@@ -20,6 +20,7 @@ struct Params {
     o_end_obs: u32, u_t: u32, u_clock: u32, u_term: u32,
     u_trunc: u32, u_end_len: u32, n_links: u32, n_pairs: u32,
     c_links: u32, c_spheres: u32, c_groups: u32, c_pairs: u32,
+    base: u32, ns_gain: f32, ns_weighting: f32, ns_handover: f32, // base: 0 dls, 1 joint-limit (Agent 6)
 };
 
 @group(0) @binding(0) var<uniform> p: Params;
@@ -116,6 +117,9 @@ var<private> qd_pinv: array<f32, MAX_DOF>;
 var<private> cmd: array<f32, MAX_DOF>;
 var<private> a: array<f32, 36>;
 var<private> b: array<f32, 6>;
+var<private> inv_w: array<f32, MAX_DOF>;
+var<private> zns: array<f32, MAX_DOF>;
+var<private> qd_limited: array<f32, MAX_DOF>;
 
 fn forward() -> Iso {
     var t = iso_identity();
@@ -193,19 +197,70 @@ fn dls(m: u32, v_lin: vec3<f32>, v_ang: vec3<f32>) {
     for (var c = p.dof; c < MAX_DOF; c++) { qd_pinv[c] = 0.0; }
 }
 
+// kinematics/joint_limits.rs: inverse weights and the null-space velocity, given the plain
+// DLS velocity in qd_pinv.
+fn limit_terms() {
+    for (var i = 0u; i < p.dof; i++) {
+        inv_w[i] = 1.0;
+        zns[i] = 0.0;
+        if (joint_kind(i) == 1u) { continue; }
+        let lo = joint_lower(i);
+        let hi = joint_upper(i);
+        let mid = 0.5 * (lo + hi);
+        let half = 0.5 * (hi - lo);
+        let s = clamp((q[i] - mid) / half, -1.0, 1.0);
+        let slope = 2.0 * abs(s) / max(1.0 - s * s, 1e-3);
+        let w = slope * p.ns_weighting + 1.0;
+        if (0.0 < qd_pinv[i] * s) { inv_w[i] = 1.0 / w; }
+        zns[i] = -(p.ns_gain * s);
+    }
+}
+
+// kinematics/dls.rs dls_weighted: W⁻¹Jᵀ(J W⁻¹ Jᵀ + k²I)⁻¹ (v − J z) + z into qd_limited.
+fn dls_weighted(m: u32, v_lin: vec3<f32>, v_ang: vec3<f32>) {
+    for (var i = 0u; i < 36u; i++) { a[i] = 0.0; }
+    b[0] = v_lin.x; b[1] = v_lin.y; b[2] = v_lin.z;
+    b[3] = v_ang.x; b[4] = v_ang.y; b[5] = v_ang.z;
+    for (var c = 0u; c < p.dof; c++) {
+        for (var i = 0u; i < m; i++) {
+            let wi = column(c, i) * inv_w[c];
+            for (var j = 0u; j <= i; j++) { a[i * 6u + j] += wi * column(c, j); }
+            b[i] -= column(c, i) * zns[c];
+        }
+    }
+    let k2 = p.damping * p.damping;
+    for (var d = 0u; d < m; d++) { a[d * 6u + d] += k2; }
+    cholesky_solve(m);
+    for (var c = 0u; c < p.dof; c++) {
+        var s = 0.0;
+        for (var i = 0u; i < m; i++) { s += column(c, i) * b[i]; }
+        qd_limited[c] = inv_w[c] * s + zns[c];
+    }
+}
+
 struct Measure { dx: vec3<f32>, dq: vec4<f32>, beta: f32 };
 
-// env/measure.rs: FK → Jacobian → DLS at q (fills qd_pinv).
+// env/measure.rs: FK → Jacobian → DLS at q (fills qd_pinv with the base controller's velocity).
 fn measure(tpos: vec3<f32>, tquat: vec4<f32>) -> Measure {
     let ee = forward();
     let ee_quat = quat_from_mat(ee.r);
     let dx = tpos - ee.t;
     let dq = orientation_difference(ee_quat, tquat);
     jacobian(ee.t);
-    if (p.task == 0u) {
-        dls(3u, dx * p.gain, vec3<f32>(0.0));
-    } else {
-        dls(6u, dx * p.gain, rotation_error(ee_quat, tquat) * p.gain);
+    var m = 3u;
+    var w = vec3<f32>(0.0);
+    if (p.task == 1u) {
+        m = 6u;
+        w = rotation_error(ee_quat, tquat) * p.gain;
+    }
+    dls(m, dx * p.gain, w);
+    if (p.base == 1u) {
+        limit_terms();
+        dls_weighted(m, dx * p.gain, w);
+        // Plain DLS within the hand-over distance.
+        if (!(length(dx) < p.ns_handover)) {
+            for (var i = 0u; i < p.dof; i++) { qd_pinv[i] = qd_limited[i]; }
+        }
     }
     return Measure(dx, dq, rotation_angle(dq));
 }

@@ -17,6 +17,7 @@ use reachrl::backend::{CpuBackend, EnvBackend};
 use reachrl::collision::CollisionModel;
 use reachrl::env::integrate::{command, integrate};
 use reachrl::env::observation::MAX_OBS_DIM;
+use reachrl::env::params::{Base, JointLimitParams};
 use reachrl::env::reward::reward;
 use reachrl::env::{measure, Control, EnvParams, ObsLayout, Task};
 use reachrl::math::{Quat, Vec3};
@@ -140,13 +141,17 @@ fn simd_steps_match_the_scalar_kernel() {
     let mut worst = Worst::default();
     for (r, ws) in robots() {
         let dof = r.chain.dof();
-        for task in [Task::Reach, Task::Pose] {
+        // Agent 6's base as well as plain DLS.
+        let bases = [Base::Dls, Base::Nullspace(JointLimitParams::default())];
+        for (task, base) in [Task::Reach, Task::Pose].into_iter().flat_map(|t| bases.map(|b| (t, b))) {
             let mut p = EnvParams::new(task, Control::Hybrid);
             p.episode_len = 20;
+            p.base = base;
             // 37 = 2·16 + 5 = 4·8 + 5: a partial block at either width; 1: a lone environment.
             for n in [37, 1] {
                 for &kernel in &kernels {
-                    let what = format!("{} {task:?} {n} envs {}", r.chain.name, kernel.name());
+                    let base = if base == Base::Dls { "dls" } else { "nullspace" };
+                    let what = format!("{} {task:?} {base} {n} envs {}", r.chain.name, kernel.name());
                     let new = |k| CpuBackend::new(r.chain.clone(), p, ws.clone(), n, 3, 2).with_kernel(k);
                     let (mut scalar, mut simd) = (new(Kernel::Scalar), new(kernel));
                     scalar.reset();

@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use reachrl::backend::gpu::{AdapterChoice, GpuBackend, GpuContext};
 use reachrl::backend::{CpuBackend, EnvBackend};
+use reachrl::env::params::{Base, JointLimitParams};
 use reachrl::env::{Control, EnvParams, Task};
 use reachrl::rng::KeyedRng;
 use reachrl::robot::load_robot;
@@ -34,11 +35,15 @@ fn max_abs(a: &[f32], b: &[f32]) -> f32 {
 #[test]
 fn gpu_rollout_matches_cpu() {
     let Some(ctx) = context() else { return };
-    for (robot, task, control) in [
-        ("panda", Task::Reach, Control::Hybrid),
-        ("panda", Task::Pose, Control::Hybrid),
-        ("jaco7", Task::Pose, Control::Pure),
-        ("ur5", Task::Reach, Control::Pinv),
+    let limits = Base::Nullspace(JointLimitParams::default());
+    for (robot, task, control, base) in [
+        ("panda", Task::Reach, Control::Hybrid, Base::Dls),
+        ("panda", Task::Pose, Control::Hybrid, Base::Dls),
+        ("jaco7", Task::Pose, Control::Pure, Base::Dls),
+        ("ur5", Task::Reach, Control::Pinv, Base::Dls),
+        // Agent 6, and a hybrid agent on its base.
+        ("panda", Task::Reach, Control::Pinv, limits),
+        ("jaco6", Task::Pose, Control::Hybrid, limits),
     ] {
         let r = load_robot(robot).unwrap();
         let z = r.config.z_range();
@@ -47,6 +52,7 @@ fn gpu_rollout_matches_cpu() {
         let ws = Arc::new(Workspace::sample(&r.chain, &spec, None));
         let mut p = EnvParams::new(task, control);
         p.episode_len = 60;
+        p.base = base;
         let n = 64;
         let mut cpu = CpuBackend::new(r.chain.clone(), p, ws.clone(), n, 9, 2);
         let mut gpu = GpuBackend::new(ctx.clone(), &r.chain, p, &ws, None, n, 9);
@@ -74,7 +80,7 @@ fn gpu_rollout_matches_cpu() {
             worst_obs = worst_obs.max(max_abs(&c.obs, &g.obs));
             worst_r = worst_r.max(max_abs(&c.reward, &g.reward));
         }
-        eprintln!("{robot} {task:?} {control:?}: max |Δq| {worst_q:.2e} rad, max |Δobs| {worst_obs:.2e}, max |Δreward| {worst_r:.2e}");
+        eprintln!("{robot} {task:?} {control:?} {base:?}: max |Δq| {worst_q:.2e} rad, max |Δobs| {worst_obs:.2e}, max |Δreward| {worst_r:.2e}");
         assert!(worst_q < 1e-4, "{robot}: joint positions diverge by {worst_q}");
         assert!(worst_obs < 5e-3, "{robot}: observations diverge by {worst_obs}");
         assert!(worst_r < 1e-4, "{robot}: rewards diverge by {worst_r}");

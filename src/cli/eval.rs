@@ -7,6 +7,7 @@ use serde::Serialize;
 
 use super::common::{check_json, maybe_json, robots, WorkspaceArgs};
 use crate::backend::BackendKind;
+use crate::env::params::{Base, JointLimitParams};
 use crate::env::{EnvParams, Task};
 use crate::error::{Error, Result};
 use crate::eval::episodes::N_TEST_EPISODES;
@@ -17,10 +18,22 @@ use crate::thesis::{thesis_row, thesis_row_collisions};
 use crate::train::Trainer;
 
 /// Agents `eval` can run without a checkpoint.
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum Agent {
     /// Agent 5: the raw damped-least-squares pseudo-inverse.
     Pinv,
+    /// Agent 6: DLS with joint-limit handling (weighted least norm, a null-space pull toward
+    /// mid-range, plain DLS within the hand-over distance).
+    Nullspace,
+}
+
+impl Agent {
+    fn name(self) -> &'static str {
+        match self {
+            Agent::Pinv => "pinv",
+            Agent::Nullspace => "nullspace",
+        }
+    }
 }
 
 /// Arguments of `reachrl eval`.
@@ -54,6 +67,19 @@ pub struct Args {
     /// Task-space gain K (1/s).
     #[arg(long, default_value_t = 1.0)]
     gain: f32,
+    /// Agent 6: null-space pull toward mid-range (rad/s at a limit).
+    #[arg(long, default_value_t = JointLimitParams::default().gain)]
+    ns_gain: f32,
+    /// Agent 6: weighted-least-norm strength for joints driven toward a limit.
+    #[arg(long, default_value_t = JointLimitParams::default().weighting)]
+    ns_weighting: f32,
+    /// Agent 6: plain DLS within this distance to the target (m).
+    #[arg(long, default_value_t = JointLimitParams::default().handover)]
+    ns_handover: f32,
+    /// Run the validation episodes (drawn apart from the test episodes, for tuning) instead of
+    /// the test episodes.
+    #[arg(long, conflicts_with = "checkpoint")]
+    validation: bool,
     /// Self-collisions end episodes (and count in `collision_rate`); test episodes come from
     /// collision-free workspace points.
     #[arg(long, conflicts_with = "checkpoint")]
@@ -138,6 +164,11 @@ fn check(a: &Args) -> Result<()> {
     if a.threads == 0 {
         return bad("--threads", "0".into(), "1 or more");
     }
+    for (what, v) in [("--ns-gain", a.ns_gain), ("--ns-weighting", a.ns_weighting), ("--ns-handover", a.ns_handover)] {
+        if !(v.is_finite() && v >= 0.0) {
+            return bad(what, v.to_string(), "a finite number >= 0");
+        }
+    }
     if !(1..=a.episodes).contains(&a.mcap_episodes()) {
         return bad("--mcap-episodes", a.mcap_episodes().to_string(), &format!("1 to --episodes = {}", a.episodes));
     }
@@ -160,8 +191,21 @@ pub fn run(a: Args) -> Result<()> {
         survey_escapes: a.failures,
         task: a.task,
         collisions: a.collisions,
-        env: EnvParams { damping: a.damping, gain: a.gain, ..EnvParams::new(a.task, crate::env::Control::Pinv) },
+        env: EnvParams {
+            damping: a.damping,
+            gain: a.gain,
+            base: match a.agent {
+                Agent::Pinv => Base::Dls,
+                Agent::Nullspace => Base::Nullspace(JointLimitParams {
+                    gain: a.ns_gain,
+                    weighting: a.ns_weighting,
+                    handover: a.ns_handover,
+                }),
+            },
+            ..EnvParams::new(a.task, crate::env::Control::Pinv)
+        },
         episodes: a.episodes,
+        validation: a.validation,
         backend: a.backend,
         threads: a.threads,
     };
@@ -184,15 +228,31 @@ pub fn run(a: Args) -> Result<()> {
         let (m, params) = (r.metrics, r.params);
         let name = robot.chain.name.clone();
         if a.failures {
-            breakdowns.push(format!("{name}, pinv: {}", r.failures));
+            breakdowns.push(format!("{name}, {}: {}", a.agent.name(), r.failures));
         }
+        // The thesis has no Agent 6; its Pseudo row is the one to read it against.
         let th =
             if a.collisions { thesis_row_collisions(&name, pose, 5, false) } else { thesis_row(&name, pose, 5, false) };
-        rows.push(EvalRow { robot: name.clone(), agent: "pinv".into(), metrics: m, thesis: th });
+        rows.push(EvalRow { robot: name.clone(), agent: a.agent.name().into(), metrics: m, thesis: th });
         let failures = a.failures.then_some(r.failures);
-        out.push(EvalJson { robot: name, task: a.task, agent: "pinv", params, metrics: m, failures, thesis: th });
+        out.push(EvalJson {
+            robot: name,
+            task: a.task,
+            agent: a.agent.name(),
+            params,
+            metrics: m,
+            failures,
+            thesis: th,
+        });
     }
-    println!("{} test episodes, task {:?}, damping {}, gain {} 1/s", a.episodes, a.task, a.damping, a.gain);
+    let set = if a.validation { "validation" } else { "test" };
+    println!("{} {set} episodes, task {:?}, damping {}, gain {} 1/s", a.episodes, a.task, a.damping, a.gain);
+    if let Base::Nullspace(l) = setup.env.base {
+        println!(
+            "agent 6: null-space gain {} rad/s, weighting {}, plain DLS within {} m (thesis rows: Pseudo)",
+            l.gain, l.weighting, l.handover
+        );
+    }
     print!("{}", eval_table(&rows, pose));
     print!("{}", breakdowns.concat());
     maybe_json(a.json.as_deref(), &out)

@@ -53,6 +53,7 @@ pub fn run(a: Args) -> Result<()> {
             threads: a.threads,
             record: None,
             survey_escapes: false,
+            validation: false,
         },
     };
     let (tables, files) = write_report(&sweep, &o)?;

@@ -1,12 +1,15 @@
 //! What the environment measures at a configuration: end-effector pose, errors to the target and
-//! the DLS velocity toward it (FK → Jacobian → DLS, steps 1–3 of the hot loop), for one
+//! the base controller's velocity toward it (FK → Jacobian → DLS, steps 1–3 of the hot loop;
+//! with Agent 6's base, DLS with joint-limit handling away from the target), for one
 //! environment per lane of `L`.
 
-use super::params::{EnvParams, Task};
+use super::params::{Base, EnvParams, Task};
+use crate::kinematics::joint_limits::limit_terms;
 use crate::kinematics::{
-    dls_pose, dls_position, forward, jacobian, orientation_difference, rotation_angle, rotation_error, JointFrames,
+    dls_pose, dls_position, dls_weighted, forward, jacobian, orientation_difference, rotation_angle, rotation_error,
+    JointFrames,
 };
-use crate::math::{Lane, Quaternion, Real, Transform, MAX_DOF};
+use crate::math::{Lane, Quaternion, Real, Transform, Vector3, MAX_DOF};
 use crate::robot::Chain;
 
 /// Measurements at one configuration (per lane of `L`).
@@ -22,7 +25,7 @@ pub struct Measure<L: Lane = Real> {
     pub dq: L::Quat,
     /// Its rotation angle β (rad).
     pub beta: L,
-    /// DLS joint velocity toward the target (first dof entries).
+    /// The base controller's joint velocity toward the target (first dof entries).
     pub qd_pinv: [L; MAX_DOF],
 }
 
@@ -45,11 +48,27 @@ pub fn measure<L: Lane>(
     let jac = jacobian(chain, &frames, ee_pos);
     let mut qd_pinv = [L::splat(0.0); MAX_DOF];
     let gain = L::splat(p.gain);
-    match p.task {
-        Task::Reach => dls_position(&jac, p.damping, dx * gain, &mut qd_pinv),
-        Task::Pose => {
-            let e_rot = rotation_error(ee_quat, target_quat);
-            dls_pose(&jac, p.damping, dx * gain, e_rot * gain, &mut qd_pinv)
+    let (v, w) = match p.task {
+        Task::Reach => (dx * gain, None),
+        Task::Pose => (dx * gain, Some(rotation_error(ee_quat, target_quat) * gain)),
+    };
+    match w {
+        None => dls_position(&jac, p.damping, v, &mut qd_pinv),
+        Some(w) => dls_pose(&jac, p.damping, v, w, &mut qd_pinv),
+    }
+    if let Base::Nullspace(lim) = &p.base {
+        let t = limit_terms(chain, lim, q, &qd_pinv);
+        let mut qd = [L::splat(0.0); MAX_DOF];
+        match w {
+            None => dls_weighted(&jac, p.damping, [v.x(), v.y(), v.z()], &t.inv_weight, &t.z, &mut qd),
+            Some(w) => {
+                dls_weighted(&jac, p.damping, [v.x(), v.y(), v.z(), w.x(), w.y(), w.z()], &t.inv_weight, &t.z, &mut qd)
+            }
+        }
+        // Plain DLS within the hand-over distance.
+        let near = dx.length().lt(L::splat(lim.handover));
+        for (plain, limited) in qd_pinv.iter_mut().zip(&qd).take(chain.dof()) {
+            *plain = L::select(near, *plain, *limited);
         }
     }
     Measure { ee_pos, ee_quat, dx, dq, beta: rotation_angle(dq), qd_pinv }

@@ -26,6 +26,36 @@ pub enum Control {
     Pinv,
 }
 
+/// Agent 6's joint-limit handling on top of DLS (see [`crate::kinematics::joint_limits`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct JointLimitParams {
+    /// Null-space pull toward mid-range (rad/s at a joint limit; 0: off).
+    pub gain: Real,
+    /// Weighted-least-norm strength: how much a joint moving toward its limit is held back
+    /// (0: off).
+    pub weighting: Real,
+    /// Within this distance to the target (m) plain DLS takes over.
+    pub handover: Real,
+}
+
+impl Default for JointLimitParams {
+    fn default() -> Self {
+        JointLimitParams { gain: 0.25, weighting: 0.5, handover: 0.05 }
+    }
+}
+
+/// The base controller: the velocity Agents 5/6 follow and the hybrid agents correct.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Base {
+    /// Damped least squares (the thesis's pseudo-inverse).
+    #[default]
+    Dls,
+    /// DLS with joint-limit handling (Agent 6).
+    Nullspace(JointLimitParams),
+}
+
 /// Reward coefficients of `r = exp(−λ_pos‖dx‖²) − λ_vel‖qd‖/(1+‖dx‖) − λ_coll·c + exp(−λ_ori·β²)`.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -67,6 +97,9 @@ pub struct EnvParams {
     pub reward: RewardWeights,
     /// Whether self-collisions are penalised and end episodes.
     pub collisions: bool,
+    /// The base controller behind `qd_pinv`.
+    #[serde(default)]
+    pub base: Base,
 }
 
 impl EnvParams {
@@ -82,6 +115,7 @@ impl EnvParams {
             success_radius: 0.01,
             reward: RewardWeights::default(),
             collisions: false,
+            base: Base::Dls,
         }
     }
 }

@@ -1,10 +1,12 @@
-//! Agent 5 — the raw damped-least-squares pseudo-inverse — on a robot's fixed test episodes,
-//! with or without self-collisions: the evaluation `reachrl eval --agent pinv` and
-//! `reachrl report` run.
+//! The controllers without learning — Agent 5, the raw damped-least-squares pseudo-inverse, and
+//! Agent 6, DLS with joint-limit handling (`env.base`) — on a robot's fixed test episodes (or
+//! the validation episodes that tune Agent 6), with or without self-collisions: the evaluation
+//! `reachrl eval --agent pinv|nullspace` and `reachrl report` run.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use super::episodes::validation_episodes;
 use super::recording::record_episodes;
 use super::{evaluate, test_episodes, FailureBreakdown, Metrics};
 use crate::backend::{make_backend, BackendKind};
@@ -22,11 +24,13 @@ pub struct PinvSetup {
     pub task: Task,
     /// Collision-aware episodes.
     pub collisions: bool,
-    /// Episode length, dt, DLS damping and gain, reward weights (task, control and collisions
-    /// are set from the fields above and Agent 5).
+    /// Episode length, dt, DLS damping and gain, reward weights and the base controller (task,
+    /// control and collisions are set from the fields above).
     pub env: EnvParams,
     /// Test episodes (≤ 1000).
     pub episodes: usize,
+    /// Run the validation episodes instead of the test episodes.
+    pub validation: bool,
     /// Where the environments run, on how many threads.
     pub backend: BackendKind,
     /// CPU threads.
@@ -52,14 +56,15 @@ pub struct PinvResult {
     pub device: String,
 }
 
-/// Runs Agent 5 for `robot` on the workspace `spec` (cached under `cache`).
+/// Runs Agent 5 (or 6) for `robot` on the workspace `spec` (cached under `cache`).
 pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &PinvSetup) -> Result<PinvResult> {
     let collision = CollisionModel::spheres_if(s.collisions, robot, cache)?;
     let (ws, _, _) = load_or_sample(&robot.chain, spec, collision.as_deref(), cache)?;
     let rejected = ws.rejected;
     let ws = Arc::new(ws);
     let params = EnvParams { task: s.task, control: Control::Pinv, collisions: s.collisions, ..s.env };
-    let (starts, targets) = test_episodes(&ws, s.episodes);
+    let (starts, targets) =
+        if s.validation { validation_episodes(&ws, s.episodes) } else { test_episodes(&ws, s.episodes) };
     let make = |n| make_backend(s.backend, &robot.chain, params, ws.clone(), collision.clone(), n, 0, s.threads);
     let (mut env, device) = make(s.episodes)?;
     let f = evaluate(env.as_mut(), &starts, &targets, params.episode_len, |_, _| {});

@@ -92,6 +92,48 @@ pub fn dls_pose<L: Lane>(jac: &Jacobian<L>, k: Real, v_lin: L::Vec3, v_ang: L::V
     }
 }
 
+/// Weighted DLS with a null-space velocity: `qd = W⁻¹Jᵀ(J W⁻¹ Jᵀ + k²I)⁻¹ (v − J z) + z` for
+/// the `M` task rows of `jac` (3: position, 6: position and orientation), inverse column
+/// weights `inv_w` and secondary velocity `z`. With unit weights and `z = 0` it is plain DLS.
+#[inline(always)]
+pub fn dls_weighted<L: Lane, const M: usize>(
+    jac: &Jacobian<L>,
+    k: Real,
+    v: [L; M],
+    inv_w: &[L],
+    z: &[L],
+    qd: &mut [L],
+) {
+    let n = jac.dof;
+    let mut a = [[L::splat(0.0); M]; M];
+    let mut y = v;
+    for c in 0..n {
+        let (l, w) = (jac.lin[c], jac.ang[c]);
+        let full = [l.x(), l.y(), l.z(), w.x(), w.y(), w.z()];
+        for i in 0..M {
+            let wi = full[i] * inv_w[c];
+            for j in 0..=i {
+                a[i][j] = wi.mul_add(full[j], a[i][j]);
+            }
+            y[i] = full[i].neg_mul_add(z[c], y[i]);
+        }
+    }
+    let k2 = L::splat(k * k);
+    for (d, row) in a.iter_mut().enumerate() {
+        row[d] = row[d] + k2;
+    }
+    cholesky_solve(&mut a, &mut y);
+    for c in 0..n {
+        let (l, w) = (jac.lin[c], jac.ang[c]);
+        let full = [l.x(), l.y(), l.z(), w.x(), w.y(), w.z()];
+        let mut s = L::splat(0.0);
+        for i in 0..M {
+            s = full[i].mul_add(y[i], s);
+        }
+        qd[c] = inv_w[c].mul_add(s, z[c]);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -126,6 +168,32 @@ mod tests {
         assert!((qd[0] - 0.3 / 1.01).abs() < 1e-6);
         assert!((qd[1] - 2.0 * -0.2 / 4.01).abs() < 1e-6);
         assert_eq!(qd[2], 0.0);
+    }
+
+    #[test]
+    fn weighted_dls_is_plain_dls_with_unit_weights_and_keeps_the_task_with_a_null_space_term() {
+        let j = planar_jacobian();
+        let (k, v) = (0.1, Vec3::new(0.3, -0.2, 0.5));
+        let (mut plain, mut weighted) = ([0.0; 3], [0.0; 3]);
+        dls_position(&j, k, v, &mut plain);
+        dls_weighted::<Real, 3>(&j, k, [v.x, v.y, v.z], &[1.0; 3], &[0.0; 3], &mut weighted);
+        for (a, b) in plain.iter().zip(&weighted) {
+            assert!((a - b).abs() < 1e-6, "{plain:?} {weighted:?}");
+        }
+        // Column 2 moves nothing in position: z on it passes through whole, and the task
+        // velocity J·qd is the plain one.
+        dls_weighted::<Real, 3>(&j, k, [v.x, v.y, v.z], &[1.0; 3], &[0.0, 0.0, 0.7], &mut weighted);
+        assert!((weighted[2] - 0.7).abs() < 1e-6 && (weighted[0] - plain[0]).abs() < 1e-6);
+        // A z on column 0 is projected out up to the damping: J·qd stays ≈ v.
+        dls_weighted::<Real, 3>(&j, 0.001, [v.x, v.y, v.z], &[1.0; 3], &[0.4, 0.0, 0.0], &mut weighted);
+        assert!((weighted[0] - v.x).abs() < 1e-4, "{weighted:?}");
+        // Halving column 1's inverse weight with a free column 2 does not change J·qd here
+        // (column 1 alone moves y), but a weight on a shared direction does: two columns along x.
+        let mut two = planar_jacobian();
+        two.lin[2] = Vec3::X;
+        dls_weighted::<Real, 3>(&two, 0.001, [0.3, 0.0, 0.0], &[0.25, 1.0, 1.0], &[0.0; 3], &mut weighted);
+        // Weighted least norm: qd_0 / qd_2 = inv_w_0 / inv_w_2, and qd_0 + qd_2 = 0.3.
+        assert!((weighted[0] - 0.06).abs() < 1e-4 && (weighted[2] - 0.24).abs() < 1e-4, "{weighted:?}");
     }
 
     #[test]

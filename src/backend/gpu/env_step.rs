@@ -3,6 +3,7 @@
 
 use bytemuck::{Pod, Zeroable};
 
+use crate::env::params::{Base, JointLimitParams};
 use crate::env::{Control, EnvParams, ObsLayout, Task};
 use crate::math::MAX_DOF;
 use crate::robot::{Chain, JointKind};
@@ -19,7 +20,7 @@ pub const SHADER: &str = concat!(
 /// Floats per joint in the chain table (origin 12, kind, lower, upper, velocity).
 pub const JOINT_FLOATS: usize = 16;
 
-/// Mirror of the WGSL `Params` uniform: 44 four-byte fields, 176 bytes, no implicit padding.
+/// Mirror of the WGSL `Params` uniform: 48 four-byte fields, 192 bytes, no implicit padding.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
 pub struct Params {
@@ -67,6 +68,10 @@ pub struct Params {
     pub c_spheres: u32,
     pub c_groups: u32,
     pub c_pairs: u32,
+    pub base: u32,
+    pub ns_gain: f32,
+    pub ns_weighting: f32,
+    pub ns_handover: f32,
 }
 
 impl Params {
@@ -83,6 +88,10 @@ impl Params {
             o as u32
         };
         let w = &env.reward;
+        let limits = match env.base {
+            Base::Nullspace(l) => l,
+            Base::Dls => JointLimitParams { gain: 0.0, weighting: 0.0, handover: 0.0 },
+        };
         let p = Params {
             n_envs: n as u32,
             dof: dof as u32,
@@ -108,6 +117,10 @@ impl Params {
             w_vel: w.velocity,
             w_ori: w.orientation,
             w_coll: w.collision,
+            base: matches!(env.base, Base::Nullspace(_)) as u32,
+            ns_gain: limits.gain,
+            ns_weighting: limits.weighting,
+            ns_handover: limits.handover,
             o_q: take(dof * n),
             o_qd: take(dof * n),
             o_qd_pinv: take(dof * n),
@@ -207,12 +220,14 @@ mod tests {
 
     #[test]
     fn params_mirror_has_the_wgsl_size_and_offsets() {
-        assert_eq!(std::mem::size_of::<Params>(), 176);
+        assert_eq!(std::mem::size_of::<Params>(), 192);
         assert_eq!(std::mem::offset_of!(Params, dt), 48);
         assert_eq!(std::mem::offset_of!(Params, o_q), 80);
         assert_eq!(std::mem::offset_of!(Params, u_t), 132);
         assert_eq!(std::mem::offset_of!(Params, n_pairs), 156);
         assert_eq!(std::mem::offset_of!(Params, c_pairs), 172);
+        assert_eq!(std::mem::offset_of!(Params, base), 176);
+        assert_eq!(std::mem::offset_of!(Params, ns_handover), 188);
     }
 
     #[test]
