@@ -53,7 +53,10 @@ fn onnx_actor_matches_the_programs_forward_pass() {
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(String::from_utf8_lossy(&out.stdout).contains("observation normalisation built in"));
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(said.contains("observation normalisation built in"));
+    assert!(said.contains("  observation_layout:\n    q[0:2] joint positions"), "{said}");
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("evaluating"), "nothing is evaluated");
 
     let t = Trainer::open(&run, Some(&cache)).unwrap();
     let (n, dim, dof) = (64usize, t.ac.obs_dim, t.ac.act_dim);
@@ -63,9 +66,25 @@ fn onnx_actor_matches_the_programs_forward_pass() {
     let obs: Vec<f32> = (0..n * dim).map(|i| 3.0 * rng.normals(i as u32, 0, 0)[0]).collect();
     let want = t.deterministic_actions(&obs, n);
 
-    let model = tract_onnx::onnx()
-        .model_for_path(&onnx)
-        .unwrap()
+    let model = tract_onnx::onnx().model_for_path(&onnx).unwrap();
+    let meta = |key: &str| -> String {
+        let t = model.properties.get(&format!("onnx.metadata_props.{key}")).unwrap_or_else(|| panic!("no {key}"));
+        t.to_plain_array_view::<String>().unwrap().iter().next().unwrap().clone()
+    };
+    // planar2, pose, hybrid: q (2), qd (2), dx (3), S (1), qd_pinv (2), dq (4).
+    let layout = meta("observation_layout");
+    let parts: Vec<&str> = layout.split("; ").map(|p| p.split(' ').next().unwrap()).collect();
+    assert_eq!(parts, ["q[0:2]", "qd[2:4]", "dx[4:7]", "S[7:8]", "qd_pinv[8:10]", "dq[10:14]"], "{layout}");
+    assert_eq!(meta("observation_dim"), dim.to_string());
+    assert!(meta("action").contains("add to the base controller's velocity") && meta("action").contains("rad/s"));
+    assert!(meta("units").contains("lengths m, angles rad"));
+    let joints: Vec<String> = t.robot.chain.joints.iter().map(|j| j.name.clone()).collect();
+    assert_eq!(meta("joints"), joints.join(","));
+    let limits: Vec<f32> = meta("action_limits_rad_per_s").split(',').map(|v| v.parse().unwrap()).collect();
+    assert_eq!(limits, t.robot.chain.joints.iter().map(|j| j.velocity).collect::<Vec<_>>());
+    assert!(meta("observation_normalisation").starts_with("built in"));
+    assert!(meta("base_controller").contains("damped least squares"));
+    let model = model
         .with_input_fact(0, f32::fact([n, dim]).into())
         .unwrap()
         .into_optimized()

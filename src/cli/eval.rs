@@ -204,6 +204,7 @@ fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
     if let Some(p) = a.precision {
         t.ac.kernel = p.kernel();
     }
+    eprintln!("evaluating {} on {} test episodes", t.cfg.name, a.episodes);
     let (e, explained) = t.final_eval_explained(a.episodes, a.switching, a.failures)?;
     if let Some(path) = &a.mcap {
         let (path, c) = t.record_episodes(a.mcap_episodes(), a.switching, path)?;

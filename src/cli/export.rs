@@ -33,5 +33,18 @@ pub fn run(a: Args) -> Result<()> {
         t.ac.act_dim,
         if t.cfg.ppo.normalize_observations { " (observation normalisation built in)" } else { "" }
     );
+    println!("metadata (ONNX metadata_props):");
+    for (key, value) in t.actor_metadata() {
+        match key.as_str() {
+            // The layout reads best one part a line.
+            "observation_layout" => {
+                println!("  {key}:");
+                for part in value.split("; ") {
+                    println!("    {part}");
+                }
+            }
+            _ => println!("  {key}: {value}"),
+        }
+    }
     Ok(())
 }

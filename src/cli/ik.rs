@@ -9,7 +9,7 @@ use serde::Serialize;
 use super::common::{check_json, maybe_json, WorkspaceArgs};
 use crate::backend::{make_backend, BackendKind};
 use crate::error::{Error, Result};
-use crate::ik::{best_of, ik_params, solve, IkOptions, IkTarget};
+use crate::ik::{best_of, ik_params, solutions_csv, solve, IkOptions, IkTarget};
 use crate::rng::{index, pcg4d, Stream};
 use crate::robot::load_robot;
 
@@ -52,7 +52,8 @@ pub struct Args {
     threads: usize,
     #[command(flatten)]
     ws: WorkspaceArgs,
-    /// Output CSV: one row per target with success, errors, iterations and joint values.
+    /// Output CSV: one row per target with success, errors, iterations, the target (position,
+    /// quaternion w,x,y,z) and the joint values found.
     #[arg(long, default_value = "ik_solutions.csv")]
     out: PathBuf,
     /// Also write the summary as JSON.
@@ -196,21 +197,7 @@ pub fn run(a: Args) -> Result<()> {
     let t0 = Instant::now();
     let sol = best_of(solve(env.as_mut(), chain, &starts, &expanded, &opts), a.restarts);
     let secs = t0.elapsed().as_secs_f64();
-    let mut csv = format!(
-        "row,success,pos_err_m,rot_err_rad,iterations,{}\n",
-        chain.joints.iter().map(|j| j.name.as_str()).collect::<Vec<_>>().join(",")
-    );
-    for (i, s) in sol.iter().enumerate() {
-        let q: Vec<String> = s.q.iter().map(|v| format!("{v:.6}")).collect();
-        csv.push_str(&format!(
-            "{i},{},{:.6},{:.6},{},{}\n",
-            s.success as u8,
-            s.pos_err,
-            s.rot_err,
-            s.iterations,
-            q.join(",")
-        ));
-    }
+    let csv = solutions_csv(chain, &targets, &sol);
     crate::io::write_atomic(&a.out, csv.as_bytes())?;
     let solved = sol.iter().filter(|s| s.success).count();
     let summary = Summary {

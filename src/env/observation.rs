@@ -1,4 +1,4 @@
-//! The observation vector `s = [q, qd, dx, S, qd_pinv, dq]` (SPEC §2) and its layout.
+//! The observation vector `s = [q, qd, dx, S, qd_pinv, dq]` and its layout.
 //!
 //! Order and length, for a chain of n joints:
 //! | slice | length | content |
@@ -16,6 +16,19 @@ use crate::math::{Lane, Quaternion, Real, Vector3, MAX_DOF};
 
 /// Longest observation: three joint blocks, dx, S and dq.
 pub const MAX_OBS_DIM: usize = 3 * MAX_DOF + 8;
+
+/// One part of the observation: `obs[start..start + len]`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ObsSlice {
+    /// `q`, `qd`, `dx`, `S`, `qd_pinv` or `dq`.
+    pub name: &'static str,
+    /// First index.
+    pub start: usize,
+    /// Entries.
+    pub len: usize,
+    /// What the entries are, with units.
+    pub meaning: &'static str,
+}
 
 /// Where each part of the observation sits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -37,6 +50,41 @@ impl ObsLayout {
     /// Observation length.
     pub fn dim(&self) -> usize {
         2 * self.dof + 4 + if self.with_pinv { self.dof } else { 0 } + if self.with_orientation { 4 } else { 0 }
+    }
+
+    /// The parts of the observation in order: name, first index, length, meaning with units
+    /// (the table in this module's doc, for these joints).
+    pub fn slices(&self) -> Vec<ObsSlice> {
+        let n = self.dof;
+        let mut parts = vec![
+            ("q", n, "joint positions in rad (m for prismatic joints), continuous joints wrapped to [-pi, pi)"),
+            ("qd", n, "actual joint velocities of the last step (rad/s)"),
+            ("dx", 3, "target position minus end-effector position (m, base frame)"),
+            ("S", 1, "1 if |dx| is below the success radius, else 0"),
+        ];
+        if self.with_pinv {
+            parts.push((
+                "qd_pinv",
+                n,
+                "the base controller's joint velocities: DLS pseudo-inverse of the task error (rad/s)",
+            ));
+        }
+        if self.with_orientation {
+            parts.push((
+                "dq",
+                4,
+                "orientation difference q_ee * q_target^-1 as a unit quaternion (w, x, y, z), w >= 0",
+            ));
+        }
+        let mut start = 0;
+        parts
+            .into_iter()
+            .map(|(name, len, meaning)| {
+                let s = ObsSlice { name, start, len, meaning };
+                start += len;
+                s
+            })
+            .collect()
     }
 
     /// ‖dx‖ read back from one environment's observation `row` (len = `dim()`).
@@ -69,5 +117,24 @@ impl ObsLayout {
             out[o + 2] = m.dq.y();
             out[o + 3] = m.dq.z();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slices_tile_the_observation() {
+        let p = EnvParams::new(Task::Pose, Control::Hybrid);
+        let l = ObsLayout::new(7, &p);
+        let s = l.slices();
+        let names: Vec<&str> = s.iter().map(|s| s.name).collect();
+        assert_eq!(names, ["q", "qd", "dx", "S", "qd_pinv", "dq"]);
+        assert_eq!((s[4].start, s[4].len, s[5].start), (18, 7, 25));
+        assert_eq!(s.iter().map(|s| s.len).sum::<usize>(), l.dim());
+        assert!(s.iter().all(|s| !s.meaning.contains(';')), "the export joins the parts with '; '");
+        let reach_pure = ObsLayout::new(6, &EnvParams::new(Task::Reach, Control::Pure)).slices();
+        assert_eq!(reach_pure.last().map(|s| (s.name, s.start + s.len)), Some(("S", 16)));
     }
 }

@@ -2,7 +2,8 @@
 //! running mean, divide by the standard deviation, clip] → Gemm/Tanh layers → `action_mean`,
 //! and `action` = `action_mean` clipped to the joint velocity limits (the deterministic action
 //! the program applies; hybrid agents add it to the DLS velocity). The batch dimension is
-//! symbolic (`batch`).
+//! symbolic (`batch`). The observation layout, the action's meaning and the units travel in the
+//! model's `metadata_props` ([`super::metadata`]).
 
 use super::protobuf::Message;
 use crate::policy::{ActorCritic, ObsNorm};
@@ -41,8 +42,15 @@ fn value_info(name: &str, width: usize) -> Message {
     Message::new().string(1, name).message(2, &Message::new().message(1, &tensor_type))
 }
 
-/// The ONNX bytes of `ac`'s actor with `norm` built in and outputs clipped to ±`limits`.
-pub fn actor_onnx(ac: &ActorCritic, norm: Option<&ObsNorm>, limits: &[f32], doc: &str) -> Vec<u8> {
+/// The ONNX bytes of `ac`'s actor with `norm` built in and outputs clipped to ±`limits`;
+/// `metadata` becomes the model's `metadata_props` (key, value).
+pub fn actor_onnx(
+    ac: &ActorCritic,
+    norm: Option<&ObsNorm>,
+    limits: &[f32],
+    doc: &str,
+    metadata: &[(String, String)],
+) -> Vec<u8> {
     let mut nodes = Vec::new();
     let mut inits = Vec::new();
     let mut x = "observation".to_owned();
@@ -97,11 +105,14 @@ pub fn actor_onnx(ac: &ActorCritic, norm: Option<&ObsNorm>, limits: &[f32], doc:
     graph = graph.message(12, &value_info("action_mean", ac.act_dim));
     graph = graph.message(12, &value_info("action", ac.act_dim));
     let opset = Message::new().string(1, "").int(2, 13);
-    Message::new()
+    let mut model = Message::new()
         .int(1, 8)
         .string(2, "reachrl")
         .string(3, env!("CARGO_PKG_VERSION"))
         .message(7, &graph)
-        .message(8, &opset)
-        .bytes
+        .message(8, &opset);
+    for (key, value) in metadata {
+        model = model.message(14, &Message::new().string(1, key).string(2, value));
+    }
+    model.bytes
 }

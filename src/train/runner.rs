@@ -575,10 +575,25 @@ impl Trainer {
         )
     }
 
-    /// The actor as ONNX, with the run's observation normalisation and action limits.
+    /// What an exported actor of this run needs beside its weights: observation layout, action
+    /// meaning, units (the ONNX file's metadata).
+    pub fn actor_metadata(&self) -> Vec<(String, String)> {
+        crate::export::metadata::actor_metadata(&crate::export::metadata::ActorFacts {
+            run: &self.cfg.name,
+            chain: &self.robot.chain,
+            params: &self.params,
+            agent: u8::from(self.cfg.agent),
+            env_steps: self.state.env_steps,
+            limits: &self.limits,
+            normalised: self.obs_norm.is_some(),
+        })
+    }
+
+    /// The actor as ONNX, with the run's observation normalisation, action limits and
+    /// [`Trainer::actor_metadata`].
     pub fn actor_onnx(&self) -> Vec<u8> {
         let doc = format!(
-            "reachrl actor of run '{}' ({}, {:?}, agent {}, {} steps). Input: observation [batch, {}] in the layout of docs/design.md. Outputs: action_mean, and action = action_mean clipped to the joint velocity limits (rad/s); hybrid agents (3, 4) command the DLS velocity plus action.",
+            "reachrl actor of run '{}' ({}, {:?}, agent {}, {} steps). Input: observation [batch, {}] in the layout of docs/design.md and the metadata's observation_layout. Outputs: action_mean, and action = action_mean clipped to the joint velocity limits (rad/s); hybrid agents (3, 4) command the DLS velocity plus action.",
             self.cfg.name,
             self.robot.chain.name,
             self.cfg.task,
@@ -586,7 +601,7 @@ impl Trainer {
             self.state.env_steps,
             self.ac.obs_dim
         );
-        crate::export::onnx::actor_onnx(&self.ac, self.obs_norm.as_ref(), &self.limits, &doc)
+        crate::export::onnx::actor_onnx(&self.ac, self.obs_norm.as_ref(), &self.limits, &doc, &self.actor_metadata())
     }
 
     /// The deterministic actions the program applies for raw observations `obs` `(n, obs_dim)`:
@@ -700,7 +715,7 @@ impl Trainer {
         t.ac.params = params;
         t.obs_norm = norm;
         t.state = state;
-        eprintln!("evaluating {} from {}", t.cfg.name, dir.display());
+        eprintln!("opened {} at iteration {} ({})", t.cfg.name, t.state.iteration, dir.display());
         Ok(t)
     }
 

@@ -1,0 +1,80 @@
+//! What an exported actor needs beside its weights to be used outside this program: the
+//! observation layout, what the action means and the units, as ONNX `metadata_props` (key,
+//! value) entries.
+
+use crate::env::{Control, EnvParams, ObsLayout, Task};
+use crate::robot::Chain;
+
+/// The facts of the run an actor came from.
+pub struct ActorFacts<'a> {
+    /// The run's name.
+    pub run: &'a str,
+    /// The chain the actor drives.
+    pub chain: &'a Chain,
+    /// The environment the actor was trained in.
+    pub params: &'a EnvParams,
+    /// Agent 1–4.
+    pub agent: u8,
+    /// Environment steps trained.
+    pub env_steps: u64,
+    /// Velocity limit of each joint (rad/s, m/s for prismatic joints): the action's bounds.
+    pub limits: &'a [f32],
+    /// Whether observation normalisation is built into the graph.
+    pub normalised: bool,
+}
+
+/// The metadata entries, in a fixed order.
+pub fn actor_metadata(f: &ActorFacts) -> Vec<(String, String)> {
+    let layout = ObsLayout::new(f.chain.dof(), f.params);
+    let joints: Vec<&str> = f.chain.joints.iter().map(|j| j.name.as_str()).collect();
+    let observation = layout
+        .slices()
+        .iter()
+        .map(|s| format!("{}[{}:{}] {}", s.name, s.start, s.start + s.len, s.meaning))
+        .collect::<Vec<_>>()
+        .join("; ");
+    let action = match f.params.control {
+        Control::Hybrid => "joint velocities (rad/s) to add to the base controller's velocity (the DLS pseudo-inverse velocity, observation slice qd_pinv); command qd = qd_pinv + action, clamped to the joint velocity limits, and integrate over dt",
+        _ => "joint velocities (rad/s) to command directly, clamped to the joint velocity limits, integrated over dt",
+    };
+    let task = match f.params.task {
+        Task::Reach => "reach (target position)",
+        Task::Pose => "pose (target position and orientation)",
+    };
+    let numbers = |v: &[f32]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
+    let mut m = vec![
+        ("run", f.run.to_owned()),
+        ("robot", f.chain.name.clone()),
+        ("task", task.to_owned()),
+        ("agent", f.agent.to_string()),
+        ("env_steps", f.env_steps.to_string()),
+        ("joints", joints.join(",")),
+        ("observation_dim", layout.dim().to_string()),
+        ("observation_layout", observation),
+        (
+            "observation_normalisation",
+            match f.normalised {
+                true => "built in: feed raw observations".to_owned(),
+                false => "none".to_owned(),
+            },
+        ),
+        ("action", action.to_owned()),
+        ("action_limits_rad_per_s", numbers(f.limits)),
+        ("outputs", "action_mean: the actor's mean; action: action_mean clipped to the action limits".to_owned()),
+        ("dt_s", f.params.dt.to_string()),
+        ("success_radius_m", f.params.success_radius.to_string()),
+        ("units", "lengths m, angles rad, joint velocities rad/s (m/s for prismatic joints), quaternions (w, x, y, z), positions in the robot's base frame".to_owned()),
+    ];
+    if f.params.control == Control::Hybrid {
+        m.push((
+            "base_controller",
+            format!(
+                "damped least squares: qd_pinv = J^T (J J^T + k^2 I)^-1 K e, k = {} (damping), K = {} 1/s (gain), e = position error{}",
+                f.params.damping,
+                f.params.gain,
+                if f.params.task == Task::Pose { " and rotation-vector error (6 rows)" } else { " (3 rows)" }
+            ),
+        ));
+    }
+    m.into_iter().map(|(k, v)| (k.to_owned(), v)).collect()
+}
