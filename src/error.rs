@@ -17,6 +17,19 @@ pub enum Error {
         source: std::io::Error,
     },
 
+    /// A file an option names does not exist.
+    #[error("{flag} {path}: {source}; give {valid}")]
+    MissingInput {
+        /// The option that named the file (`--sweep`, `--config`).
+        flag: &'static str,
+        /// The path given.
+        path: PathBuf,
+        /// The operating system's error.
+        source: std::io::Error,
+        /// What the option takes.
+        valid: String,
+    },
+
     /// The URDF is not well-formed XML or not a valid URDF document.
     #[error("{path}: not a valid URDF: {message}")]
     UrdfSyntax {

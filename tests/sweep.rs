@@ -27,7 +27,12 @@ fn thesis_sweep_has_the_48_runs() {
         .iter()
         .all(|r| r.config.total_steps() == if r.config.agent.hybrid() { 18_000_000 } else { 33_000_000 }));
     assert_eq!(sweep.select(Some("*-coll")).len(), 16);
-    assert_eq!(sweep.select(Some("jaco6-pose")).len(), 6);
+    assert_eq!(sweep.select(Some("jaco6-pose-*")).len(), 6);
+    // Without `*` a pattern is one whole name: the collision-aware run of the same agent is
+    // another run.
+    let exact: Vec<&str> = sweep.select(Some("panda-reach-a3")).iter().map(|r| r.config.name.as_str()).collect();
+    assert_eq!(exact, ["panda-reach-a3"]);
+    assert!(sweep.select(Some("panda-reach")).is_empty());
 }
 
 /// A 4-run sweep of short planar-arm trainings (a checkpoint every iteration).
@@ -133,7 +138,7 @@ fn a_failing_run_does_not_stop_the_others() {
     let sweep = tiny_sweep(dir.path(), &["planar2", "no_such_robot"], 2);
     let runs = dir.path().join("runs");
     let out = Command::new(EXE)
-        .args(["sweep", "run", "--quiet", "--only", "reach", "--sweep"])
+        .args(["sweep", "run", "--quiet", "--only", "*-reach-*", "--sweep"])
         .arg(&sweep)
         .arg("--runs-dir")
         .arg(&runs)
@@ -173,7 +178,7 @@ fn sweep_runs_as_a_slurm_job_array() {
     let runs = dir.path().join("runs");
     let script = dir.path().join("tiny.sbatch");
     let out = Command::new(EXE)
-        .args(["sweep", "slurm", "--cpus", "1", "--mem", "1G", "--time", "00:10:00", "--sweep"])
+        .args(["sweep", "slurm", "--cpus", "1", "--mem", "1G", "--time", "00:10:00", "--exe", EXE, "--sweep"])
         .arg(&sweep)
         .arg("--runs-dir")
         .arg(&runs)
@@ -209,6 +214,41 @@ fn sweep_runs_as_a_slurm_job_array() {
     assert_eq!(shards, 4, "one array task per run");
 }
 
+/// What a cluster user adds to the script: account and constraint lines, setup lines, a shared
+/// cache; a node-local runs directory is warned about; the built-in sweep works without a file.
+#[test]
+fn slurm_script_takes_site_lines_and_warns_about_node_local_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let script = dir.path().join("s.sbatch");
+    let runs = Path::new("/tmp").join(format!("reachrl-slurm-test-{}", std::process::id()));
+    let out = Command::new(EXE)
+        .current_dir(dir.path())
+        .args(["sweep", "slurm", "--only", "panda-reach-a3", "--exe", EXE])
+        .args(["--sbatch-extra", "--account=proj", "--sbatch-extra", "--qos=normal", "--setup", "module load gcc"])
+        .arg("--cache-dir")
+        .arg(dir.path().join("cache"))
+        .arg("--runs-dir")
+        .arg(&runs)
+        .arg("--out")
+        .arg(&script)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("warning: the runs directory /tmp/") && err.contains("--runs-dir"), "{err}");
+    let text = std::fs::read_to_string(&script).unwrap();
+    std::fs::remove_dir_all(&runs).unwrap();
+    assert!(text.contains("#SBATCH --array=0-0\n"), "one run: {text}");
+    assert!(text.contains("#SBATCH --account=proj\n#SBATCH --qos=normal\n"), "{text}");
+    assert!(text.contains("\nmodule load gcc\nexec "), "{text}");
+    let cache = format!("'--cache-dir' '{}'", dir.path().join("cache").display());
+    assert!(
+        text.contains(&cache)
+            && text.contains(&format!("exec '{EXE}' sweep run --sweep '{}/sweep.toml'", runs.display())),
+        "{text}"
+    );
+}
+
 #[test]
 fn report_rebuilds_the_tables_and_marks_missing_runs() {
     let dir = tempfile::tempdir().unwrap();
@@ -227,9 +267,19 @@ fn report_rebuilds_the_tables_and_marks_missing_runs() {
             .output()
             .unwrap();
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stderr).into_owned()
     };
-    run(&["sweep", "run", "--quiet", "--only", "reach-a3"]);
-    run(&["report"]);
+    run(&["sweep", "run", "--quiet", "--only", "*-reach-a3"]);
+    // A one-iteration trial of a two-iteration run: shown, and marked as short.
+    run(&["sweep", "run", "--quiet", "--only", "planar2-pose-a1", "--steps", "800"]);
+    // Directories that are not runs of this sweep are listed with the reason.
+    std::fs::create_dir_all(runs.join("old-trial")).unwrap();
+    std::fs::write(runs.join("old-trial/config.toml"), "").unwrap();
+    std::fs::create_dir_all(runs.join("notes")).unwrap();
+    let log = run(&["report"]);
+    assert!(log.contains("old-trial: a training run, but not one of the 4 runs of sweep 'tiny'"), "{log}");
+    assert!(log.contains("notes: not a run directory (no config.toml)"), "{log}");
+    assert!(!log.contains("  report:"), "the report's own folder is not a stray run: {log}");
     let out = runs.join("report");
     let md = std::fs::read_to_string(out.join("tables.md")).unwrap();
     // Table 7.1 with the Pseudo row evaluated, agent 3 (and 3/Sw) from its run, agent 1 missing.
@@ -242,8 +292,17 @@ fn report_rebuilds_the_tables_and_marks_missing_runs() {
     assert!(!row("Pseudo").contains("missing"));
     assert!(!row("3").contains("missing") && !row("3/Sw").contains("missing"), "{md}");
     assert!(row("1").contains("missing"), "{md}");
+    assert!(!row("1 †").contains("missing"), "the short pose run is shown: {md}");
+    assert!(
+        md.contains("† trained fewer steps than the sweep config asks for (1): planar2 1 (800 of 1,600 steps)"),
+        "{md}"
+    );
+    assert!(md.contains("- `old-trial`: a training run") && md.contains("- `notes`: not a run directory"), "{md}");
     let csv = std::fs::read_to_string(out.join("table_7_1.csv")).unwrap();
     assert!(csv.lines().any(|l| l.starts_with("7.1,planar2,1,MAE (cm),missing,")), "{csv}");
+    let pose_csv = std::fs::read_to_string(out.join("table_7_2.csv")).unwrap();
+    let short = pose_csv.lines().find(|l| l.starts_with("7.2,planar2,1,SR 10cm30,")).unwrap();
+    assert!(short.contains(",800,1600,yes,"), "{short}");
     let a3 = csv.lines().find(|l| l.starts_with("7.1,planar2,3,SR@5cm,")).unwrap();
     let v: f64 = a3.split(',').nth(4).unwrap().parse().unwrap();
     assert!((0.0..=1.0).contains(&v));
@@ -260,7 +319,10 @@ fn a_finished_run_of_another_length_is_not_taken_as_the_result() {
     let runs = dir.path().join("runs");
     let run = |steps: Option<&str>| {
         let mut c = Command::new(EXE);
-        c.args(["sweep", "run", "--quiet", "--only", "reach-a1", "--sweep"]).arg(&sweep).arg("--runs-dir").arg(&runs);
+        c.args(["sweep", "run", "--quiet", "--only", "planar2-reach-a1", "--sweep"])
+            .arg(&sweep)
+            .arg("--runs-dir")
+            .arg(&runs);
         c.arg("--cache-dir").arg(dir.path().join("cache"));
         if let Some(s) = steps {
             c.args(["--steps", s]);
@@ -293,7 +355,7 @@ fn shipped_runs_rebuild_the_tables_and_evaluate_without_retraining() {
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         String::from_utf8_lossy(&out.stdout).into_owned()
     };
-    run(&["sweep", "run", "--quiet", "--only", "reach-a3"], &runs);
+    run(&["sweep", "run", "--quiet", "--only", "*-reach-a3"], &runs);
     let said = run(&["sweep", "ship", "--to", shipped.to_str().unwrap()], &runs);
     assert!(said.contains("1 of 4 runs shipped"), "{said}");
     let name = "planar2-reach-a3";

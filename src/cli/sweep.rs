@@ -52,7 +52,9 @@ struct Select {
     /// The sweep file.
     #[arg(long, default_value = "configs/sweep.toml")]
     sweep: PathBuf,
-    /// Only runs whose name matches (`*` matches anything; without `*`, a substring).
+    /// Only runs whose name matches: `*` matches any text, every other character itself, and the
+    /// pattern must cover the whole name (`panda-reach-a3` is that one run, `panda-*` every
+    /// Panda run, `*-coll` every collision-aware run).
     #[arg(long)]
     only: Option<String>,
 }
@@ -65,7 +67,14 @@ impl Select {
             return Err(Error::InvalidValue {
                 what: "--only".into(),
                 value: self.only.clone().unwrap_or_default(),
-                valid: format!("a pattern matching some of the {} runs (see `reachrl sweep list`)", sweep.runs.len()),
+                valid: format!(
+                    "a run name or a `*` pattern matching some of the {} runs (see `reachrl sweep list`){}",
+                    sweep.runs.len(),
+                    match &self.only {
+                        Some(p) if !p.contains('*') => format!("; without `*` the whole name must match: try '*{p}*'"),
+                        _ => String::new(),
+                    }
+                ),
             });
         }
         Ok((sweep, runs))
@@ -132,6 +141,21 @@ struct SlurmArgs {
     /// Override every run's total environment steps (quick trials).
     #[arg(long)]
     steps: Option<u64>,
+    /// One more `#SBATCH` line, e.g. `--account=myproject`, `--qos=normal` or
+    /// `--constraint=avx512` (repeat for more).
+    #[arg(long, value_name = "OPTION", allow_hyphen_values = true)]
+    sbatch_extra: Vec<String>,
+    /// A shell line each task runs before training, e.g. `module load gcc` (repeat for more).
+    #[arg(long, value_name = "LINE")]
+    setup: Vec<String>,
+    /// Cache directory for workspaces and collision models, shared by the tasks (default: each
+    /// task's $REACHRL_CACHE_DIR, $XDG_CACHE_HOME/reachrl or ~/.cache/reachrl); made absolute.
+    #[arg(long)]
+    cache_dir: Option<PathBuf>,
+    /// The reachrl the tasks run (default: `reachrl` on PATH when there is one, else this
+    /// executable).
+    #[arg(long)]
+    exe: Option<PathBuf>,
 }
 
 /// Runs the subcommand.
@@ -246,14 +270,50 @@ fn absolute(p: &Path) -> Result<PathBuf> {
     std::path::absolute(p).map_err(|e| Error::reading(p, e))
 }
 
+/// The first `reachrl` in `$PATH`, if any.
+fn installed_exe() -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path).map(|d| d.join("reachrl")).find(|p| p.is_file()).and_then(|p| absolute(&p).ok())
+}
+
 fn slurm(a: SlurmArgs) -> Result<()> {
     let (sweep, runs) = a.select.load()?;
-    let o =
-        SlurmOptions { cpus: a.cpus, mem: a.mem, time: a.time, partition: a.partition, max_parallel: a.max_parallel };
+    let o = SlurmOptions {
+        cpus: a.cpus,
+        mem: a.mem,
+        time: a.time,
+        partition: a.partition,
+        max_parallel: a.max_parallel,
+        sbatch_extra: a.sbatch_extra,
+        setup: a.setup,
+    };
     o.validate()?;
     let runs_dir = absolute(&a.select.runs_dir(&a.runs_dir, &sweep))?;
+    if let Some(root) = crate::sweep::slurm::node_local(&runs_dir) {
+        eprintln!(
+            "warning: the runs directory {} is under {root}, which is local to each node on most clusters: array tasks on different nodes would not share runs, and results stay on the nodes; give --runs-dir on a shared filesystem",
+            runs_dir.display()
+        );
+    }
     std::fs::create_dir_all(&runs_dir).map_err(|e| Error::writing(&runs_dir, e))?;
-    let exe = std::env::current_exe().map_err(|e| Error::reading("the running executable", e))?;
+    let (exe, which) = match (a.exe, installed_exe()) {
+        (Some(e), _) => (absolute(&e)?, "--exe"),
+        (None, Some(e)) => (e, "the reachrl on PATH"),
+        (None, None) => {
+            (std::env::current_exe().map_err(|e| Error::reading("the running executable", e))?, "this executable")
+        }
+    };
+    // The built-in sweep has no file for the tasks to read: write it beside the runs.
+    let sweep_file = match sweep.is_embedded() {
+        true => {
+            let text = crate::config::shipped::find(&a.select.sweep).map_or("", |c| c.text);
+            let file = runs_dir.join(a.select.sweep.file_name().unwrap_or("sweep.toml".as_ref()));
+            crate::io::write_atomic(&file, text.as_bytes())?;
+            eprintln!("wrote {} (the built-in {})", file.display(), a.select.sweep.display());
+            file
+        }
+        false => absolute(&a.select.sweep)?,
+    };
     let mut extra = Vec::new();
     if let Some(p) = &a.select.only {
         extra.extend(["--only".to_owned(), p.clone()]);
@@ -261,10 +321,19 @@ fn slurm(a: SlurmArgs) -> Result<()> {
     if let Some(s) = a.steps {
         extra.extend(["--steps".to_owned(), s.to_string()]);
     }
+    if let Some(c) = &a.cache_dir {
+        extra.extend(["--cache-dir".to_owned(), absolute(c)?.display().to_string()]);
+    }
     extra.push("--quiet".to_owned());
-    let text = script(&exe, &absolute(&a.select.sweep)?, &runs_dir, runs.len(), &extra, &o)?;
+    let text = script(&exe, &sweep_file, &runs_dir, runs.len(), &extra, &o)?;
     crate::io::write_atomic(&a.out, text.as_bytes())?;
-    println!("wrote {} ({} array tasks); submit with: sbatch {}", a.out.display(), runs.len(), a.out.display());
+    println!(
+        "wrote {} ({} array tasks running {}, {which}); submit with: sbatch {}",
+        a.out.display(),
+        runs.len(),
+        exe.display(),
+        a.out.display()
+    );
     Ok(())
 }
 

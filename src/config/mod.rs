@@ -2,6 +2,7 @@
 //! load → validate → resolve.
 
 mod footprint;
+pub mod shipped;
 pub mod train;
 mod validate;
 

@@ -284,10 +284,11 @@ fn default_threads() -> usize {
 }
 
 impl TrainConfig {
-    /// Reads, parses and validates `path`; relative robot paths become relative to its folder.
+    /// Reads (from disk, else the shipped copy of that name: [`super::shipped`]), parses and
+    /// validates the config `--config` names; relative robot paths become relative to its folder.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::reading(path, e))?;
-        let mut cfg = Self::parse(&text, path)?;
+        let (text, shown) = super::shipped::read_config("--config", path)?;
+        let mut cfg = Self::parse(&text, &shown)?;
         if cfg.name.is_empty() {
             cfg.name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
         }

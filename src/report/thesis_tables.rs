@@ -84,9 +84,9 @@ impl Column {
         }
     }
 
-    /// The thesis's value.
-    pub fn thesis(self, t: &ThesisRow) -> Option<f64> {
-        let v = match self {
+    /// The thesis's value, as printed in the thesis.
+    pub fn thesis(self, t: &ThesisRow) -> Option<f32> {
+        match self {
             Column::Mae => t.mae_cm,
             Column::Sr1 => t.sr1,
             Column::Sr5 => t.sr5,
@@ -94,8 +94,7 @@ impl Column {
             Column::Sr5cm10 => t.sr_5cm10,
             Column::Mjv => Some(t.mjv),
             Column::Collision => t.collision_rate,
-        };
-        v.map(f64::from)
+        }
     }
 }
 
@@ -112,6 +111,46 @@ pub struct Row {
     pub source: String,
     /// The thesis's row, for its robots.
     pub thesis: Option<ThesisRow>,
+    /// Environment steps the run trained and the steps its sweep config asks for; None for the
+    /// Pseudo row and for missing runs.
+    pub steps: Option<TrainedSteps>,
+}
+
+/// How long a run trained against how long its config says it should.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct TrainedSteps {
+    /// Environment steps trained (`eval.json`).
+    pub trained: u64,
+    /// `total_steps` of the run's config in the sweep.
+    pub config: u64,
+}
+
+impl TrainedSteps {
+    /// Whether the run stopped short of its config's length (e.g. a `--steps` trial).
+    pub fn short(&self) -> bool {
+        self.trained < self.config
+    }
+}
+
+/// Put after the agent of a row whose run trained fewer steps than its config asks for.
+pub const SHORT_MARK: &str = "†";
+
+/// Steps as `18.0 M`, or in full below 100,000 (`1,600`).
+fn steps_text(steps: u64) -> String {
+    match steps {
+        0..100_000 => crate::train::progress::thousands(steps),
+        _ => format!("{:.1} M", steps as f64 / 1e6),
+    }
+}
+
+impl Row {
+    /// The agent label, marked with [`SHORT_MARK`] when the run is short.
+    pub fn agent_label(&self) -> String {
+        match self.steps {
+            Some(s) if s.short() => format!("{} {SHORT_MARK}", self.agent),
+            _ => self.agent.clone(),
+        }
+    }
 }
 
 /// A rebuilt table.
@@ -158,9 +197,9 @@ impl ResultTable {
                     Some(m) => cell(c.ours(m), c),
                     None => "missing".to_owned(),
                 };
-                format!("{ours} / {}", cell(r.thesis.as_ref().and_then(|t| c.thesis(t)), c))
+                format!("{ours} / {}", cell(r.thesis.as_ref().and_then(|t| c.thesis(t)).map(f64::from), c))
             });
-            t.row([robot, r.agent.clone()].into_iter().chain(cells));
+            t.row([robot, r.agent_label()].into_iter().chain(cells));
         }
         let mut s = format!("{}\n\n{}", self.caption(), t.markdown());
         let missing: Vec<String> =
@@ -168,23 +207,46 @@ impl ResultTable {
         if !missing.is_empty() {
             let _ = writeln!(s, "\nmissing ({}): {}", missing.len(), missing.join(", "));
         }
+        let short: Vec<String> = self
+            .rows
+            .iter()
+            .filter_map(|r| {
+                let st = r.steps.filter(TrainedSteps::short)?;
+                Some(format!("{} {} ({} of {} steps)", r.robot, r.agent, steps_text(st.trained), steps_text(st.config)))
+            })
+            .collect();
+        if !short.is_empty() {
+            let _ = writeln!(
+                s,
+                "\n{SHORT_MARK} trained fewer steps than the sweep config asks for ({}): {}",
+                short.len(),
+                short.join(", ")
+            );
+        }
         s
     }
 
     /// CSV, one line per cell: table, robot, agent, metric, reachrl (`missing` where the run is
-    /// missing, empty where the metric does not apply), thesis, source.
+    /// missing, empty where the metric does not apply), thesis (as the thesis prints it),
+    /// trained and configured environment steps (empty for the Pseudo row and missing runs),
+    /// `short` (`yes` where the run trained fewer steps than its config asks for), source.
     pub fn csv(&self) -> String {
-        let mut s = String::from("table,robot,agent,metric,reachrl,thesis,source\n");
+        let mut s = String::from("table,robot,agent,metric,reachrl,thesis,trained_steps,config_steps,short,source\n");
         for r in &self.rows {
+            let (trained, config, short) = match r.steps {
+                Some(st) => (st.trained.to_string(), st.config.to_string(), if st.short() { "yes" } else { "no" }),
+                None => (String::new(), String::new(), ""),
+            };
             for c in Column::of(self.pose, self.collisions) {
                 let ours = match &r.metrics {
                     Some(m) => c.ours(m).map(|v| v.to_string()).unwrap_or_default(),
                     None => "missing".to_owned(),
                 };
+                // f32's shortest round-trip form: the thesis's 3.2, not its f64 widening.
                 let th = r.thesis.as_ref().and_then(|t| c.thesis(t)).map(|v| v.to_string()).unwrap_or_default();
                 let _ = writeln!(
                     s,
-                    "{},{},{},{},{ours},{th},{}",
+                    "{},{},{},{},{ours},{th},{trained},{config},{short},{}",
                     self.id,
                     r.robot,
                     r.agent,
@@ -194,5 +256,55 @@ impl ResultTable {
             }
         }
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::thesis::thesis_row;
+
+    fn table() -> ResultTable {
+        let m = Metrics::from_finals(&[0.004, 0.03], &[0.0, 0.0], &[0.0, 0.0], &[false, false], false, false);
+        let row = |agent: &str, steps| Row {
+            robot: "panda".into(),
+            agent: agent.into(),
+            metrics: Some(m),
+            source: "test".into(),
+            thesis: thesis_row("panda", false, 5, false),
+            steps,
+        };
+        ResultTable {
+            id: "7.1".into(),
+            pose: false,
+            collisions: false,
+            rows: vec![
+                row("Pseudo", None),
+                row("3", Some(TrainedSteps { trained: 200_000, config: 18_000_000 })),
+                row("4", Some(TrainedSteps { trained: 18_000_000, config: 18_000_000 })),
+            ],
+        }
+    }
+
+    #[test]
+    fn csv_has_the_thesis_values_as_printed_and_the_lengths() {
+        let csv = table().csv();
+        let pseudo_mae = csv.lines().find(|l| l.starts_with("7.1,panda,Pseudo,MAE (cm),")).unwrap();
+        assert_eq!(pseudo_mae.split(',').nth(5), Some("3.2"), "{pseudo_mae}");
+        let short = csv.lines().find(|l| l.starts_with("7.1,panda,3,SR@1cm,")).unwrap();
+        assert!(short.ends_with(",200000,18000000,yes,test"), "{short}");
+        let full = csv.lines().find(|l| l.starts_with("7.1,panda,4,SR@1cm,")).unwrap();
+        assert!(full.ends_with(",18000000,18000000,no,test"), "{full}");
+    }
+
+    #[test]
+    fn markdown_marks_short_runs() {
+        let md = table().markdown();
+        let agents: Vec<&str> = md.lines().filter_map(|l| l.split('|').nth(2)).map(str::trim).collect();
+        assert!(agents.contains(&"3 †") && agents.contains(&"4") && !agents.contains(&"4 †"), "{md}");
+        assert!(
+            md.contains("† trained fewer steps than the sweep config asks for (1): panda 3 (0.2 M of 18.0 M steps)"),
+            "{md}"
+        );
     }
 }

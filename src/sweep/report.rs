@@ -5,12 +5,13 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use super::spec::{robot_label, Sweep};
+use crate::config::TrainConfig;
 use crate::env::Task;
 use crate::error::{Error, Result};
 use crate::eval::pinv::{evaluate_pinv, PinvSetup};
 use crate::eval::Metrics;
 use crate::report::curve::{plot_panels, Panel};
-use crate::report::thesis_tables::{agent_rows, ResultTable, Row, TABLES};
+use crate::report::thesis_tables::{agent_rows, ResultTable, Row, TrainedSteps, TABLES};
 use crate::robot::load_robot;
 use crate::thesis::{thesis_row, thesis_row_collisions};
 use crate::train::finish::{curve_points, EVAL_FILE};
@@ -42,19 +43,41 @@ pub struct ReportFiles {
     pub others: Vec<PathBuf>,
 }
 
-/// (robot label, pose, agent, collisions) → run name.
-fn run_names(sweep: &Sweep) -> BTreeMap<(String, bool, u8, bool), (String, String)> {
+/// (robot label, pose, agent, collisions) → the run's config.
+fn run_configs(sweep: &Sweep) -> BTreeMap<(String, bool, u8, bool), &TrainConfig> {
     sweep
         .runs
         .iter()
         .map(|r| {
             let c = &r.config;
-            (
-                (robot_label(&c.robot), c.task == Task::Pose, u8::from(c.agent), c.collisions),
-                (c.name.clone(), c.robot.clone()),
-            )
+            ((robot_label(&c.robot), c.task == Task::Pose, u8::from(c.agent), c.collisions), c)
         })
         .collect()
+}
+
+/// The directories in `runs_dir` the report does not read, each with the reason: every one
+/// whose name is not a run of the sweep (the report's own output folder aside).
+pub fn ignored_dirs(sweep: &Sweep, runs_dir: &Path, out: &Path) -> Vec<(String, String)> {
+    let Ok(entries) = std::fs::read_dir(runs_dir) else { return Vec::new() };
+    let same = |a: &Path, b: &Path| a.canonicalize().ok().is_some_and(|a| b.canonicalize().ok() == Some(a));
+    let mut ignored: Vec<(String, String)> = entries
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().is_dir() && !same(&e.path(), out))
+        .filter_map(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if sweep.runs.iter().any(|r| r.config.name == name) {
+                return None;
+            }
+            let why = if e.path().join("config.toml").is_file() {
+                format!("a training run, but not one of the {} runs of sweep '{}'", sweep.runs.len(), sweep.name)
+            } else {
+                "not a run directory (no config.toml)".to_owned()
+            };
+            Some((name, why))
+        })
+        .collect();
+    ignored.sort();
+    ignored
 }
 
 /// The run's final evaluation, or why there is none. A run without one is simply missing; one
@@ -75,7 +98,7 @@ fn read_eval(dir: &Path) -> std::result::Result<FinalEval, String> {
 
 /// Builds the tables of the sweep; robots and which tables come from the sweep's runs.
 pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>> {
-    let names = run_names(sweep);
+    let names = run_configs(sweep);
     // Each robot with the first of its runs' configs: Agent 5 uses that run's workspace, test
     // episodes and environment numbers, so it meets the trained agents on the same episodes.
     let mut robots: Vec<(String, &crate::config::TrainConfig)> = Vec::new();
@@ -111,6 +134,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                 record: None,
                 ..o.pinv.clone()
             };
+            eprintln!("table {id}, {label}: Agent 5 on {} test episodes", setup.episodes);
             let pinv = evaluate_pinv(&robot, &spec, &o.cache, &setup)?;
             rows.push(Row {
                 robot: label.clone(),
@@ -118,20 +142,22 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                 metrics: Some(pinv.metrics),
                 source: format!("evaluated now ({})", pinv.device),
                 thesis: thesis(5, false),
+                steps: None,
             });
             for (agent_label, agent, sw) in agent_rows(collisions).into_iter().skip(1) {
-                let Some((name, _)) = names.get(&(label.clone(), pose, agent, collisions)) else {
+                let Some(run) = names.get(&(label.clone(), pose, agent, collisions)) else {
                     rows.push(Row {
                         robot: label.clone(),
                         agent: agent_label.into(),
                         metrics: None,
                         source: "not in the sweep".into(),
                         thesis: thesis(agent, sw),
+                        steps: None,
                     });
                     continue;
                 };
-                let dir = o.runs_dir.join(name);
-                let e = read_eval(&dir);
+                let name = &run.name;
+                let e = read_eval(&o.runs_dir.join(name));
                 let metrics: Option<Metrics> =
                     e.as_ref().ok().and_then(|e| if sw { e.switching } else { Some(e.policy) });
                 let source = match &e {
@@ -144,6 +170,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                     metrics,
                     source,
                     thesis: thesis(agent, sw),
+                    steps: e.ok().map(|e| TrainedSteps { trained: e.env_steps, config: run.total_steps() }),
                 });
             }
         }
@@ -154,7 +181,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
 
 /// Learning curves: per table, one panel per robot, one curve (episode return) per agent.
 fn draw_curves(sweep: &Sweep, o: &ReportOptions, files: &mut ReportFiles) -> Result<()> {
-    let names = run_names(sweep);
+    let names = run_configs(sweep);
     for (id, pose, collisions) in TABLES {
         let mut panels = Vec::new();
         // Robots in the sweep's order (the thesis's: P7, J7, J6, U6).
@@ -174,8 +201,8 @@ fn draw_curves(sweep: &Sweep, o: &ReportOptions, files: &mut ReportFiles) -> Res
             let mut series = Vec::new();
             let mut missing = Vec::new();
             for agent in 1..=4u8 {
-                let Some((name, _)) = names.get(&(robot.clone(), pose, agent, collisions)) else { continue };
-                match curve_points(&o.runs_dir.join(name).join("metrics.csv")) {
+                let Some(run) = names.get(&(robot.clone(), pose, agent, collisions)) else { continue };
+                match curve_points(&o.runs_dir.join(&run.name).join("metrics.csv")) {
                     Ok(p) if !p.is_empty() => {
                         series.push((format!("agent {agent}"), p.iter().map(|p| (p[0] / 1e6, p[1])).collect()))
                     }
@@ -203,6 +230,12 @@ fn draw_curves(sweep: &Sweep, o: &ReportOptions, files: &mut ReportFiles) -> Res
 
 /// Writes the tables (markdown and CSV), the curves and the workspace figures.
 pub fn write_report(sweep: &Sweep, o: &ReportOptions) -> Result<(Vec<ResultTable>, ReportFiles)> {
+    if !o.runs_dir.is_dir() {
+        eprintln!(
+            "note: {} is not a directory: every trained run shows as missing (give the sweep's runs with --runs-dir)",
+            o.runs_dir.display()
+        );
+    }
     std::fs::create_dir_all(&o.out).map_err(|e| Error::writing(&o.out, e))?;
     let tables = build_tables(sweep, o)?;
     let mut files = ReportFiles { markdown: o.out.join("tables.md"), others: Vec::new() };
@@ -215,8 +248,18 @@ pub fn write_report(sweep: &Sweep, o: &ReportOptions) -> Result<(Vec<ResultTable
         crate::io::write_atomic(&csv, t.csv().as_bytes())?;
         files.others.push(csv);
     }
+    let ignored = ignored_dirs(sweep, &o.runs_dir, &o.out);
+    if !ignored.is_empty() {
+        md += &format!("Directories in {} not read ({}):\n\n", o.runs_dir.display(), ignored.len());
+        eprintln!("not read in {} ({}):", o.runs_dir.display(), ignored.len());
+        for (name, why) in &ignored {
+            md += &format!("- `{name}`: {why}\n");
+            eprintln!("  {name}: {why}");
+        }
+    }
     crate::io::write_atomic(&files.markdown, md.as_bytes())?;
     crate::io::json::write_json(&o.out.join("tables.json"), &tables)?;
+    eprintln!("drawing the learning curves");
     draw_curves(sweep, o, &mut files)?;
     let mut drawn = Vec::new();
     for r in &sweep.runs {
@@ -225,6 +268,7 @@ pub fn write_report(sweep: &Sweep, o: &ReportOptions) -> Result<(Vec<ResultTable
             continue;
         }
         drawn.push(label.clone());
+        eprintln!("drawing the workspace regions of {label}");
         let robot = load_robot(&r.config.robot)?;
         let spec = WorkspaceSpec::for_robot(&robot.config, r.config.workspace.samples, r.config.workspace.seed);
         let (ws, _, _) = load_or_sample(&robot.chain, &spec, None, &o.cache)?;

@@ -18,6 +18,25 @@ pub struct SlurmOptions {
     pub partition: Option<String>,
     /// At most this many tasks at once (`--array=...%N`), if any.
     pub max_parallel: Option<u32>,
+    /// More `#SBATCH` lines, each an sbatch option such as `--account=proj` or
+    /// `--constraint=avx512` (a leading `#SBATCH` is accepted and dropped).
+    pub sbatch_extra: Vec<String>,
+    /// Shell lines run before the training, such as `module load gcc`.
+    pub setup: Vec<String>,
+}
+
+impl Default for SlurmOptions {
+    fn default() -> Self {
+        SlurmOptions {
+            cpus: 2,
+            mem: "4G".into(),
+            time: "12:00:00".into(),
+            partition: None,
+            max_parallel: None,
+            sbatch_extra: Vec::new(),
+            setup: Vec::new(),
+        }
+    }
 }
 
 impl SlurmOptions {
@@ -41,8 +60,33 @@ impl SlurmOptions {
                 return bad(what, format!("{v:?}"), "letters, digits and - _ . : , + only (e.g. 4G, 12:00:00, gpu)");
             }
         }
+        for line in &self.sbatch_extra {
+            let option = sbatch_option(line);
+            if !option.starts_with('-') || option.contains(['\n', '\r']) {
+                return bad(
+                    "--sbatch-extra",
+                    format!("{line:?}"),
+                    "one sbatch option on one line, e.g. --account=myproject or --qos=normal",
+                );
+            }
+        }
+        if let Some(line) = self.setup.iter().find(|l| l.contains(['\n', '\r'])) {
+            return bad("--setup", format!("{line:?}"), "one shell line per --setup (give --setup again for more)");
+        }
         Ok(())
     }
+}
+
+/// An `--sbatch-extra` line without a leading `#SBATCH`.
+fn sbatch_option(line: &str) -> &str {
+    line.trim().trim_start_matches("#SBATCH").trim()
+}
+
+/// Why `runs_dir` should not hold a cluster sweep's runs, if it should not: a node-local
+/// folder (`/tmp` and the like) is a different folder on every node, so array tasks would not
+/// see each other's runs and the results would stay behind on the nodes.
+pub fn node_local(runs_dir: &Path) -> Option<&'static str> {
+    ["/tmp", "/var/tmp", "/dev/shm", "/scratch/local", "/local"].into_iter().find(|root| runs_dir.starts_with(root))
 }
 
 /// Shard `i` of `n`: runs at positions i, i + n, i + 2n, …
@@ -107,9 +151,16 @@ pub fn script(
     if let Some(p) = &o.partition {
         s += &format!("#SBATCH --partition={p}\n");
     }
+    for line in &o.sbatch_extra {
+        s += &format!("#SBATCH {}\n", sbatch_option(line));
+    }
     s += "# One array task per run: task i trains run i of the sweep (resubmitting a subset of the\n";
     s += "# array, e.g. sbatch --array=5,17, retrains just those runs).\n";
     s += "set -euo pipefail\n";
+    for line in &o.setup {
+        s += line;
+        s += "\n";
+    }
     s += &format!(
         "exec {} sweep run --sweep {} --runs-dir {} --shard \"$SLURM_ARRAY_TASK_ID/{runs}\" --workers 1 --threads \"${{SLURM_CPUS_PER_TASK:-{}}}\"{}\n",
         q(exe),
@@ -134,8 +185,13 @@ mod tests {
 
     #[test]
     fn script_has_one_task_per_run() {
-        let o =
-            SlurmOptions { cpus: 2, mem: "4G".into(), time: "01:00:00".into(), partition: None, max_parallel: Some(8) };
+        let o = SlurmOptions {
+            time: "01:00:00".into(),
+            max_parallel: Some(8),
+            sbatch_extra: vec!["--account=proj".into(), "#SBATCH --constraint=avx512".into()],
+            setup: vec!["module load gcc/13".into(), "export OMP_NUM_THREADS=1".into()],
+            ..SlurmOptions::default()
+        };
         let s = script(
             Path::new("/bin/reachrl"),
             Path::new("/x/sweep.toml"),
@@ -148,5 +204,26 @@ mod tests {
         assert!(s.contains("#SBATCH --array=0-47%8\n"), "{s}");
         assert!(s.contains("exec '/bin/reachrl' sweep run --sweep '/x/sweep.toml' --runs-dir '/x/runs' --shard \"$SLURM_ARRAY_TASK_ID/48\""), "{s}");
         assert!(s.contains(" '--steps' '1000'"), "{s}");
+        let sbatch_end = s.find("#SBATCH --constraint=avx512\n").expect("the extra lines are #SBATCH lines");
+        assert!(s.contains("#SBATCH --account=proj\n#SBATCH --constraint=avx512\n"), "{s}");
+        let setup = s.find("set -euo pipefail\nmodule load gcc/13\nexport OMP_NUM_THREADS=1\nexec ").expect(&s);
+        assert!(sbatch_end < setup, "sbatch reads #SBATCH lines only before the first command: {s}");
+    }
+
+    #[test]
+    fn options_that_would_break_the_script_are_refused() {
+        let with = |sbatch_extra: &[&str], setup: &[&str]| SlurmOptions {
+            sbatch_extra: sbatch_extra.iter().map(|s| s.to_string()).collect(),
+            setup: setup.iter().map(|s| s.to_string()).collect(),
+            ..SlurmOptions::default()
+        };
+        assert!(with(&["--qos=normal"], &["module load x"]).validate().is_ok());
+        let e = with(&["account=proj"], &[]).validate().unwrap_err().to_string();
+        assert!(e.starts_with("--sbatch-extra = \"account=proj\" is invalid"), "{e}");
+        assert!(with(&["--qos=a\nrm -rf ~"], &[]).validate().is_err());
+        assert!(with(&[], &["module load a\nmodule load b"]).validate().is_err());
+        assert_eq!(node_local(Path::new("/tmp/runs")), Some("/tmp"));
+        assert_eq!(node_local(Path::new("/home/me/runs")), None);
+        assert_eq!(node_local(Path::new("/tmpfoo/runs")), None, "whole components only");
     }
 }

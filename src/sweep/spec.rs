@@ -66,9 +66,11 @@ pub fn robot_label(robot: &str) -> String {
 }
 
 impl Sweep {
-    /// Reads and expands the sweep file at `path`, validating every run's config.
-    pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::reading(path, e))?;
+    /// Reads (from disk, else the shipped copy of that name: [`crate::config::shipped`]) and
+    /// expands the sweep file `--sweep` names, validating every run's config.
+    pub fn load(given: &Path) -> Result<Self> {
+        let (text, shown) = crate::config::shipped::read_config("--sweep", given)?;
+        let path = shown.as_path();
         let file: SweepFile =
             toml::from_str(&text).map_err(|e| Error::Config { path: path.to_owned(), message: e.to_string() })?;
         if let Some(k) = file.base.keys().find(|k| RESERVED.contains(&k.as_str())) {
@@ -132,17 +134,23 @@ impl Sweep {
         Ok(Sweep { name, path: path.to_owned(), runs })
     }
 
-    /// The runs whose name matches `pattern` (`*` matches any text; no pattern: all).
+    /// Whether the sweep is the built-in copy of a shipped one (no file on disk).
+    pub fn is_embedded(&self) -> bool {
+        self.path.starts_with("<embedded>")
+    }
+
+    /// The runs whose name matches `pattern` (see [`glob_match`]; no pattern: all).
     pub fn select(&self, pattern: Option<&str>) -> Vec<&SweepRun> {
         self.runs.iter().filter(|r| pattern.is_none_or(|p| glob_match(p, &r.config.name))).collect()
     }
 }
 
-/// Whether `text` matches `pattern`, where `*` stands for any run of characters and every other
-/// character for itself; a pattern without `*` matches names containing it.
+/// Whether `text` matches `pattern` as a whole, where `*` stands for any run of characters and
+/// every other character for itself: a pattern without `*` matches only the name it spells
+/// (`panda-reach-a3` is not `panda-reach-a3-coll`).
 pub fn glob_match(pattern: &str, text: &str) -> bool {
     if !pattern.contains('*') {
-        return text.contains(pattern);
+        return text == pattern;
     }
     let parts: Vec<&str> = pattern.split('*').collect();
     let (first, last) = (parts[0], parts[parts.len() - 1]);
@@ -165,7 +173,11 @@ mod tests {
 
     #[test]
     fn glob_patterns() {
-        assert!(glob_match("panda", "panda-reach-a3"));
+        assert!(glob_match("panda-reach-a3", "panda-reach-a3"));
+        assert!(!glob_match("panda-reach-a3", "panda-reach-a3-coll"), "no star: the whole name");
+        assert!(!glob_match("panda", "panda-reach-a3"));
+        assert!(glob_match("panda*", "panda-reach-a3"));
+        assert!(glob_match("*", "ur5-pose-a4"));
         assert!(glob_match("panda-*-a3", "panda-reach-a3"));
         assert!(glob_match("*-coll", "ur5-pose-a4-coll"));
         assert!(!glob_match("*-coll", "ur5-pose-a4"));
