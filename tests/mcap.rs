@@ -87,3 +87,19 @@ fn training_metrics_read_back() {
     assert_eq!(messages[2].1["env_steps"], 300.0);
     assert!(messages[2].1["episode_return"].is_null(), "a NaN is written as null");
 }
+
+/// Each iteration is logged at the training time it ended (rollout and update seconds summed),
+/// so a Foxglove plot's time axis is the run's own clock.
+#[test]
+fn training_metrics_are_logged_at_training_time() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("metrics.csv"),
+        "iteration,env_steps,rollout_s,update_s\n1,100,1.5,0.5\n2,200,2.0,1.0\n3,300,0.25,0.25\n",
+    )
+    .unwrap();
+    let path = reachrl::train::finish::write_metrics_mcap(dir.path()).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let times: Vec<u64> = mcap::MessageStream::new(&bytes).unwrap().map(|m| m.unwrap().log_time).collect();
+    assert_eq!(times, [2_000_000_000, 5_000_000_000, 5_500_000_000]);
+}

@@ -54,18 +54,49 @@ pub fn draw_learning_curve(t: &Trainer) -> Result<PathBuf> {
 /// The training-metrics topic of `metrics.mcap`.
 pub const TOPIC_METRICS: &str = "/train/metrics";
 
+/// The log time (ns) of each of `rows` iterations: the training time up to the end of the
+/// iteration, the sum of its and the earlier iterations' `rollout_s` and `update_s` (time spent
+/// on evaluations and checkpoints, and between the calls of a resumed run, is not counted). A
+/// log without those columns gets one second per iteration; times always increase.
+fn training_clock(header: &[&str], rows: &[Vec<f64>]) -> Vec<u64> {
+    let col = |name: &str| header.iter().position(|h| *h == name);
+    let (rollout, update) = (col("rollout_s"), col("update_s"));
+    let mut elapsed = 0.0;
+    let mut last = 0;
+    rows.iter()
+        .enumerate()
+        .map(|(i, row)| {
+            let t = match (rollout, update) {
+                (Some(r), Some(u)) => {
+                    let secs = |c: usize| row.get(c).copied().filter(|v| v.is_finite() && *v >= 0.0).unwrap_or(0.0);
+                    elapsed += secs(r) + secs(u);
+                    (elapsed * 1e9) as u64
+                }
+                _ => (i as u64 + 1) * 1_000_000_000,
+            };
+            last = t.max(last + 1);
+            last
+        })
+        .collect()
+}
+
 /// Writes `metrics.mcap` beside `metrics.csv`: one message per iteration on [`TOPIC_METRICS`],
-/// every CSV column a number, logged at one second per iteration.
+/// every CSV column a number, logged at the training time the iteration ended (seconds since
+/// the run began training, rollouts and updates only).
 pub fn write_metrics_mcap(run_dir: &Path) -> Result<PathBuf> {
     let csv = run_dir.join("metrics.csv");
     let text = std::fs::read_to_string(&csv).map_err(|e| Error::reading(&csv, e))?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let lines: Vec<&str> = lines.collect();
+    let values: Vec<Vec<f64>> =
+        lines.iter().map(|l| l.split(',').map(|v| v.parse().unwrap_or(f64::NAN)).collect()).collect();
+    let clock = training_clock(&header, &values);
     let props: Vec<String> = header.iter().map(|h| format!(r#""{h}":{{"type":"number"}}"#)).collect();
     let schema = format!(r#"{{"title":"reachrl.TrainMetrics","type":"object","properties":{{{}}}}}"#, props.join(","));
     let mut f = crate::io::mcap_json::McapJson::create(&run_dir.join("metrics.mcap"))?;
     let ch = f.channel(TOPIC_METRICS, "reachrl.TrainMetrics", &schema)?;
-    for (i, line) in lines.enumerate() {
+    for (line, log_time) in lines.iter().zip(clock) {
         let row: serde_json::Map<String, serde_json::Value> = header
             .iter()
             .zip(line.split(','))
@@ -79,7 +110,7 @@ pub fn write_metrics_mcap(run_dir: &Path) -> Result<PathBuf> {
                 )
             })
             .collect();
-        f.write(ch, (i as u64 + 1) * 1_000_000_000, &row)?;
+        f.write(ch, log_time, &row)?;
     }
     f.finish()
 }
