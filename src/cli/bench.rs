@@ -16,7 +16,7 @@ use crate::collision::CollisionModel;
 use crate::env::Task;
 use crate::error::{Error, Result};
 use crate::policy::matmul::Precision;
-use crate::report::table::Table;
+use crate::report::table::{thousands, Table};
 use crate::robot::load_robot;
 
 /// Arguments of `reachrl bench`.
@@ -127,13 +127,61 @@ fn speedups(ppo: &[PpoBench]) -> String {
         let (u, tr) = (of(pr, update), of(pr, train));
         t.row([
             format!("{} ({})", pr.name(), pr.kernel().name()),
-            format!("{u:.0} samples×epochs/s"),
+            format!("{} samples×epochs/s", thousands(u as u64)),
             format!("{:.2}×", u / u0),
-            format!("{tr:.0} env-steps/s"),
+            format!("{} env-steps/s", thousands(tr as u64)),
             format!("{:.2}×", tr / t0),
         ]);
     }
     t.markdown()
+}
+
+/// Counts the measured cells and says on stderr what each one measured as it ends: a bench
+/// runs for many seconds, and a log should show it working.
+struct Ticker {
+    /// Cells measured so far.
+    done: usize,
+    /// Cells in all.
+    total: usize,
+}
+
+impl Ticker {
+    /// Reports `r` and hands it on.
+    fn tick(&mut self, r: Throughput) -> Throughput {
+        self.done += 1;
+        eprintln!("[{}/{}] {}: {} env-steps/s", self.done, self.total, setting(&r), thousands(r.steps_per_s as u64));
+        r
+    }
+}
+
+/// What a cell measured: `env step, reach, 1,000 envs, 2 threads`.
+fn setting(r: &Throughput) -> String {
+    let on = match (r.what.contains("gpu"), r.threads) {
+        (true, _) => "gpu".to_owned(),
+        (false, 1) => "1 thread".to_owned(),
+        (false, n) => format!("{n} threads"),
+    };
+    format!("{}, {}, {} envs, {on}", r.what, format!("{:?}", r.task).to_lowercase(), thousands(r.n_envs as u64))
+}
+
+/// Two lines under the table: the best env step and the best kinematics-only figure, and why
+/// both are above what training reports.
+fn summary_lines(results: &[Throughput]) -> String {
+    let best = |what: &str| {
+        results
+            .iter()
+            .filter(|r| r.what == what)
+            .max_by(|a, b| a.steps_per_s.total_cmp(&b.steps_per_s))
+            .map(|r| format!("{} env-steps/s ({})", thousands(r.steps_per_s as u64), setting(r)))
+    };
+    let parts: Vec<String> = [("best env step", "env step"), ("kinematics alone", "fk+jacobian+dls")]
+        .into_iter()
+        .filter_map(|(label, what)| best(what).map(|b| format!("{label} {b}")))
+        .collect();
+    format!(
+        "summary: {}\nnote: fk+jacobian+dls rows time the kinematics alone; env step rows add the observation, reward, integration and resets; training's SPS (the `train` log, `--ppo` here) also pays for the policy forward pass, action sampling and the PPO update, so it is lower still",
+        parts.join("; ")
+    )
 }
 
 /// `--all`: everything on, the GPU kind picked from what exists.
@@ -180,15 +228,23 @@ pub fn run(a: Args) -> Result<()> {
     let min_time = Duration::from_secs_f64(a.seconds);
     let mut results: Vec<Throughput> = Vec::new();
     let c = &robot.chain;
+    let per_setting = 2 + if collision.is_some() { 1 } else { 0 };
+    let collision_cells = if collision.is_some() { a.envs.len() * a.threads.len() } else { 0 };
+    let gpu_cells = if a.backend.is_some() { a.tasks.len() * a.envs.len() } else { 0 };
+    let mut ticker = Ticker {
+        done: 0,
+        total: a.tasks.len() * a.envs.len() * a.threads.len() * per_setting + collision_cells + gpu_cells,
+    };
+    eprintln!("measuring {} cells of at least {} s each", ticker.total, a.seconds);
     for &task in &a.tasks {
         for &n in &a.envs {
             for &th in &a.threads {
-                results.push(kinematics_throughput(c, &ws, task, n, th, min_time));
-                results.push(env_step_throughput(c, &ws, task, n, th, min_time, None));
+                results.push(ticker.tick(kinematics_throughput(c, &ws, task, n, th, min_time)));
+                results.push(ticker.tick(env_step_throughput(c, &ws, task, n, th, min_time, None)));
                 if let Some(m) = &collision {
-                    results.push(env_step_throughput(c, &ws, task, n, th, min_time, Some(m.clone())));
+                    results.push(ticker.tick(env_step_throughput(c, &ws, task, n, th, min_time, Some(m.clone()))));
                     if task == a.tasks[0] {
-                        results.push(collision_throughput(c, m, &ws, n, th, min_time));
+                        results.push(ticker.tick(collision_throughput(c, m, &ws, n, th, min_time)));
                     }
                 }
             }
@@ -212,7 +268,7 @@ pub fn run(a: Args) -> Result<()> {
         adapter = ctx.adapter.clone();
         for &task in &a.tasks {
             for &n in &a.envs {
-                results.push(gpu_env_step_throughput(ctx.clone(), &robot.chain, &ws, task, n, min_time));
+                results.push(ticker.tick(gpu_env_step_throughput(ctx.clone(), &robot.chain, &ws, task, n, min_time)));
             }
         }
     }
@@ -231,13 +287,14 @@ pub fn run(a: Args) -> Result<()> {
         t.row([
             r.what.clone(),
             format!("{:?}", r.task).to_lowercase(),
-            r.n_envs.to_string(),
+            thousands(r.n_envs as u64),
             if gpu { "gpu".to_owned() } else { r.threads.to_string() },
-            format!("{:.0}", r.steps_per_s),
-            if gpu { "–".to_owned() } else { format!("{:.0}", r.ns_per_step_per_thread) },
+            thousands(r.steps_per_s as u64),
+            if gpu { "–".to_owned() } else { thousands(r.ns_per_step_per_thread as u64) },
         ]);
     }
     print!("{}", t.markdown());
+    println!("{}", summary_lines(&results));
     let mut rollouts = Vec::new();
     if !a.rollout_envs.is_empty() {
         let threads = *a.threads.iter().max().unwrap_or(&2);
@@ -246,10 +303,11 @@ pub fn run(a: Args) -> Result<()> {
         let mut r = Table::new(["rollout with policy", "envs", "steps", "env-steps/s"]);
         for kind in kinds {
             for &n in &a.rollout_envs {
+                eprintln!("measuring the rollout with the policy ({}, {n} envs)", kind.name());
                 let sps = rollout_throughput(kind, n, a.rollout_steps, threads, a.ws.cache_dir.as_ref())?;
                 let name =
                     serde_json::to_value(kind).ok().and_then(|v| v.as_str().map(str::to_owned)).unwrap_or_default();
-                r.row([name, n.to_string(), a.rollout_steps.to_string(), format!("{sps:.0}")]);
+                r.row([name, thousands(n as u64), a.rollout_steps.to_string(), thousands(sps as u64)]);
                 rollouts.push((kind, n, sps));
             }
         }
@@ -262,6 +320,11 @@ pub fn run(a: Args) -> Result<()> {
         for run in 1..=a.repeat {
             for &precision in &a.precision {
                 let kernel = precision.kernel().name();
+                eprintln!(
+                    "measuring the PPO update and whole training ({}, run {run} of {})",
+                    precision.name(),
+                    a.repeat
+                );
                 let (update_sps, update_t) = ppo_update_throughput(100, 1000, 10, 2048, threads, precision);
                 let (train_sps, train_t) = training_throughput(2, threads, precision, a.ws.cache_dir.as_ref())?;
                 let setting = format!("{} ({kernel})", precision.name());
@@ -270,7 +333,7 @@ pub fn run(a: Args) -> Result<()> {
                     setting.clone(),
                     run.to_string(),
                     threads.to_string(),
-                    format!("{update_sps:.0} samples×epochs/s"),
+                    format!("{} samples×epochs/s", thousands(update_sps as u64)),
                     format!("{:.2} s", update_t.as_secs_f64()),
                 ]);
                 p.row([
@@ -278,7 +341,7 @@ pub fn run(a: Args) -> Result<()> {
                     setting,
                     run.to_string(),
                     threads.to_string(),
-                    format!("{train_sps:.0} env-steps/s"),
+                    format!("{} env-steps/s", thousands(train_sps as u64)),
                     format!("{:.2} s", train_t.as_secs_f64()),
                 ]);
                 ppo.push(PpoBench {
@@ -303,7 +366,7 @@ pub fn run(a: Args) -> Result<()> {
                 extra.push((
                     format!("policy forward (actor, batch {batch})"),
                     format!("Panda reach sizes, {}", precision.kernel().name()),
-                    format!("{ops:.0} observations/s"),
+                    format!("{} observations/s", thousands(ops as u64)),
                 ));
             }
         }
@@ -314,7 +377,7 @@ pub fn run(a: Args) -> Result<()> {
             extra.push((
                 format!("IK (1000 {} poses, 1 start)", robot.chain.name),
                 kind.name().to_owned(),
-                format!("{rate:.0} targets/s, {:.1}% solved", 100.0 * solved),
+                format!("{} targets/s, {:.1}% solved", thousands(rate as u64), 100.0 * solved),
             ));
         }
         println!(
@@ -329,25 +392,25 @@ pub fn run(a: Args) -> Result<()> {
             } else {
                 format!("{:?}, {} envs, {} threads", r.task, r.n_envs, r.threads)
             };
-            s.row([r.what.clone(), setting.to_lowercase(), format!("{:.0} env-steps/s", r.steps_per_s)]);
+            s.row([r.what.clone(), setting.to_lowercase(), format!("{} env-steps/s", thousands(r.steps_per_s as u64))]);
         }
         for (kind, n, sps) in &rollouts {
             s.row([
                 format!("rollout with policy ({})", kind.name()),
                 format!("{n} envs × {} steps", a.rollout_steps),
-                format!("{sps:.0} env-steps/s"),
+                format!("{} env-steps/s", thousands(*sps as u64)),
             ]);
         }
         for p in &ppo {
             s.row([
                 "PPO update".to_owned(),
                 format!("thesis sizes, {} threads, {}, run {}", p.threads, p.kernel, p.repeat),
-                format!("{:.0} samples×epochs/s", p.update_samples_epochs_per_s),
+                format!("{} samples×epochs/s", thousands(p.update_samples_epochs_per_s as u64)),
             ]);
             s.row([
                 "whole training".to_owned(),
                 format!("Panda reach agent 3, {} threads, {}, run {}", p.threads, p.kernel, p.repeat),
-                format!("{:.0} env-steps/s", p.training_env_steps_per_s),
+                format!("{} env-steps/s", thousands(p.training_env_steps_per_s as u64)),
             ]);
         }
         for (m, setting, fig) in &extra {

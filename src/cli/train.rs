@@ -101,7 +101,7 @@ pub fn run(a: Args) -> Result<()> {
         t.robot.chain.name,
         t.cfg.task,
         u8::from(t.cfg.agent),
-        t.cfg.total_steps(),
+        crate::report::table::thousands(t.cfg.total_steps()),
         t.total_iterations(),
         t.cfg.ppo.n_envs,
         t.cfg.ppo.n_steps,
@@ -119,7 +119,12 @@ pub fn run(a: Args) -> Result<()> {
         );
     }
     let outcome = t.run(a.iterations, !a.quiet)?;
-    eprintln!("{} iterations in {:.1} s ({} steps so far)", outcome.iterations_run, outcome.wall_s, t.state.env_steps);
+    eprintln!(
+        "{} iterations in {:.1} s ({} steps so far)",
+        outcome.iterations_run,
+        outcome.wall_s,
+        crate::report::table::thousands(t.state.env_steps)
+    );
     let png = draw_learning_curve(&t)?;
     eprintln!("drew {}", png.display());
     if !outcome.finished {

@@ -158,7 +158,7 @@ pub fn run_sweep(runs: &[&SweepRun], o: &RunOptions) -> Vec<RunReport> {
             s.spawn(|| {
                 let bar = multi.add(ProgressBar::new(1));
                 bar.set_style(
-                    ProgressStyle::with_template("  {prefix:28} {bar:30} {pos}/{len} steps  {msg}")
+                    ProgressStyle::with_template("  {prefix:28} {bar:30} {msg}")
                         .unwrap_or_else(|_| ProgressStyle::default_bar()),
                 );
                 loop {

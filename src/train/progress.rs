@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::log::IterationLog;
+use crate::report::table::thousands;
 
 /// Where progress goes.
 pub enum Progress {
@@ -40,8 +41,7 @@ impl Progress {
         } else if std::io::stderr().is_terminal() {
             let bar = ProgressBar::new(1);
             bar.set_style(
-                ProgressStyle::with_template("{bar:30} {pos}/{len} steps  {msg}")
-                    .unwrap_or_else(|_| ProgressStyle::default_bar()),
+                ProgressStyle::with_template("{bar:30} {msg}").unwrap_or_else(|_| ProgressStyle::default_bar()),
             );
             Progress::Bar(bar)
         } else {
@@ -49,11 +49,13 @@ impl Progress {
         }
     }
 
-    /// Reports the start of a call at `env_steps` of the run.
-    pub fn start(&self, shape: &RunShape, env_steps: u64) {
+    /// Reports the start of a call at `iteration` and `env_steps` of the run: a bar shows where
+    /// the run stands until the first iteration of this call ends (no estimate before then).
+    pub fn start(&self, shape: &RunShape, iteration: u64, env_steps: u64) {
         if let Progress::Bar(bar) = self {
             bar.set_length(shape.total_steps);
             bar.set_position(env_steps);
+            bar.set_message(start_message(shape, iteration, env_steps));
         }
     }
 
@@ -88,30 +90,31 @@ pub fn clock(d: Duration) -> String {
     format!("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
 }
 
-/// `1234567` as `1,234,567`.
-pub fn thousands(n: u64) -> String {
-    let digits = n.to_string();
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i).is_multiple_of(3) {
-            out.push(',');
-        }
-        out.push(c);
+/// What a bar says before the first iteration of a call has ended.
+fn start_message(shape: &RunShape, iteration: u64, env_steps: u64) -> String {
+    format!("it {iteration}/{}  steps {}  (first iteration running)", shape.total_iterations, thousands(env_steps))
+}
+
+/// `v` with `digits` decimals, or `–` where no episode ended in the iteration (NaN).
+fn figure(v: f64, digits: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.digits$}")
+    } else {
+        "–".to_owned()
     }
-    out
 }
 
 /// The fields of one progress line.
 fn fields(shape: &RunShape, row: &IterationLog, elapsed: Duration, eta: Duration) -> String {
     let mut s = format!(
-        "it {}/{}  steps {}  {} sps  return {:.1}  SR@1cm {:.2}  SR@5cm {:.2}",
+        "it {}/{}  steps {}  {} sps  return {}  SR@1cm {}  SR@5cm {}",
         row.iteration,
         shape.total_iterations,
         thousands(row.env_steps),
         thousands(row.sps.max(0.0) as u64),
-        row.episode_return,
-        row.success_1cm,
-        row.success_5cm,
+        figure(row.episode_return, 1),
+        figure(row.success_1cm, 2),
+        figure(row.success_5cm, 2),
     );
     if shape.curriculum {
         s.push_str(&format!("  region {}", row.region));
@@ -144,6 +147,12 @@ mod tests {
         );
         let plain = fields(&RunShape { curriculum: false, ..shape }, &row, Duration::ZERO, Duration::ZERO);
         assert!(!plain.contains("region"), "{plain}");
+        let none_ended =
+            IterationLog { episode_return: f64::NAN, success_1cm: f64::NAN, success_5cm: f64::NAN, ..row.clone() };
+        let line = fields(&shape, &none_ended, Duration::ZERO, Duration::ZERO);
+        assert!(line.contains("  return –  SR@1cm –  SR@5cm –  "), "no episode ended, no figure: {line}");
+        // Before any iteration has ended there is nothing to estimate from.
+        assert_eq!(start_message(&shape, 0, 0), "it 0/180  steps 0  (first iteration running)");
         assert_eq!(
             (thousands(0), thousands(999), thousands(1000), clock(Duration::from_secs(3725))),
             ("0".into(), "999".into(), "1,000".into(), "1:02:05".into())

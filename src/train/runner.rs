@@ -316,7 +316,7 @@ impl Trainer {
         let start = Instant::now();
         let total = self.total_iterations();
         let shape = self.shape();
-        progress.start(&shape, self.state.env_steps);
+        progress.start(&shape, self.state.iteration, self.state.env_steps);
         let mut ran = 0u64;
         while self.state.iteration < total && max_iterations.is_none_or(|m| ran < u64::from(m)) {
             let row = self.iteration();
