@@ -1,4 +1,4 @@
-//! Sweeps: the 48-run thesis sweep expands as SPEC §4 says; a sweep killed mid-way and run again
+//! Sweeps: the 48-run thesis sweep expands to the thesis's 48 runs; a sweep killed mid-way and run again
 //! finishes every run with none lost or repeated from zero; a failing run does not stop the
 //! others; and, where Slurm is up, a sweep goes through `sbatch` and comes back complete.
 

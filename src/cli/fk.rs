@@ -8,6 +8,7 @@ use super::common::maybe_json;
 use crate::error::Result;
 use crate::kinematics::{forward, jacobian, JointFrames};
 use crate::math::Quat;
+use crate::report::table::Table;
 use crate::robot::joint_values::parse_joint_values;
 use crate::robot::load_robot;
 
@@ -48,12 +49,16 @@ pub fn run(a: Args) -> Result<()> {
     println!("end-effector {} in {}:", c.ee_link, c.base_link);
     println!("  position (m)         {:>10.6} {:>10.6} {:>10.6}", p.x, p.y, p.z);
     println!("  quaternion (w,x,y,z) {:>10.6} {:>10.6} {:>10.6} {:>10.6}", quat.w, quat.x, quat.y, quat.z);
-    println!("Jacobian (6×{}; rows vx vy vz wx wy wz, world-aligned):", c.dof());
+    println!(
+        "Jacobian (6×{}, world-aligned): end-effector velocity per unit joint velocity; rows vx vy vz in m/s, wx wy wz in rad/s, per rad/s of a revolute joint (m/s of a prismatic one)",
+        c.dof()
+    );
     let rows: Vec<Vec<f32>> = (0..6).map(|r| (0..c.dof()).map(|k| jac.get(r, k)).collect()).collect();
+    let mut t = Table::new(std::iter::once(String::new()).chain(c.joints.iter().map(|j| j.name.clone())));
     for (name, row) in ["vx", "vy", "vz", "wx", "wy", "wz"].iter().zip(&rows) {
-        let cells: Vec<String> = row.iter().map(|v| format!("{v:>9.5}")).collect();
-        println!("  {name} {}", cells.join(" "));
+        t.row(std::iter::once(name.to_string()).chain(row.iter().map(|v| format!("{v:>9.5}"))));
     }
+    print!("{}", t.markdown());
     maybe_json(
         a.json.as_deref(),
         &FkJson {

@@ -7,7 +7,7 @@ use serde::Serialize;
 use super::common::maybe_json;
 use crate::error::Result;
 use crate::report::table::Table;
-use crate::robot::load_robot;
+use crate::robot::{load_robot, JointKind};
 
 /// Arguments of `reachrl robot`.
 #[derive(Debug, clap::Args)]
@@ -40,9 +40,13 @@ pub fn run(a: Args) -> Result<()> {
     let c = &r.chain;
     println!("robot {}  ({})", c.name, r.urdf_path.display());
     println!("chain {} -> {}: {} movable joints", c.base_link, c.ee_link, c.dof());
-    let mut t = Table::new(["#", "joint", "type", "lower", "upper", "velocity"]);
+    let mut t = Table::new(["#", "joint", "type", "lower", "upper", "velocity limit", "units"]);
     for (i, j) in c.joints.iter().enumerate() {
         let lim = |v: f32| if j.is_limited() { format!("{v:.4}") } else { "none".to_owned() };
+        let units = match j.kind {
+            JointKind::Prismatic => "m, m/s",
+            _ => "rad, rad/s",
+        };
         t.row([
             (i + 1).to_string(),
             j.name.clone(),
@@ -50,6 +54,7 @@ pub fn run(a: Args) -> Result<()> {
             lim(j.lower),
             lim(j.upper),
             format!("{:.4}", j.velocity),
+            units.to_owned(),
         ]);
     }
     print!("{}", t.markdown());

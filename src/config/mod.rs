@@ -1,4 +1,5 @@
-//! Training configuration: TOML schema with the thesis's settings as defaults (SPEC §5),
+//! Training configuration: TOML schema with the thesis's settings as defaults (its Table 6.2, the rest
+//! as Stable-Baselines3's PPO),
 //! load → validate → resolve.
 
 mod footprint;

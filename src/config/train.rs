@@ -9,7 +9,7 @@ use crate::env::{Control, EnvParams, RewardWeights, Task};
 use crate::error::{Error, Result};
 use crate::policy::matmul::Precision;
 
-/// The four trainable agents of the thesis (§5.6).
+/// The four trainable agents of the thesis (thesis section 5.6).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(try_from = "u8", into = "u8")]
 pub enum Agent {
@@ -145,7 +145,7 @@ impl Default for PpoSection {
     }
 }
 
-/// `[curriculum]`: SPEC §3 progression.
+/// `[curriculum]`: when the curriculum moves on to the next region.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CurriculumSection {

@@ -1,4 +1,4 @@
-//! Task and environment parameters (SPEC §1–2), with the thesis values as defaults.
+//! Task and environment parameters, with the thesis values as defaults.
 
 use serde::{Deserialize, Serialize};
 

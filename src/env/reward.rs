@@ -1,4 +1,4 @@
-//! The reward of SPEC §2, term by term, so each term can be logged on its own.
+//! The reward `exp(−λ_pos‖dx‖²) − λ_vel‖qd‖/(1+‖dx‖) − λ_coll·c + exp(−λ_ori·β²)`, term by term, so each term can be logged on its own.
 
 use super::params::{EnvParams, Task};
 use crate::math::{Lane, Real};

@@ -1,4 +1,4 @@
-//! The metrics of SPEC §6, taken at the last step of each episode.
+//! The evaluation metrics (the thesis's section 6.2), taken at the last step of each episode.
 
 use serde::{Deserialize, Serialize};
 

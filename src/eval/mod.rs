@@ -1,4 +1,4 @@
-//! Evaluation on the fixed test episodes (SPEC §6): the episodes, the metrics, the runner.
+//! Evaluation on the fixed test episodes: the episodes, the metrics, the runner.
 
 pub mod episodes;
 pub mod escapes;

@@ -40,7 +40,7 @@ pub struct PinvSetup {
 /// The result: the metrics, why episodes failed, the params used, the workspace's rejection
 /// counts and the device.
 pub struct PinvResult {
-    /// Metrics of SPEC §6.
+    /// The evaluation metrics.
     pub metrics: Metrics,
     /// Failed episodes at joint limits, arrival times.
     pub failures: FailureBreakdown,

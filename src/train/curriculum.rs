@@ -1,4 +1,4 @@
-//! The curriculum schedule (SPEC §3): start in region 1; every `eval_every` steps evaluate the
+//! The curriculum schedule: start in region 1; every `eval_every` steps evaluate the
 //! deterministic policy on episodes of the current region and move on when MAE and MJV are below
 //! their thresholds; with self-collisions on, move on every `collision_every` steps instead.
 

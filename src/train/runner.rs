@@ -1,5 +1,6 @@
 //! The training loop, top-down as the algorithm: rollout (T steps × N envs) → GAE → epochs ×
-//! minibatches → log → curriculum → checkpoint; at the end, the evaluation of SPEC §6.
+//! minibatches → log → curriculum → checkpoint; at the end, the final evaluation on the fixed
+//! test episodes.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -527,7 +528,7 @@ impl Trainer {
         Ok(self.metrics_of(&self.finals_on(starts, targets, switching)?))
     }
 
-    /// The metrics of SPEC §6 for this run's task.
+    /// The evaluation metrics (MAE, RMSE, success rates, MJV) for this run's task.
     fn metrics_of(&self, f: &EpisodeFinals) -> Metrics {
         let pose = self.params.task == crate::env::Task::Pose;
         Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, pose, self.params.collisions)
