@@ -1,15 +1,29 @@
-//! Line plots of training curves (PNG and SVG from one drawing routine).
+//! Line plots of training curves (PNG and SVG from one drawing routine): the points of short
+//! curves marked, so a run of one iteration still shows, a legend whenever a curve is drawn, dashed reference
+//! lines (the thesis's figures) and text sized to stay legible when the figure is shown at half
+//! size.
 
 use std::path::Path;
 
 use plotters::coord::Shift;
+pub use plotters::prelude::SeriesLabelPosition;
 use plotters::prelude::*;
 
 use super::palette::PALETTE;
 use crate::error::Result;
 use crate::io::atomic::draw_atomic;
 
-/// One panel: a title, a y-axis label and named series of (x, y) points.
+/// A dashed horizontal line to compare the curves with.
+pub struct Reference {
+    /// Legend text.
+    pub label: String,
+    /// The value.
+    pub y: f64,
+    /// The series whose colour it takes (the curve it belongs to).
+    pub series: usize,
+}
+
+/// One panel: a title, a y-axis label, named series of (x, y) points and reference lines.
 pub struct Panel {
     /// Panel title.
     pub title: String,
@@ -17,6 +31,64 @@ pub struct Panel {
     pub ylabel: String,
     /// (name, points) per curve.
     pub series: Vec<(String, Vec<(f64, f64)>)>,
+    /// Dashed lines drawn across the panel.
+    pub references: Vec<Reference>,
+    /// Fixed ends of the y axis where the quantity has natural bounds (a share: 0 and 1; a
+    /// distance: 0 and none); None: from the data.
+    pub y_bounds: (Option<f64>, Option<f64>),
+    /// Where the legend goes: a corner the curves tend to leave free (lower right for a rising
+    /// quantity, upper right for a falling one).
+    pub legend: SeriesLabelPosition,
+}
+
+impl Panel {
+    /// A panel of `series` with its y range from the data, no reference lines and the legend at
+    /// the lower right.
+    pub fn new(title: impl Into<String>, ylabel: impl Into<String>, series: Vec<(String, Vec<(f64, f64)>)>) -> Self {
+        Panel {
+            title: title.into(),
+            ylabel: ylabel.into(),
+            series,
+            references: Vec::new(),
+            y_bounds: (None, None),
+            legend: SeriesLabelPosition::LowerRight,
+        }
+    }
+}
+
+/// Curves of at most this many points have each point marked (more would hide the line).
+const MAX_MARKED: usize = 50;
+
+/// Text sizes (px at the figure's full size).
+const TITLE: u32 = 26;
+const CAPTION: u32 = 22;
+const LABELS: u32 = 17;
+const LEGEND: u32 = 17;
+
+/// The axis ranges of `p`: x from 0 (or the first point) to the last point, y over the points
+/// and reference lines with a margin, clamped to the panel's bounds; never empty.
+fn ranges(p: &Panel) -> ((f64, f64), (f64, f64)) {
+    let pts = p.series.iter().flat_map(|(_, v)| v.iter()).filter(|(x, y)| x.is_finite() && y.is_finite());
+    let (x0, x1, y0, y1) = pts
+        .fold((f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY), |a, &(x, y)| {
+            (a.0.min(x), a.1.max(x), a.2.min(y), a.3.max(y))
+        });
+    let (y0, y1) = p.references.iter().filter(|r| r.y.is_finite()).fold((y0, y1), |a, r| (a.0.min(r.y), a.1.max(r.y)));
+    let x = match (x0.is_finite(), x1 > x0) {
+        (true, true) => (x0.min(0.0), x1 + 0.03 * (x1 - x0.min(0.0))),
+        (true, false) => (0.0, if x1 > 0.0 { 1.25 * x1 } else { 1.0 }),
+        _ => (0.0, 1.0),
+    };
+    let (y0, y1) = if y0.is_finite() { (y0, y1) } else { (0.0, 1.0) };
+    let pad = if y1 > y0 { 0.06 * (y1 - y0) } else { 0.5_f64.max(0.1 * y0.abs()) };
+    let lo = p.y_bounds.0.map_or(y0 - pad, |b| b.max(y0 - pad));
+    let hi = p.y_bounds.1.map_or(y1 + pad, |b| b.min(y1 + pad).max(lo + 1e-9));
+    let (lo, hi) = match (p.y_bounds.0, p.y_bounds.1) {
+        // A share keeps its whole [0, 1] axis.
+        (Some(a), Some(b)) => (a, b.max(hi)),
+        _ => (lo, hi),
+    };
+    (x, (lo, hi))
 }
 
 fn draw<DB: DrawingBackend>(
@@ -27,55 +99,103 @@ fn draw<DB: DrawingBackend>(
 ) -> std::result::Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(err)?;
-    let root = root.titled(title, ("sans-serif", 20)).map_err(err)?;
-    let areas = root.split_evenly((1, panels.len().max(1)));
+    let root = root.titled(title, ("sans-serif", TITLE)).map_err(err)?;
+    let areas = root.split_evenly(grid(panels.len()));
     for (area, p) in areas.iter().zip(panels) {
-        let pts = p.series.iter().flat_map(|(_, v)| v.iter()).filter(|(x, y)| x.is_finite() && y.is_finite());
-        let (x0, x1, y0, y1) = pts
-            .fold((f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY), |a, &(x, y)| {
-                (a.0.min(x), a.1.max(x), a.2.min(y), a.3.max(y))
-            });
-        let (x0, x1) = if x0.is_finite() && x1 > x0 { (x0, x1) } else { (0.0, 1.0) };
-        let pad = if y1 > y0 { 0.05 * (y1 - y0) } else { 0.5 };
-        let (y0, y1) = if y0.is_finite() { (y0 - pad, y1 + pad) } else { (0.0, 1.0) };
+        let ((x0, x1), (y0, y1)) = ranges(p);
         let mut chart = ChartBuilder::on(area)
-            .caption(&p.title, ("sans-serif", 16))
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(55)
+            .caption(&p.title, ("sans-serif", CAPTION))
+            .margin(12)
+            .x_label_area_size(50)
+            .y_label_area_size(75)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(err)?;
         chart
             .configure_mesh()
             .light_line_style(WHITE)
-            .x_labels(6)
+            .x_labels(5)
+            .y_labels(6)
             .x_desc(xlabel)
             .y_desc(&p.ylabel)
-            .label_style(("sans-serif", 12))
+            .label_style(("sans-serif", LABELS))
+            .axis_desc_style(("sans-serif", LABELS))
             .draw()
             .map_err(err)?;
+        let mut drawn = false;
         for (i, (name, pts)) in p.series.iter().enumerate() {
             let color = PALETTE[i % PALETTE.len()];
+            let finite: Vec<(f64, f64)> = pts.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
+            if finite.is_empty() {
+                continue;
+            }
+            drawn = true;
+            let marker = if finite.len() <= MAX_MARKED { 5 } else { 0 };
             chart
-                .draw_series(LineSeries::new(
-                    pts.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()),
-                    color.stroke_width(2),
-                ))
+                .draw_series(LineSeries::new(finite, color.stroke_width(2)).point_size(marker))
                 .map_err(err)?
                 .label(name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3)));
         }
-        if p.series.len() > 1 {
-            chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(err)?;
+        for r in p.references.iter().filter(|r| r.y.is_finite()) {
+            let color = PALETTE[r.series % PALETTE.len()];
+            chart
+                .draw_series(DashedLineSeries::new([(x0, r.y), (x1, r.y)], 8, 6, color.stroke_width(2)))
+                .map_err(err)?
+                .label(&r.label)
+                .legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (8, 0)], color.stroke_width(2))
+                        + PathElement::new(vec![(14, 0), (22, 0)], color.stroke_width(2))
+                });
+            drawn = true;
+        }
+        if drawn {
+            chart
+                .configure_series_labels()
+                .label_font(("sans-serif", LEGEND))
+                .position(p.legend.clone())
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw()
+                .map_err(err)?;
         }
     }
     root.present().map_err(err)
 }
 
-/// Draws `panels` side by side to `png` and `svg`.
+/// (rows, columns) for `n` panels: side by side up to three, else two per row, so that a
+/// figure stays near the shape of a page and its text legible when shown at half size.
+fn grid(n: usize) -> (usize, usize) {
+    match n {
+        0..=3 => (1, n.max(1)),
+        _ => (n.div_ceil(2), 2),
+    }
+}
+
+/// Draws `panels` (side by side, or two per row from four on) to `png` and `svg`.
 pub fn plot_panels(title: &str, xlabel: &str, panels: &[Panel], png: &Path, svg: &Path) -> Result<()> {
     crate::report::font::register();
-    let size = (560 * panels.len().max(1) as u32, 420);
+    let (rows, cols) = grid(panels.len());
+    let size = (640 * cols as u32, 500 * rows as u32 + 40);
     draw_atomic(png, |tmp| draw(BitMapBackend::new(tmp, size).into_drawing_area(), title, xlabel, panels))?;
     draw_atomic(svg, |tmp| draw(SVGBackend::new(tmp, size).into_drawing_area(), title, xlabel, panels))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_point_and_shares_get_usable_ranges() {
+        let mut p = Panel::new("t", "share", vec![("a".into(), vec![(0.1, 0.4)])]);
+        p.y_bounds = (Some(0.0), Some(1.0));
+        let ((x0, x1), (y0, y1)) = ranges(&p);
+        assert!(x0 <= 0.0 && x1 > 0.1, "a single point sits inside the x range: {x0}..{x1}");
+        assert_eq!((y0, y1), (0.0, 1.0), "a share shows its whole range");
+        let mut d = Panel::new("t", "cm", vec![("a".into(), vec![(0.0, 30.0), (1.0, 12.0)])]);
+        d.y_bounds = (Some(0.0), None);
+        d.references.push(Reference { label: "thesis".into(), y: 1.4, series: 0 });
+        let (_, (y0, y1)) = ranges(&d);
+        assert!(y0 >= 0.0 && y0 < 1.4 && y1 > 30.0, "the reference is in view, no negative distance: {y0}..{y1}");
+    }
 }

@@ -203,9 +203,10 @@ fn draw_curves(sweep: &Sweep, o: &ReportOptions, files: &mut ReportFiles) -> Res
             for agent in 1..=4u8 {
                 let Some(run) = names.get(&(robot.clone(), pose, agent, collisions)) else { continue };
                 match curve_points(&o.runs_dir.join(&run.name).join("metrics.csv")) {
-                    Ok(p) if !p.is_empty() => {
-                        series.push((format!("agent {agent}"), p.iter().map(|p| (p[0] / 1e6, p[1])).collect()))
-                    }
+                    Ok(p) if !p.is_empty() => series.push((
+                        format!("agent {agent}"),
+                        p.iter().map(|p| (p.env_steps / 1e6, p.episode_return)).collect(),
+                    )),
                     _ => missing.push(agent.to_string()),
                 }
             }
@@ -213,7 +214,7 @@ fn draw_curves(sweep: &Sweep, o: &ReportOptions, files: &mut ReportFiles) -> Res
                 true => robot.clone(),
                 false => format!("{robot} (missing: agent {})", missing.join(", ")),
             };
-            panels.push(Panel { title, ylabel: "episode return".into(), series });
+            panels.push(Panel::new(title, "episode return", series));
         }
         let stem = o.out.join(format!("fig_{}", id.replace('.', "_")));
         let (png, svg) = (stem.with_extension("png"), stem.with_extension("svg"));

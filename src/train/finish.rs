@@ -5,8 +5,10 @@
 use std::path::{Path, PathBuf};
 
 use super::runner::{FinalEval, Trainer};
+use crate::env::Task;
 use crate::error::{Error, Result};
-use crate::report::curve::{plot_panels, Panel};
+use crate::report::curve::{plot_panels, Panel, Reference, SeriesLabelPosition};
+use crate::thesis::{thesis_row, thesis_row_collisions};
 
 /// The final evaluation's file in a run directory.
 pub const EVAL_FILE: &str = "eval.json";
@@ -16,38 +18,78 @@ pub fn is_finished(run_dir: &Path) -> bool {
     run_dir.join(EVAL_FILE).is_file()
 }
 
-/// One parsed row of `metrics.csv`: env steps, episode return, SR@5cm, final distance (cm).
-pub type CurvePoint = [f64; 4];
+/// One parsed row of `metrics.csv`, the columns the learning curves draw (NaN where a value is
+/// missing, as when no episode ended in the iteration).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CurvePoint {
+    /// Environment steps so far.
+    pub env_steps: f64,
+    /// Mean return of the episodes that ended.
+    pub episode_return: f64,
+    /// Share of them that ended within 1 cm.
+    pub success_1cm: f64,
+    /// Share that ended within 5 cm.
+    pub success_5cm: f64,
+    /// Their mean final distance (cm).
+    pub final_distance_cm: f64,
+}
 
-/// Reads the curve columns of a run's `metrics.csv` (NaN where a value is missing).
+/// Reads the curve columns of a run's `metrics.csv`.
 pub fn curve_points(path: &Path) -> Result<Vec<CurvePoint>> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::reading(path, e))?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name);
-    let cols = [col("env_steps"), col("episode_return"), col("success_5cm"), col("final_distance_cm")];
+    let cols = ["env_steps", "episode_return", "success_1cm", "success_5cm", "final_distance_cm"].map(col);
     Ok(lines
         .map(|l| {
             let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect();
             let get = |c: Option<usize>| c.and_then(|i| v.get(i).copied()).unwrap_or(f64::NAN);
-            [get(cols[0]), get(cols[1]), get(cols[2]), get(cols[3])]
+            CurvePoint {
+                env_steps: get(cols[0]),
+                episode_return: get(cols[1]),
+                success_1cm: get(cols[2]),
+                success_5cm: get(cols[3]),
+                final_distance_cm: get(cols[4]),
+            }
         })
         .collect())
 }
 
-/// Draws `learning_curve.{png,svg}` in the run directory; returns the PNG's path.
+/// Draws `learning_curve.{png,svg}` in the run directory; returns the PNG's path. Three panels:
+/// episode return, the shares of training episodes ending within 1 and 5 cm, and their final
+/// distance, with the thesis's final figures for this robot and agent dashed where it has them
+/// (its test-episode evaluation of the trained policy, a level to compare the end of the curve
+/// with).
 pub fn draw_learning_curve(t: &Trainer) -> Result<PathBuf> {
     let pts = curve_points(t.metrics_path())?;
-    let series =
-        |k: usize| vec![(format!("agent {}", u8::from(t.cfg.agent)), pts.iter().map(|p| (p[0] / 1e6, p[k])).collect())];
-    let panels = [
-        Panel { title: "episode return".into(), ylabel: "return".into(), series: series(1) },
-        Panel { title: "episodes ending within 5 cm".into(), ylabel: "share".into(), series: series(2) },
-        Panel { title: "final distance".into(), ylabel: "cm".into(), series: series(3) },
-    ];
+    let curve = |f: fn(&CurvePoint) -> f64| pts.iter().map(|p| (p.env_steps / 1e6, f(p))).collect::<Vec<_>>();
+    let agent = u8::from(t.cfg.agent);
+    let pose = t.cfg.task == Task::Pose;
+    let thesis = match t.cfg.collisions {
+        true => thesis_row_collisions(&t.robot.chain.name, pose, agent, false),
+        false => thesis_row(&t.robot.chain.name, pose, agent, false),
+    };
+    let reference = |label: &str, v: Option<f32>, series: usize| {
+        v.map(|y| Reference { label: format!("thesis {label} (agent {agent})"), y: f64::from(y), series })
+    };
+    let ret = Panel::new("episode return", "return", vec![(format!("agent {agent}"), curve(|p| p.episode_return))]);
+    let mut success = Panel::new(
+        "training episodes ending within 1 / 5 cm",
+        "share of episodes",
+        vec![("SR@1cm".into(), curve(|p| p.success_1cm)), ("SR@5cm".into(), curve(|p| p.success_5cm))],
+    );
+    success.y_bounds = (Some(0.0), Some(1.0));
+    success.references.extend(reference("SR@1cm", thesis.and_then(|r| r.sr1), 0));
+    success.references.extend(reference("SR@5cm", thesis.and_then(|r| r.sr5), 1));
+    let mut distance =
+        Panel::new("final distance", "cm", vec![(format!("agent {agent}"), curve(|p| p.final_distance_cm))]);
+    distance.y_bounds = (Some(0.0), None);
+    distance.legend = SeriesLabelPosition::UpperRight;
+    distance.references.extend(reference("MAE", thesis.and_then(|r| r.mae_cm), 0));
     let (png, svg) = (t.run_dir.join("learning_curve.png"), t.run_dir.join("learning_curve.svg"));
     let title = format!("{} ({})", t.cfg.name, t.robot.chain.name);
-    plot_panels(&title, "environment steps (millions)", &panels, &png, &svg)?;
+    plot_panels(&title, "environment steps (millions)", &[ret, success, distance], &png, &svg)?;
     Ok(png)
 }
 
