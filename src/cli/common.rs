@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use crate::collision::SphereModel;
 use crate::error::Result;
 use crate::io::cache_dir::cache_dir;
+use crate::report::table::thousands;
 use crate::robot::{load_robot, shipped, Robot};
 use crate::workspace::cache::{load_or_sample, CacheStatus};
 use crate::workspace::{Workspace, WorkspaceSpec};
@@ -62,4 +63,22 @@ pub fn maybe_json<T: serde::Serialize>(path: Option<&Path>, value: &T) -> Result
         eprintln!("wrote {}", p.display());
     }
     Ok(())
+}
+
+/// The note `train` and `sweep run` print when a config's total steps are not a whole number of
+/// iterations: training runs whole iterations, so it trains more steps than asked for.
+pub fn rounding_note(cfg: &crate::config::TrainConfig) -> Option<String> {
+    let rollout = cfg.rollout_len() as u64;
+    let steps = cfg.total_steps();
+    (!steps.is_multiple_of(rollout)).then(|| {
+        format!(
+            "note: {} steps is not a whole number of iterations of {} steps ({} envs × {} steps): training {} iterations = {} steps",
+            thousands(steps),
+            thousands(rollout),
+            cfg.ppo.n_envs,
+            cfg.ppo.n_steps,
+            cfg.total_iterations(),
+            thousands(cfg.total_iterations() * rollout)
+        )
+    })
 }

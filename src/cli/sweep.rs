@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use super::common::rounding_note;
 use crate::error::{Error, Result};
 use crate::io::lock::DirLock;
 use crate::report::table::Table;
@@ -180,7 +181,7 @@ fn list(s: &Select) -> Result<()> {
             format!("{:?}", c.task).to_lowercase(),
             u8::from(c.agent).to_string(),
             if c.collisions { "on" } else { "off" }.to_owned(),
-            c.total_steps().to_string(),
+            crate::report::table::thousands(c.total_steps()),
         ]);
     }
     print!("{}", t.markdown());
@@ -210,6 +211,15 @@ fn run_runs(a: RunArgs) -> Result<()> {
             value: "0".into(),
             valid: "1 or more".into(),
         });
+    }
+    if let Some(steps) = a.steps {
+        // One note per distinct iteration size among the runs (the sweep's runs usually share one).
+        let mut notes: Vec<String> = mine
+            .iter()
+            .filter_map(|r| rounding_note(&crate::config::TrainConfig { total_steps: Some(steps), ..r.config.clone() }))
+            .collect();
+        notes.dedup();
+        notes.iter().for_each(|n| eprintln!("{n}"));
     }
     // Shards of one sweep run side by side (Slurm array tasks), each on its own runs.
     let lock_name = match shard {

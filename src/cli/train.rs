@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use super::common::{check_json, maybe_json};
+use super::common::{check_json, maybe_json, rounding_note};
 use crate::config::TrainConfig;
 use crate::env::Task;
 use crate::error::{Error, Result};
@@ -109,14 +109,8 @@ pub fn run(a: Args) -> Result<()> {
         t.ac.kernel.name(),
         t.run_dir.display()
     );
-    let rollout = t.cfg.rollout_len() as u64;
-    if !t.cfg.total_steps().is_multiple_of(rollout) {
-        eprintln!(
-            "note: {} steps is not a whole number of iterations of {rollout} steps: training {} iterations = {} steps",
-            t.cfg.total_steps(),
-            t.total_iterations(),
-            t.total_iterations() * rollout
-        );
+    if let Some(note) = rounding_note(&t.cfg) {
+        eprintln!("{note}");
     }
     let outcome = t.run(a.iterations, !a.quiet)?;
     eprintln!(
