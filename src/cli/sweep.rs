@@ -338,9 +338,10 @@ fn slurm(a: SlurmArgs) -> Result<()> {
     let text = script(&exe, &sweep_file, &runs_dir, runs.len(), &extra, &o)?;
     crate::io::write_atomic(&a.out, text.as_bytes())?;
     println!(
-        "wrote {} ({} array tasks running {}, {which}); submit with: sbatch {}",
+        "wrote {} ({} array task{} running {}, {which}); submit with: sbatch {}",
         a.out.display(),
         runs.len(),
+        if runs.len() == 1 { "" } else { "s" },
         exe.display(),
         a.out.display()
     );
