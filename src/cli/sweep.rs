@@ -316,7 +316,8 @@ fn slurm(a: SlurmArgs) -> Result<()> {
     // The built-in sweep has no file for the tasks to read: write it beside the runs.
     let sweep_file = match sweep.is_embedded() {
         true => {
-            let text = crate::config::shipped::find(&a.select.sweep).map_or("", |c| c.text);
+            let text = crate::config::shipped::find(crate::config::shipped::ConfigKind::Sweep, &a.select.sweep)
+                .map_or("", |c| c.text);
             let file = runs_dir.join(a.select.sweep.file_name().unwrap_or("sweep.toml".as_ref()));
             crate::io::write_atomic(&file, text.as_bytes())?;
             eprintln!("wrote {} (the built-in {})", file.display(), a.select.sweep.display());

@@ -287,7 +287,7 @@ impl TrainConfig {
     /// Reads (from disk, else the shipped copy of that name: [`super::shipped`]), parses and
     /// validates the config `--config` names; relative robot paths become relative to its folder.
     pub fn load(path: &Path) -> Result<Self> {
-        let (text, shown) = super::shipped::read_config("--config", path)?;
+        let (text, shown) = super::shipped::read_config(super::shipped::ConfigKind::Training, path)?;
         let mut cfg = Self::parse(&text, &shown)?;
         if cfg.name.is_empty() {
             cfg.name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());

@@ -69,7 +69,7 @@ impl Sweep {
     /// Reads (from disk, else the shipped copy of that name: [`crate::config::shipped`]) and
     /// expands the sweep file `--sweep` names, validating every run's config.
     pub fn load(given: &Path) -> Result<Self> {
-        let (text, shown) = crate::config::shipped::read_config("--sweep", given)?;
+        let (text, shown) = crate::config::shipped::read_config(crate::config::shipped::ConfigKind::Sweep, given)?;
         let path = shown.as_path();
         let file: SweepFile =
             toml::from_str(&text).map_err(|e| Error::Config { path: path.to_owned(), message: e.to_string() })?;
