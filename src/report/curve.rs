@@ -196,6 +196,6 @@ mod tests {
         d.y_bounds = (Some(0.0), None);
         d.references.push(Reference { label: "thesis".into(), y: 1.4, series: 0 });
         let (_, (y0, y1)) = ranges(&d);
-        assert!(y0 >= 0.0 && y0 < 1.4 && y1 > 30.0, "the reference is in view, no negative distance: {y0}..{y1}");
+        assert!((0.0..1.4).contains(&y0) && y1 > 30.0, "the reference is in view, no negative distance: {y0}..{y1}");
     }
 }
