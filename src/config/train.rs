@@ -9,7 +9,7 @@ use crate::env::{Control, EnvParams, RewardWeights, Task};
 use crate::error::{Error, Result};
 use crate::policy::matmul::Precision;
 
-/// The four trainable agents of the thesis (§5.6).
+/// The four trainable agents of the thesis (thesis section 5.6).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(try_from = "u8", into = "u8")]
 pub enum Agent {
@@ -145,7 +145,7 @@ impl Default for PpoSection {
     }
 }
 
-/// `[curriculum]`: SPEC §3 progression.
+/// `[curriculum]`: when the curriculum moves on to the next region.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CurriculumSection {
@@ -284,10 +284,11 @@ fn default_threads() -> usize {
 }
 
 impl TrainConfig {
-    /// Reads, parses and validates `path`; relative robot paths become relative to its folder.
+    /// Reads (from disk, else the shipped copy of that name: [`super::shipped`]), parses and
+    /// validates the config `--config` names; relative robot paths become relative to its folder.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::reading(path, e))?;
-        let mut cfg = Self::parse(&text, path)?;
+        let (text, shown) = super::shipped::read_config(super::shipped::ConfigKind::Training, path)?;
+        let mut cfg = Self::parse(&text, &shown)?;
         if cfg.name.is_empty() {
             cfg.name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
         }

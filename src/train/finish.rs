@@ -5,8 +5,10 @@
 use std::path::{Path, PathBuf};
 
 use super::runner::{FinalEval, Trainer};
+use crate::env::Task;
 use crate::error::{Error, Result};
-use crate::report::curve::{plot_panels, Panel};
+use crate::report::curve::{plot_panels, Panel, Reference, SeriesLabelPosition};
+use crate::thesis::{thesis_row, thesis_row_collisions};
 
 /// The final evaluation's file in a run directory.
 pub const EVAL_FILE: &str = "eval.json";
@@ -16,56 +18,127 @@ pub fn is_finished(run_dir: &Path) -> bool {
     run_dir.join(EVAL_FILE).is_file()
 }
 
-/// One parsed row of `metrics.csv`: env steps, episode return, SR@5cm, final distance (cm).
-pub type CurvePoint = [f64; 4];
+/// One parsed row of `metrics.csv`, the columns the learning curves draw (NaN where a value is
+/// missing, as when no episode ended in the iteration).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CurvePoint {
+    /// Environment steps so far.
+    pub env_steps: f64,
+    /// Mean return of the episodes that ended.
+    pub episode_return: f64,
+    /// Share of them that ended within 1 cm.
+    pub success_1cm: f64,
+    /// Share that ended within 5 cm.
+    pub success_5cm: f64,
+    /// Their mean final distance (cm).
+    pub final_distance_cm: f64,
+}
 
-/// Reads the curve columns of a run's `metrics.csv` (NaN where a value is missing).
+/// Reads the curve columns of a run's `metrics.csv`.
 pub fn curve_points(path: &Path) -> Result<Vec<CurvePoint>> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::reading(path, e))?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name);
-    let cols = [col("env_steps"), col("episode_return"), col("success_5cm"), col("final_distance_cm")];
+    let cols = ["env_steps", "episode_return", "success_1cm", "success_5cm", "final_distance_cm"].map(col);
     Ok(lines
         .map(|l| {
             let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect();
             let get = |c: Option<usize>| c.and_then(|i| v.get(i).copied()).unwrap_or(f64::NAN);
-            [get(cols[0]), get(cols[1]), get(cols[2]), get(cols[3])]
+            CurvePoint {
+                env_steps: get(cols[0]),
+                episode_return: get(cols[1]),
+                success_1cm: get(cols[2]),
+                success_5cm: get(cols[3]),
+                final_distance_cm: get(cols[4]),
+            }
         })
         .collect())
 }
 
-/// Draws `learning_curve.{png,svg}` in the run directory; returns the PNG's path.
+/// Draws `learning_curve.{png,svg}` in the run directory; returns the PNG's path. Three panels:
+/// episode return, the shares of training episodes ending within 1 and 5 cm, and their final
+/// distance, with the thesis's final figures for this robot and agent dashed where it has them
+/// (its test-episode evaluation of the trained policy, a level to compare the end of the curve
+/// with).
 pub fn draw_learning_curve(t: &Trainer) -> Result<PathBuf> {
     let pts = curve_points(t.metrics_path())?;
-    let series =
-        |k: usize| vec![(format!("agent {}", u8::from(t.cfg.agent)), pts.iter().map(|p| (p[0] / 1e6, p[k])).collect())];
-    let panels = [
-        Panel { title: "episode return".into(), ylabel: "return".into(), series: series(1) },
-        Panel { title: "episodes ending within 5 cm".into(), ylabel: "share".into(), series: series(2) },
-        Panel { title: "final distance".into(), ylabel: "cm".into(), series: series(3) },
-    ];
+    let curve = |f: fn(&CurvePoint) -> f64| pts.iter().map(|p| (p.env_steps / 1e6, f(p))).collect::<Vec<_>>();
+    let agent = u8::from(t.cfg.agent);
+    let pose = t.cfg.task == Task::Pose;
+    let thesis = match t.cfg.collisions {
+        true => thesis_row_collisions(&t.robot.chain.name, pose, agent, false),
+        false => thesis_row(&t.robot.chain.name, pose, agent, false),
+    };
+    let reference = |label: &str, v: Option<f32>, series: usize| {
+        v.map(|y| Reference { label: format!("thesis {label} (agent {agent})"), y: f64::from(y), series })
+    };
+    let ret = Panel::new("episode return", "return", vec![(format!("agent {agent}"), curve(|p| p.episode_return))]);
+    let mut success = Panel::new(
+        "training episodes ending within 1 / 5 cm",
+        "share of episodes",
+        vec![("SR@1cm".into(), curve(|p| p.success_1cm)), ("SR@5cm".into(), curve(|p| p.success_5cm))],
+    );
+    success.y_bounds = (Some(0.0), Some(1.0));
+    success.references.extend(reference("SR@1cm", thesis.and_then(|r| r.sr1), 0));
+    success.references.extend(reference("SR@5cm", thesis.and_then(|r| r.sr5), 1));
+    let mut distance =
+        Panel::new("final distance", "cm", vec![(format!("agent {agent}"), curve(|p| p.final_distance_cm))]);
+    distance.y_bounds = (Some(0.0), None);
+    distance.legend = SeriesLabelPosition::UpperRight;
+    distance.references.extend(reference("MAE", thesis.and_then(|r| r.mae_cm), 0));
     let (png, svg) = (t.run_dir.join("learning_curve.png"), t.run_dir.join("learning_curve.svg"));
     let title = format!("{} ({})", t.cfg.name, t.robot.chain.name);
-    plot_panels(&title, "environment steps (millions)", &panels, &png, &svg)?;
+    plot_panels(&title, "environment steps (millions)", &[ret, success, distance], &png, &svg)?;
     Ok(png)
 }
 
 /// The training-metrics topic of `metrics.mcap`.
 pub const TOPIC_METRICS: &str = "/train/metrics";
 
+/// The log time (ns) of each of `rows` iterations: the training time up to the end of the
+/// iteration, the sum of its and the earlier iterations' `rollout_s` and `update_s` (time spent
+/// on evaluations and checkpoints, and between the calls of a resumed run, is not counted). A
+/// log without those columns gets one second per iteration; times always increase.
+fn training_clock(header: &[&str], rows: &[Vec<f64>]) -> Vec<u64> {
+    let col = |name: &str| header.iter().position(|h| *h == name);
+    let (rollout, update) = (col("rollout_s"), col("update_s"));
+    let mut elapsed = 0.0;
+    let mut last = 0;
+    rows.iter()
+        .enumerate()
+        .map(|(i, row)| {
+            let t = match (rollout, update) {
+                (Some(r), Some(u)) => {
+                    let secs = |c: usize| row.get(c).copied().filter(|v| v.is_finite() && *v >= 0.0).unwrap_or(0.0);
+                    elapsed += secs(r) + secs(u);
+                    (elapsed * 1e9) as u64
+                }
+                _ => (i as u64 + 1) * 1_000_000_000,
+            };
+            last = t.max(last + 1);
+            last
+        })
+        .collect()
+}
+
 /// Writes `metrics.mcap` beside `metrics.csv`: one message per iteration on [`TOPIC_METRICS`],
-/// every CSV column a number, logged at one second per iteration.
+/// every CSV column a number, logged at the training time the iteration ended (seconds since
+/// the run began training, rollouts and updates only).
 pub fn write_metrics_mcap(run_dir: &Path) -> Result<PathBuf> {
     let csv = run_dir.join("metrics.csv");
     let text = std::fs::read_to_string(&csv).map_err(|e| Error::reading(&csv, e))?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let lines: Vec<&str> = lines.collect();
+    let values: Vec<Vec<f64>> =
+        lines.iter().map(|l| l.split(',').map(|v| v.parse().unwrap_or(f64::NAN)).collect()).collect();
+    let clock = training_clock(&header, &values);
     let props: Vec<String> = header.iter().map(|h| format!(r#""{h}":{{"type":"number"}}"#)).collect();
     let schema = format!(r#"{{"title":"reachrl.TrainMetrics","type":"object","properties":{{{}}}}}"#, props.join(","));
     let mut f = crate::io::mcap_json::McapJson::create(&run_dir.join("metrics.mcap"))?;
     let ch = f.channel(TOPIC_METRICS, "reachrl.TrainMetrics", &schema)?;
-    for (i, line) in lines.enumerate() {
+    for (line, log_time) in lines.iter().zip(clock) {
         let row: serde_json::Map<String, serde_json::Value> = header
             .iter()
             .zip(line.split(','))
@@ -79,7 +152,7 @@ pub fn write_metrics_mcap(run_dir: &Path) -> Result<PathBuf> {
                 )
             })
             .collect();
-        f.write(ch, (i as u64 + 1) * 1_000_000_000, &row)?;
+        f.write(ch, log_time, &row)?;
     }
     f.finish()
 }

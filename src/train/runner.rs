@@ -1,5 +1,6 @@
 //! The training loop, top-down as the algorithm: rollout (T steps × N envs) → GAE → epochs ×
-//! minibatches → log → curriculum → checkpoint; at the end, the evaluation of SPEC §6.
+//! minibatches → log → curriculum → checkpoint; at the end, the final evaluation on the fixed
+//! test episodes.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -316,7 +317,7 @@ impl Trainer {
         let start = Instant::now();
         let total = self.total_iterations();
         let shape = self.shape();
-        progress.start(&shape, self.state.env_steps);
+        progress.start(&shape, self.state.iteration, self.state.env_steps);
         let mut ran = 0u64;
         while self.state.iteration < total && max_iterations.is_none_or(|m| ran < u64::from(m)) {
             let row = self.iteration();
@@ -527,7 +528,7 @@ impl Trainer {
         Ok(self.metrics_of(&self.finals_on(starts, targets, switching)?))
     }
 
-    /// The metrics of SPEC §6 for this run's task.
+    /// The evaluation metrics (MAE, RMSE, success rates, MJV) for this run's task.
     fn metrics_of(&self, f: &EpisodeFinals) -> Metrics {
         let pose = self.params.task == crate::env::Task::Pose;
         Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, pose, self.params.collisions)
@@ -575,10 +576,25 @@ impl Trainer {
         )
     }
 
-    /// The actor as ONNX, with the run's observation normalisation and action limits.
+    /// What an exported actor of this run needs beside its weights: observation layout, action
+    /// meaning, units (the ONNX file's metadata).
+    pub fn actor_metadata(&self) -> Vec<(String, String)> {
+        crate::export::metadata::actor_metadata(&crate::export::metadata::ActorFacts {
+            run: &self.cfg.name,
+            chain: &self.robot.chain,
+            params: &self.params,
+            agent: u8::from(self.cfg.agent),
+            env_steps: self.state.env_steps,
+            limits: &self.limits,
+            normalised: self.obs_norm.is_some(),
+        })
+    }
+
+    /// The actor as ONNX, with the run's observation normalisation, action limits and
+    /// [`Trainer::actor_metadata`].
     pub fn actor_onnx(&self) -> Vec<u8> {
         let doc = format!(
-            "reachrl actor of run '{}' ({}, {:?}, agent {}, {} steps). Input: observation [batch, {}] in the layout of docs/design.md. Outputs: action_mean, and action = action_mean clipped to the joint velocity limits (rad/s); hybrid agents (3, 4) command the DLS velocity plus action.",
+            "reachrl actor of run '{}' ({}, {:?}, agent {}, {} steps). Input: observation [batch, {}] in the layout of docs/design.md and the metadata's observation_layout. Outputs: action_mean, and action = action_mean clipped to the joint velocity limits (rad/s); hybrid agents (3, 4) command the DLS velocity plus action.",
             self.cfg.name,
             self.robot.chain.name,
             self.cfg.task,
@@ -586,7 +602,7 @@ impl Trainer {
             self.state.env_steps,
             self.ac.obs_dim
         );
-        crate::export::onnx::actor_onnx(&self.ac, self.obs_norm.as_ref(), &self.limits, &doc)
+        crate::export::onnx::actor_onnx(&self.ac, self.obs_norm.as_ref(), &self.limits, &doc, &self.actor_metadata())
     }
 
     /// The deterministic actions the program applies for raw observations `obs` `(n, obs_dim)`:
@@ -700,7 +716,7 @@ impl Trainer {
         t.ac.params = params;
         t.obs_norm = norm;
         t.state = state;
-        eprintln!("evaluating {} from {}", t.cfg.name, dir.display());
+        eprintln!("opened {} at iteration {} ({})", t.cfg.name, t.state.iteration, dir.display());
         Ok(t)
     }
 
