@@ -54,6 +54,10 @@ pub struct Args {
     /// With --checkpoint: also evaluate with switching (DLS alone within 5 cm).
     #[arg(long, requires = "checkpoint")]
     switching: bool,
+    /// With --checkpoint: also run the controllers without learning — Agent 5 (DLS) and Agent 6
+    /// (DLS with joint-limit handling) — on the same test episodes, as rows of the same table.
+    #[arg(long, requires = "checkpoint")]
+    baseline: bool,
     /// With --checkpoint: operand precision of the policy's matrix products (default: the one
     /// the run trained in).
     #[arg(long, value_enum, requires = "checkpoint")]
@@ -259,6 +263,37 @@ pub fn run(a: Args) -> Result<()> {
 }
 
 /// Evaluates a trained run's newest checkpoint.
+/// Agents 5 and 6 on the test episodes of the run `t` (its workspace, episode length, damping
+/// and gain), as table rows.
+fn baseline_rows(a: &Args, t: &Trainer) -> Result<Vec<EvalRow>> {
+    let cfg = &t.cfg;
+    let spec = crate::workspace::WorkspaceSpec::for_robot(&t.robot.config, cfg.workspace.samples, cfg.workspace.seed);
+    let mut rows = Vec::new();
+    for (label, base) in [("5", Base::Dls), ("6", Base::Nullspace(JointLimitParams::default()))] {
+        eprintln!("evaluating Agent {label} on the same {} test episodes", a.episodes);
+        let setup = PinvSetup {
+            task: cfg.task,
+            collisions: cfg.collisions,
+            env: EnvParams { base, ..cfg.env_params() },
+            episodes: a.episodes,
+            validation: false,
+            backend: a.backend,
+            threads: a.threads,
+            record: None,
+            survey_escapes: false,
+        };
+        let r = evaluate_pinv(&t.robot, &spec, &a.ws.cache(), &setup)?;
+        let (name, pose) = (&t.robot.chain.name, cfg.task == Task::Pose);
+        let thesis = match (label, cfg.collisions) {
+            ("5", false) => thesis_row(name, pose, 5, false),
+            ("5", true) => thesis_row_collisions(name, pose, 5, false),
+            _ => None,
+        };
+        rows.push(EvalRow { robot: name.clone(), agent: label.into(), metrics: r.metrics, thesis });
+    }
+    Ok(rows)
+}
+
 fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
     let mut t = Trainer::open(dir, a.ws.cache_dir.as_ref())?;
     if let Some(p) = a.precision {
@@ -272,7 +307,10 @@ fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
     }
     let pose = t.cfg.task == Task::Pose;
     let agent = u8::from(t.cfg.agent);
-    let rows = e.rows(pose, agent);
+    let mut rows = e.rows(pose, agent);
+    if a.baseline {
+        rows.extend(baseline_rows(a, &t)?);
+    }
     println!(
         "{}: {} test episodes, task {:?}, agent {agent}, {} training steps",
         e.run, a.episodes, t.cfg.task, e.env_steps

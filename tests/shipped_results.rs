@@ -1,0 +1,40 @@
+//! The results shipped in `results/sweep/` load and evaluate without retraining: the README's
+//! main command on the shipped Panda agent reproduces the figures stored beside it, with
+//! Agents 5 and 6 on the same test episodes.
+
+use std::process::Command;
+
+const EXE: &str = env!("CARGO_BIN_EXE_reachrl");
+
+#[test]
+fn the_readme_main_command_evaluates_the_shipped_panda_agent_beside_agents_5_and_6() {
+    let run = format!("{}/results/sweep/panda-reach-a4", env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("eval.json");
+    let out = Command::new(EXE)
+        .args(["eval", "--checkpoint", &run, "--switching", "--baseline", "--json"])
+        .arg(&json)
+        .args(["--cache-dir"])
+        .arg(dir.path().join("cache"))
+        .output()
+        .unwrap();
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{stderr}");
+    for agent in ["4", "4/Sw", "5", "6"] {
+        assert!(
+            stdout.lines().any(|l| l.starts_with(&format!("| panda | {agent} "))),
+            "no row for agent {agent}:\n{stdout}"
+        );
+    }
+    // The figures stored when the run finished, evaluated again now (the bf16 products may run
+    // on other matrix units here, so allow a few episodes either way).
+    let stored: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{run}/eval.json")).unwrap()).unwrap();
+    let now: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    for part in ["policy", "switching"] {
+        for key in ["sr_1cm", "sr_5cm"] {
+            let (a, b) = (stored[part][key].as_f64().unwrap(), now[part][key].as_f64().unwrap());
+            assert!((a - b).abs() <= 0.01, "{part} {key}: stored {a}, now {b}");
+        }
+    }
+}
