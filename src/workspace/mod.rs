@@ -1,4 +1,4 @@
-//! The workspace (SPEC §3): uniformly sampled joint vectors with their end-effector poses, kept
+//! The workspace: uniformly sampled joint vectors with their end-effector poses, kept
 //! when the end-effector lies in the robot's height range, outside the base sphere and in front
 //! of the robot; split into four nested curriculum regions; cached on disk; drawn as figures.
 
