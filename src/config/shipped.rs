@@ -49,7 +49,7 @@ macro_rules! training {
 
 /// Every shipped config whose robots are shipped too (the planar test arm's config reads its
 /// URDF from the repository, so it is not among them).
-pub const SHIPPED_CONFIGS: [ShippedConfig; 8] = [
+pub const SHIPPED_CONFIGS: [ShippedConfig; 9] = [
     ShippedConfig {
         path: "configs/sweep.toml",
         kind: ConfigKind::Sweep,
@@ -62,6 +62,7 @@ pub const SHIPPED_CONFIGS: [ShippedConfig; 8] = [
     training!("panda_reach_agent3_obsnorm.toml"),
     training!("panda_reach_agent3_sigma037.toml"),
     training!("panda_reach_agent3_std037.toml"),
+    training!("panda_reach_agent3_nullspace.toml"),
 ];
 
 /// The shipped config of `kind` that `path` names: `configs/<file>.toml` or the bare

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::env::params::{Base, JointLimitParams};
 use crate::env::{Control, EnvParams, RewardWeights, Task};
 use crate::error::{Error, Result};
 use crate::policy::matmul::Precision;
@@ -77,12 +78,36 @@ pub struct EnvSection {
     pub episode_len: u32,
     /// Reward coefficients.
     pub reward: RewardWeights,
+    /// The base controller the hybrid agents (3, 4) correct and observe: `"dls"` (the thesis's
+    /// pseudo-inverse) or `"nullspace"` (Agent 6: DLS with joint-limit handling).
+    pub base: BaseKind,
+    /// Agent 6's parameters, used with `base = "nullspace"` (`docs/agent6.md`).
+    pub joint_limits: JointLimitParams,
+}
+
+/// Which base controller (`[env] base`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BaseKind {
+    /// Damped least squares.
+    #[default]
+    Dls,
+    /// DLS with joint-limit handling (Agent 6).
+    Nullspace,
 }
 
 impl Default for EnvSection {
     fn default() -> Self {
         let p = EnvParams::new(Task::Reach, Control::Hybrid);
-        EnvSection { dt: p.dt, damping: p.damping, gain: p.gain, episode_len: p.episode_len, reward: p.reward }
+        EnvSection {
+            dt: p.dt,
+            damping: p.damping,
+            gain: p.gain,
+            episode_len: p.episode_len,
+            reward: p.reward,
+            base: BaseKind::Dls,
+            joint_limits: JointLimitParams::default(),
+        }
     }
 }
 
@@ -324,6 +349,10 @@ impl TrainConfig {
         p.episode_len = self.env.episode_len;
         p.reward = self.env.reward;
         p.collisions = self.collisions;
+        p.base = match self.env.base {
+            BaseKind::Dls => Base::Dls,
+            BaseKind::Nullspace => Base::Nullspace(self.env.joint_limits),
+        };
         p
     }
 

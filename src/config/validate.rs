@@ -87,6 +87,16 @@ impl TrainConfig {
         if e.episode_len == 0 {
             return fail("env.episode_len", "0".into(), "1 or more");
         }
+        let l = &e.joint_limits;
+        for (k, v) in [
+            ("env.joint_limits.gain", l.gain),
+            ("env.joint_limits.weighting", l.weighting),
+            ("env.joint_limits.handover", l.handover),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return fail(k, v.to_string(), "a finite number ≥ 0");
+            }
+        }
         let w = &e.reward;
         for (k, v) in [
             ("env.reward.position", w.position),
