@@ -66,7 +66,7 @@ impl ObsLayout {
             parts.push((
                 "qd_pinv",
                 n,
-                "the base controller's joint velocities: DLS pseudo-inverse of the task error (rad/s)",
+                "the base controller's joint velocities toward the target (rad/s): DLS, or DLS with joint-limit handling (see base_controller)",
             ));
         }
         if self.with_orientation {

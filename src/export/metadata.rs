@@ -2,6 +2,7 @@
 //! observation layout, what the action means and the units, as ONNX `metadata_props` (key,
 //! value) entries.
 
+use crate::env::params::Base;
 use crate::env::{Control, EnvParams, ObsLayout, Task};
 use crate::robot::Chain;
 
@@ -34,7 +35,7 @@ pub fn actor_metadata(f: &ActorFacts) -> Vec<(String, String)> {
         .collect::<Vec<_>>()
         .join("; ");
     let action = match f.params.control {
-        Control::Hybrid => "joint velocities (rad/s) to add to the base controller's velocity (the DLS pseudo-inverse velocity, observation slice qd_pinv); command qd = qd_pinv + action, clamped to the joint velocity limits, and integrate over dt",
+        Control::Hybrid => "joint velocities (rad/s) to add to the base controller's velocity (observation slice qd_pinv; see base_controller); command qd = qd_pinv + action, clamped to the joint velocity limits, and integrate over dt",
         _ => "joint velocities (rad/s) to command directly, clamped to the joint velocity limits, integrated over dt",
     };
     let task = match f.params.task {
@@ -66,14 +67,19 @@ pub fn actor_metadata(f: &ActorFacts) -> Vec<(String, String)> {
         ("units", "lengths m, angles rad, joint velocities rad/s (m/s for prismatic joints), quaternions (w, x, y, z), positions in the robot's base frame".to_owned()),
     ];
     if f.params.control == Control::Hybrid {
+        let rows = if f.params.task == Task::Pose { " and rotation-vector error (6 rows)" } else { " (3 rows)" };
+        let (k, gain) = (f.params.damping, f.params.gain);
         m.push((
             "base_controller",
-            format!(
-                "damped least squares: qd_pinv = J^T (J J^T + k^2 I)^-1 K e, k = {} (damping), K = {} 1/s (gain), e = position error{}",
-                f.params.damping,
-                f.params.gain,
-                if f.params.task == Task::Pose { " and rotation-vector error (6 rows)" } else { " (3 rows)" }
-            ),
+            match f.params.base {
+                Base::Dls => format!(
+                    "damped least squares: qd_pinv = J^T (J J^T + k^2 I)^-1 K e, k = {k} (damping), K = {gain} 1/s (gain), e = position error{rows}"
+                ),
+                Base::Nullspace(l) => format!(
+                    "damped least squares with joint-limit handling (Agent 6): qd_pinv = W^-1 J^T (J W^-1 J^T + k^2 I)^-1 (K e - J z) + z, k = {k}, K = {gain} 1/s, e = position error{rows}; weights W from weighted least norm (weighting {}), z = -{} rad/s times each joint's normalised offset from mid-range; plain DLS within {} m of the target",
+                    l.weighting, l.gain, l.handover
+                ),
+            },
         ));
     }
     m.into_iter().map(|(k, v)| (k.to_owned(), v)).collect()
