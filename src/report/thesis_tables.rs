@@ -153,6 +153,9 @@ impl Row {
     }
 }
 
+/// The agent label of Agent 6's rows (beyond the thesis's agents 1–5).
+pub const AGENT_6: &str = "6";
+
 /// A rebuilt table.
 #[derive(Clone, Debug, Serialize)]
 pub struct ResultTable {
@@ -202,6 +205,12 @@ impl ResultTable {
             t.row([robot, r.agent_label()].into_iter().chain(cells));
         }
         let mut s = format!("{}\n\n{}", self.caption(), t.markdown());
+        if self.rows.iter().any(|r| r.agent == AGENT_6) {
+            let _ = writeln!(
+                s,
+                "\n{AGENT_6}: Agent 6, DLS with joint-limit handling (docs/agent6.md), beyond the thesis (no thesis value)"
+            );
+        }
         let missing: Vec<String> =
             self.rows.iter().filter(|r| r.metrics.is_none()).map(|r| format!("{} {}", r.robot, r.agent)).collect();
         if !missing.is_empty() {

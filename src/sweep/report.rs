@@ -6,12 +6,13 @@ use std::path::{Path, PathBuf};
 
 use super::spec::{robot_label, Sweep};
 use crate::config::TrainConfig;
-use crate::env::Task;
+use crate::env::params::{Base, JointLimitParams};
+use crate::env::{EnvParams, Task};
 use crate::error::{Error, Result};
 use crate::eval::pinv::{evaluate_pinv, PinvSetup};
 use crate::eval::Metrics;
 use crate::report::curve::{plot_panels, Panel};
-use crate::report::thesis_tables::{agent_rows, ResultTable, Row, TrainedSteps, TABLES};
+use crate::report::thesis_tables::{agent_rows, ResultTable, Row, TrainedSteps, AGENT_6, TABLES};
 use crate::robot::load_robot;
 use crate::thesis::{thesis_row, thesis_row_collisions};
 use crate::train::finish::{curve_points, EVAL_FILE};
@@ -173,6 +174,23 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                     steps: e.ok().map(|e| TrainedSteps { trained: e.env_steps, config: run.total_steps() }),
                 });
             }
+            // Beyond the thesis: Agent 6 on the same test episodes.
+            eprintln!("table {id}, {label}: Agent 6 on {} test episodes", setup.episodes);
+            let limits = Base::Nullspace(JointLimitParams::default());
+            let a6 = evaluate_pinv(
+                &robot,
+                &spec,
+                &o.cache,
+                &PinvSetup { env: EnvParams { base: limits, ..setup.env }, ..setup },
+            )?;
+            rows.push(Row {
+                robot: label.clone(),
+                agent: AGENT_6.into(),
+                metrics: Some(a6.metrics),
+                source: format!("evaluated now ({})", a6.device),
+                thesis: None,
+                steps: None,
+            });
         }
         tables.push(ResultTable { id: id.into(), pose, collisions, rows });
     }
