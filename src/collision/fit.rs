@@ -5,8 +5,9 @@
 //! "Inside" is inside the exact shape — a mesh's own triangles, not its convex hull — so the
 //! spheres follow a concave link into its recesses. A sphere of radius `depth + margin` around
 //! an inside point reaches at most `margin` beyond the part that holds it; a surface sample
-//! counts as covered within `tolerance` of a sphere. The model thus raises false alarms only for gaps below about twice the margin and
-//! misses only contacts shallower than about the tolerance.
+//! counts as covered within `tolerance` of a sphere. The model thus raises false alarms only for
+//! gaps below about twice the margin and misses only contacts shallower than about the
+//! tolerance.
 
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
