@@ -63,8 +63,33 @@ pub fn write_tensors(path: &Path, tensors: &[OwnedTensor], metadata: HashMap<Str
         .iter()
         .map(|t| Ok((t.name.clone(), TensorView::new(t.dtype, t.shape.clone(), &t.bytes).map_err(bad)?)))
         .collect::<Result<Vec<_>>>()?;
-    let bytes = safetensors::serialize(views, Some(metadata)).map_err(bad)?;
+    let mut bytes = safetensors::serialize(views, Some(metadata)).map_err(bad)?;
+    sort_header_keys(&mut bytes);
     super::write_atomic(path, &bytes)
+}
+
+/// Rewrites the JSON header of serialised safetensors `bytes` with its keys in sorted order, in
+/// place: the metadata arrives as a `HashMap`, whose order changes from process to process, so
+/// without this the same tensors and metadata would give different files. The sorted header
+/// has the same length (the same keys and values), so no offset moves.
+fn sort_header_keys(bytes: &mut [u8]) {
+    fn sorted(v: serde_json::Value) -> serde_json::Value {
+        match v {
+            serde_json::Value::Object(m) => {
+                let entries: std::collections::BTreeMap<_, _> = m.into_iter().map(|(k, v)| (k, sorted(v))).collect();
+                serde_json::Value::Object(entries.into_iter().collect())
+            }
+            other => other,
+        }
+    }
+    let n = u64::from_le_bytes(bytes[..8].try_into().expect("8 bytes")) as usize;
+    let header = &mut bytes[8..8 + n];
+    let Ok(v) = serde_json::from_slice::<serde_json::Value>(header.trim_ascii_end()) else { return };
+    let text = sorted(v).to_string();
+    if text.len() <= n {
+        header[..text.len()].copy_from_slice(text.as_bytes());
+        header[text.len()..].fill(b' ');
+    }
 }
 
 /// A read safetensors file: its bytes, kept for zero-copy views.
@@ -138,5 +163,28 @@ impl TensorFile {
     /// The u8 tensor `name`, which must have `shape`.
     pub fn u8(&self, name: &str, shape: &[usize]) -> Result<Vec<u8>> {
         self.view(name, Dtype::U8, shape)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_same_tensors_and_metadata_make_the_same_bytes() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = [OwnedTensor::f32("w", vec![2], &[1.0, 2.0])];
+        let meta = || (0..12).map(|i| (format!("key{i}"), format!("value {i}"))).collect::<HashMap<_, _>>();
+        let files: Vec<Vec<u8>> = (0..4)
+            .map(|i| {
+                let p = dir.path().join(format!("{i}.safetensors"));
+                write_tensors(&p, &t, meta()).unwrap();
+                std::fs::read(&p).unwrap()
+            })
+            .collect();
+        assert!(files.windows(2).all(|w| w[0] == w[1]), "hash-map order leaked into the file");
+        let f = TensorFile::read(&dir.path().join("0.safetensors")).unwrap();
+        assert_eq!(f.metadata().unwrap(), meta());
+        assert_eq!(f.f32("w", &[2]).unwrap(), [1.0, 2.0]);
     }
 }
