@@ -39,15 +39,16 @@ fn the_readme_main_command_evaluates_the_shipped_panda_agent_beside_agents_5_and
     }
 }
 
-/// `reachrl report --runs-dir results/sweep` rebuilds, from the shipped files alone, the tables
-/// committed beside them (`results/sweep/tables.md`; after shipping runs, rebuild it with the
-/// same command and copy the report's `tables.md` there).
+/// `reachrl report --runs-dir results/sweep --best-dir results/best` rebuilds, from the shipped
+/// files alone, the tables committed beside them (`results/sweep/tables.md`; after shipping runs,
+/// rebuild it with the same command and copy the report's `tables.md` there).
 #[test]
 fn the_shipped_runs_rebuild_the_committed_tables() {
     let shipped = format!("{}/results/sweep", env!("CARGO_MANIFEST_DIR"));
+    let best = format!("{}/results/best", env!("CARGO_MANIFEST_DIR"));
     let dir = tempfile::tempdir().unwrap();
     let out = Command::new(EXE)
-        .args(["report", "--runs-dir", &shipped, "--out"])
+        .args(["report", "--runs-dir", &shipped, "--best-dir", &best, "--out"])
         .arg(dir.path().join("report"))
         .arg("--cache-dir")
         .arg(dir.path().join("cache"))

@@ -33,10 +33,21 @@ pub struct Args {
     /// Cache directory for workspaces and collision models.
     #[arg(long)]
     cache_dir: Option<PathBuf>,
+    /// Shipped best learned agents (`results/best`: `<robot>-<task>[-coll]/` each, as `sweep
+    /// ship` writes them): an extra row under each robot's rows where one exists.
+    #[arg(long)]
+    best_dir: Option<PathBuf>,
 }
 
 /// Builds and writes the report, and prints the tables.
 pub fn run(a: Args) -> Result<()> {
+    if let Some(d) = a.best_dir.as_ref().filter(|d| !d.is_dir()) {
+        return Err(crate::error::Error::InvalidValue {
+            what: "--best-dir".into(),
+            value: d.display().to_string(),
+            valid: "a directory of shipped runs named <robot>-<task>[-coll] (e.g. results/best)".into(),
+        });
+    }
     let sweep = Sweep::load(&a.sweep)?;
     let runs_dir = a.runs_dir.unwrap_or_else(|| PathBuf::from("runs").join(&sweep.name));
     let out = a.out.unwrap_or_else(|| runs_dir.join("report"));
@@ -55,6 +66,7 @@ pub fn run(a: Args) -> Result<()> {
             survey_escapes: false,
             validation: false,
         },
+        best_dir: a.best_dir,
     };
     let (tables, files) = write_report(&sweep, &o)?;
     for t in &tables {

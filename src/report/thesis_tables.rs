@@ -156,6 +156,9 @@ impl Row {
 /// The agent label of Agent 6's rows (beyond the thesis's agents 1–5).
 pub const AGENT_6: &str = "6";
 
+/// The agent label of the best learned agent's rows (`report --best-dir`).
+pub const BEST: &str = "best";
+
 /// A rebuilt table.
 #[derive(Clone, Debug, Serialize)]
 pub struct ResultTable {
@@ -209,6 +212,12 @@ impl ResultTable {
             let _ = writeln!(
                 s,
                 "\n{AGENT_6}: Agent 6, DLS with joint-limit handling (docs/agent6.md), beyond the thesis (no thesis value)"
+            );
+        }
+        if self.rows.iter().any(|r| r.agent == BEST) {
+            let _ = writeln!(
+                s,
+                "{BEST}: the best learned agent shipped for the robot and task (`--best-dir`), with switching"
             );
         }
         let missing: Vec<String> =

@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 use crate::eval::pinv::{evaluate_pinv, PinvSetup};
 use crate::eval::Metrics;
 use crate::report::curve::{plot_panels, Panel};
-use crate::report::thesis_tables::{agent_rows, ResultTable, Row, TrainedSteps, AGENT_6, TABLES};
+use crate::report::thesis_tables::{agent_rows, ResultTable, Row, TrainedSteps, AGENT_6, BEST, TABLES};
 use crate::robot::load_robot;
 use crate::thesis::{thesis_row, thesis_row_collisions};
 use crate::train::finish::{curve_points, EVAL_FILE};
@@ -33,6 +33,9 @@ pub struct ReportOptions {
     /// Agent 5 setup (backend, threads; task, collisions, episodes and the environment's numbers
     /// are set per table from the runs).
     pub pinv: PinvSetup,
+    /// Shipped best learned agents, `<robot>-<task>[-coll]/` each (`results/best`), shown as an
+    /// extra row where one exists.
+    pub best_dir: Option<PathBuf>,
 }
 
 /// The files written.
@@ -95,6 +98,11 @@ fn read_eval(dir: &Path) -> std::result::Result<FinalEval, String> {
         eprintln!("warning: {why}; the run shows as missing");
         why
     })
+}
+
+/// The folder name of the best agent of a robot, task and collision setting in the best dir.
+pub fn best_name(robot: &str, pose: bool, collisions: bool) -> String {
+    format!("{robot}-{}{}", if pose { "pose" } else { "reach" }, if collisions { "-coll" } else { "" })
 }
 
 /// Builds the tables of the sweep; robots and which tables come from the sweep's runs.
@@ -191,6 +199,19 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                 thesis: None,
                 steps: None,
             });
+            if let Some(best) = &o.best_dir {
+                let dir = best.join(best_name(label, pose, collisions));
+                if let Ok(e) = read_eval(&dir) {
+                    rows.push(Row {
+                        robot: label.clone(),
+                        agent: BEST.into(),
+                        metrics: Some(e.switching.unwrap_or(e.policy)),
+                        source: format!("{} ({:.1} M steps, {})", e.run, e.env_steps as f64 / 1e6, dir.display()),
+                        thesis: None,
+                        steps: None,
+                    });
+                }
+            }
         }
         tables.push(ResultTable { id: id.into(), pose, collisions, rows });
     }
