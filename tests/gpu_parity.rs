@@ -207,9 +207,8 @@ fn gpu_collision_test_matches_cpu() {
         let model = CollisionModel::for_robot(&robot, std::path::Path::new("/nonexistent")).unwrap().spheres;
         assert!(!model.pairs.is_empty());
         let rng = KeyedRng { seed: 4 };
-        let qs: Vec<f32> = (0..2000u32)
-            .flat_map(|i| reachrl::workspace::sample::draw_joints(chain, &rng, i)[..chain.dof()].to_vec())
-            .collect();
+        let qs: Vec<f32> =
+            (0..2000u32).flat_map(|i| reachrl::robot::draw_joints(chain, &rng, i)[..chain.dof()].to_vec()).collect();
         let gpu = min_distances(&ctx, chain, &model, &qs);
         let mut worst = 0.0f32;
         let mut colliding = 0;

@@ -13,8 +13,7 @@ use crate::error::{Error, Result};
 use crate::kinematics::link_frames;
 use crate::math::Iso;
 use crate::rng::KeyedRng;
-use crate::robot::Robot;
-use crate::workspace::sample::draw_joints;
+use crate::robot::{draw_joints, Robot};
 
 /// Counts over the drawn configurations.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]

@@ -11,8 +11,7 @@ use super::geometry::RobotGeometry;
 use crate::kinematics::link_frames;
 use crate::math::Iso;
 use crate::rng::KeyedRng;
-use crate::robot::Chain;
-use crate::workspace::sample::draw_joints;
+use crate::robot::{draw_joints, Chain};
 
 /// Why a link pair is not tested.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

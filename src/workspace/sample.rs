@@ -8,8 +8,8 @@ use crate::collision::spheres::{collides, SphereModel};
 use crate::error::{Error, Result};
 use crate::kinematics::{forward, JointFrames};
 use crate::math::{Quat, Real, MAX_DOF};
-use crate::rng::{unit_f32, KeyedRng, Stream};
-use crate::robot::Chain;
+use crate::rng::KeyedRng;
+use crate::robot::{draw_joints, Chain};
 
 /// Points a region must hold for episodes to be drawn from it (distinct starts and targets).
 pub const MIN_REGION_POINTS: usize = 2;
@@ -83,17 +83,6 @@ enum Draw {
     BaseSphere,
     Behind,
     Collision,
-}
-
-/// The joint vector of draw `i` (uniform within each joint's sampling range).
-pub fn draw_joints(chain: &Chain, rng: &KeyedRng, i: u32) -> [Real; MAX_DOF] {
-    let mut q = [0.0; MAX_DOF];
-    for k in 0..chain.dof() {
-        let w = rng.words(i, 0, Stream::Workspace as u32 + (k / 4) as u32)[k % 4];
-        let (lo, hi) = chain.sample_range(k);
-        q[k] = lo + (hi - lo) * unit_f32(w);
-    }
-    q
 }
 
 fn draw(chain: &Chain, spec: &WorkspaceSpec, collision: Option<&SphereModel>, rng: &KeyedRng, i: u32) -> Draw {
