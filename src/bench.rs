@@ -302,21 +302,13 @@ pub fn ik_throughput(
     n: usize,
     threads: usize,
 ) -> crate::Result<(f64, f64)> {
-    use crate::ik::{ik_params, solve, IkOptions, IkTarget};
-    use crate::rng::{index, pcg4d, Stream};
+    use crate::ik::{ik_params, random_targets, solve, with_restarts, IkOptions};
     let opts = IkOptions::default();
-    let targets: Vec<IkTarget> = (0..n as u32)
-        .map(|i| {
-            let j = index(pcg4d(7, i, 0, Stream::TestEpisodes as u32)[0], ws.len() as u32) as usize;
-            IkTarget { pos: ws.pos[j], quat: Some(ws.quat[j]) }
-        })
-        .collect();
-    let starts: Vec<f32> =
-        (0..n).flat_map(|_| (0..chain.dof()).map(|k| chain.sample_range(k)).map(|(lo, hi)| 0.5 * (lo + hi))).collect();
+    let problems = with_restarts(chain, ws, &random_targets(ws, n as u32, true), 1);
     let (mut env, _) =
         crate::backend::make_backend(kind, chain, ik_params(true, &opts), ws.clone(), None, n, 0, threads)?;
     let start = Instant::now();
-    let sol = solve(env.as_mut(), chain, &starts, &targets, &opts);
+    let sol = solve(env.as_mut(), chain, &problems.starts, &problems.targets, &opts);
     let secs = start.elapsed().as_secs_f64();
     let solved = sol.iter().filter(|s| s.success).count() as f64 / n.max(1) as f64;
     Ok((n as f64 / secs, solved))

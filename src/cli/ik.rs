@@ -1,6 +1,6 @@
 //! `reachrl ik`: batched inverse kinematics from a CSV of targets (or random reachable ones).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -9,8 +9,7 @@ use serde::Serialize;
 use super::common::{check_json, maybe_json, WorkspaceArgs};
 use crate::backend::{make_backend, BackendKind};
 use crate::error::{Error, Result};
-use crate::ik::{best_of, ik_params, solutions_csv, solve, IkOptions, IkTarget};
-use crate::rng::{index, pcg4d, Stream};
+use crate::ik::{best_of, ik_params, random_targets, read_targets, solutions_csv, solve, with_restarts, IkOptions};
 use crate::robot::load_robot;
 
 /// Arguments of `reachrl ik`.
@@ -73,43 +72,6 @@ struct Summary {
     options: IkOptions,
 }
 
-fn parse_targets(path: &Path) -> Result<Vec<IkTarget>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::reading(path, e))?;
-    let bad = |line: usize, message: String| Error::Config {
-        path: path.to_owned(),
-        message: format!("line {line}: {message}"),
-    };
-    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
-    let (_, header) =
-        lines.next().ok_or_else(|| bad(1, "empty file; expected a header `x,y,z` or `x,y,z,qw,qx,qy,qz`".into()))?;
-    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
-    let pose = match cols.as_slice() {
-        ["x", "y", "z"] => false,
-        ["x", "y", "z", "qw", "qx", "qy", "qz"] => true,
-        _ => return Err(bad(1, format!("header `{header}`; expected `x,y,z` or `x,y,z,qw,qx,qy,qz`"))),
-    };
-    lines
-        .map(|(i, l)| {
-            let v: Vec<f32> = l
-                .split(',')
-                .map(|c| c.trim().parse::<f32>().ok().filter(|v| v.is_finite()))
-                .collect::<Option<Vec<_>>>()
-                .ok_or_else(|| bad(i + 1, format!("`{l}`: every value must be a finite number")))?;
-            if v.len() != cols.len() {
-                return Err(bad(i + 1, format!("{} values; the header has {}", v.len(), cols.len())));
-            }
-            let quat = pose.then(|| {
-                let q = glam::Quat::from_xyzw(v[4], v[5], v[6], v[3]);
-                q.normalize().to_array()
-            });
-            if pose && (glam::Vec4::new(v[3], v[4], v[5], v[6]).length() - 1.0).abs() > 1e-3 {
-                return Err(bad(i + 1, "the quaternion (qw, qx, qy, qz) must have unit length".into()));
-            }
-            Ok(IkTarget { pos: [v[0], v[1], v[2]], quat })
-        })
-        .collect()
-}
-
 /// Refuses `targets` × `restarts` problems of a `dof`-joint chain that would not fit in memory:
 /// per problem a start, a target, an environment and a solution row.
 fn check_problems(targets: usize, restarts: usize, dof: usize) -> Result<()> {
@@ -143,13 +105,8 @@ pub fn run(a: Args) -> Result<()> {
         check_problems(n, a.restarts, chain.dof())?;
     }
     let targets = match (&a.targets, a.random) {
-        (Some(p), _) => parse_targets(p)?,
-        (None, Some(n)) if n > 0 => (0..n as u32)
-            .map(|i| {
-                let j = index(pcg4d(7, i, 0, Stream::TestEpisodes as u32)[0], ws.len() as u32) as usize;
-                IkTarget { pos: ws.pos[j], quat: a.pose.then_some(ws.quat[j]) }
-            })
-            .collect(),
+        (Some(p), _) => read_targets(p)?,
+        (None, Some(n)) if n > 0 => random_targets(&ws, n as u32, a.pose),
         _ => {
             return Err(Error::InvalidValue {
                 what: "--random".into(),
@@ -174,28 +131,12 @@ pub fn run(a: Args) -> Result<()> {
         ..Default::default()
     };
     check_problems(targets.len(), a.restarts, chain.dof())?;
-    let dof = chain.dof();
-    let mut starts = Vec::with_capacity(targets.len() * a.restarts * dof);
-    let mut expanded = Vec::with_capacity(targets.len() * a.restarts);
-    for (i, t) in targets.iter().enumerate() {
-        for r in 0..a.restarts {
-            if r == 0 {
-                starts.extend((0..dof).map(|k| {
-                    let (lo, hi) = chain.sample_range(k);
-                    0.5 * (lo + hi)
-                }));
-            } else {
-                let j = index(pcg4d(11, i as u32, r as u32, Stream::TestEpisodes as u32)[0], ws.len() as u32) as usize;
-                starts.extend_from_slice(ws.joints(j));
-            }
-            expanded.push(*t);
-        }
-    }
+    let problems = with_restarts(chain, &ws, &targets, a.restarts);
     let (mut env, device) =
-        make_backend(a.backend, chain, ik_params(pose, &opts), ws, None, expanded.len(), 0, a.threads)?;
+        make_backend(a.backend, chain, ik_params(pose, &opts), ws, None, problems.targets.len(), 0, a.threads)?;
     eprintln!("{}: {} targets × {} starts on {device}", chain.name, targets.len(), a.restarts);
     let t0 = Instant::now();
-    let sol = best_of(solve(env.as_mut(), chain, &starts, &expanded, &opts), a.restarts);
+    let sol = best_of(solve(env.as_mut(), chain, &problems.starts, &problems.targets, &opts), a.restarts);
     let secs = t0.elapsed().as_secs_f64();
     let csv = solutions_csv(chain, &targets, &sol);
     crate::io::write_atomic(&a.out, csv.as_bytes())?;

@@ -1,6 +1,6 @@
-//! Batched inverse kinematics: many targets at once, each solved by iterating the damped
-//! least-squares step from a start configuration until within tolerance (no intermediate
-//! collision checks), on any [`EnvBackend`].
+//! The batched solve: each target iterated by the damped least-squares step from its start
+//! configuration until within tolerance (no intermediate collision checks), on any
+//! [`EnvBackend`], and the pick of the best of several starts.
 
 use serde::Serialize;
 
@@ -155,32 +155,4 @@ pub fn best_of(solutions: Vec<IkSolution>, restarts: usize) -> Vec<IkSolution> {
         out.push(group.into_iter().nth(pick).expect("non-empty group"));
     }
     out
-}
-
-/// The solutions as CSV, one row per target: row, success, position error (m), orientation
-/// error (rad; empty for position targets, whose orientation is free), iterations, the target
-/// (position in m, base frame; quaternion w, x, y, z, empty for position targets) and the joint
-/// values found, named by the chain's joints.
-pub fn solutions_csv(chain: &Chain, targets: &[IkTarget], solutions: &[IkSolution]) -> String {
-    let joints: Vec<&str> = chain.joints.iter().map(|j| j.name.as_str()).collect();
-    let mut csv = format!(
-        "row,success,pos_err_m,rot_err_rad,iterations,target_x,target_y,target_z,target_qw,target_qx,target_qy,target_qz,{}\n",
-        joints.join(",")
-    );
-    for (i, (s, t)) in solutions.iter().zip(targets).enumerate() {
-        let q: Vec<String> = s.q.iter().map(|v| format!("{v:.6}")).collect();
-        let [x, y, z] = t.pos;
-        let (rot_err, quat) = match t.quat {
-            Some([qx, qy, qz, qw]) => (format!("{:.6}", s.rot_err), format!("{qw:.6},{qx:.6},{qy:.6},{qz:.6}")),
-            None => (String::new(), ",,,".to_owned()),
-        };
-        csv.push_str(&format!(
-            "{i},{},{:.6},{rot_err},{},{x:.6},{y:.6},{z:.6},{quat},{}\n",
-            s.success as u8,
-            s.pos_err,
-            s.iterations,
-            q.join(",")
-        ));
-    }
-    csv
 }
