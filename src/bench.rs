@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::backend::cpu::{measure_batch, Kernel};
-use crate::backend::{CpuBackend, EnvBackend};
+use crate::backend::{make_backend, BackendSpec, CpuBackend, EnvBackend};
 use crate::collision::spheres::{collides, SphereModel};
 use crate::env::{Control, EnvParams, Task};
 use crate::policy::matmul::Precision;
@@ -305,8 +305,16 @@ pub fn ik_throughput(
     use crate::ik::{ik_params, random_targets, solve, with_restarts, IkOptions};
     let opts = IkOptions::default();
     let problems = with_restarts(chain, ws, &random_targets(ws, n as u32, true), 1);
-    let (mut env, _) =
-        crate::backend::make_backend(kind, chain, ik_params(true, &opts), ws.clone(), None, n, 0, threads)?;
+    let (mut env, _) = make_backend(BackendSpec {
+        kind,
+        chain,
+        params: ik_params(true, &opts),
+        workspace: ws.clone(),
+        collision: None,
+        n_envs: n,
+        seed: 0,
+        threads,
+    })?;
     let start = Instant::now();
     let sol = solve(env.as_mut(), chain, &problems.starts, &problems.targets, &opts);
     let secs = start.elapsed().as_secs_f64();

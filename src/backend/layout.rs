@@ -58,6 +58,24 @@ pub struct EpisodeEnds {
     pub obs: Vec<Real>,
 }
 
+impl EpisodeEnds {
+    /// The training figures of environment `e`'s episode (valid where it ended).
+    pub fn episode(&self, e: usize) -> EndedEpisode {
+        EndedEpisode { distance: self.distance[e], ret: self.ret[e], length: self.length[e] }
+    }
+}
+
+/// One episode that ended during a rollout: the figures training logs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EndedEpisode {
+    /// Final ‖dx‖ (m).
+    pub distance: Real,
+    /// Episode return.
+    pub ret: Real,
+    /// Episode length in steps (below the time limit: a termination).
+    pub length: u32,
+}
+
 /// What a step returns.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct StepOutputs {

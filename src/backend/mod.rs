@@ -8,8 +8,8 @@ pub mod select;
 pub mod threads;
 
 pub use cpu::CpuBackend;
-pub use layout::{EnvState, EpisodeEnds, StepOutputs};
-pub use select::{make_backend, BackendKind};
+pub use layout::{EndedEpisode, EnvState, EpisodeEnds, StepOutputs};
+pub use select::{make_backend, BackendKind, BackendSpec};
 
 use crate::env::ObsLayout;
 use crate::math::Real;

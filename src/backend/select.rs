@@ -46,19 +46,30 @@ fn context(choice: AdapterChoice) -> Result<Arc<GpuContext>> {
         .map_err(|message| Error::Gpu { message: message.trim_start_matches("GPU: ").to_owned() })
 }
 
-/// Builds `n` environments on the chosen backend; returns them with a description of the device.
-/// A collision-aware task (`params.collisions`) needs the robot's sphere model in `collision`.
-#[allow(clippy::too_many_arguments)]
-pub fn make_backend(
-    kind: BackendKind,
-    chain: &Chain,
-    params: EnvParams,
-    ws: Arc<Workspace>,
-    collision: Option<Arc<SphereModel>>,
-    n: usize,
-    seed: u32,
-    threads: usize,
-) -> Result<(Box<dyn EnvBackend>, String)> {
+/// The environments [`make_backend`] builds and where they run.
+#[derive(Clone)]
+pub struct BackendSpec<'a> {
+    /// Where the environments run.
+    pub kind: BackendKind,
+    /// The robot.
+    pub chain: &'a Chain,
+    /// The task's parameters.
+    pub params: EnvParams,
+    /// The points starts and targets are drawn from.
+    pub workspace: Arc<Workspace>,
+    /// The robot's sphere model; required when `params.collisions`.
+    pub collision: Option<Arc<SphereModel>>,
+    /// Environments.
+    pub n_envs: usize,
+    /// Seed of the environments' random draws.
+    pub seed: u32,
+    /// Worker threads of the CPU backend (capped to the processors there are).
+    pub threads: usize,
+}
+
+/// Builds the environments of `spec`; returns them with a description of the device.
+pub fn make_backend(spec: BackendSpec<'_>) -> Result<(Box<dyn EnvBackend>, String)> {
+    let BackendSpec { kind, chain, params, workspace: ws, collision, n_envs: n, seed, threads } = spec;
     let threads = super::threads::capped(threads);
     if params.collisions && collision.is_none() {
         return Err(Error::InvalidValue {

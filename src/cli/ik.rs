@@ -7,7 +7,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::common::{check_json, maybe_json, WorkspaceArgs};
-use crate::backend::{make_backend, BackendKind};
+use crate::backend::{make_backend, BackendKind, BackendSpec};
 use crate::error::{Error, Result};
 use crate::ik::{best_of, ik_params, random_targets, read_targets, solutions_csv, solve, with_restarts, IkOptions};
 use crate::robot::load_robot;
@@ -132,8 +132,16 @@ pub fn run(a: Args) -> Result<()> {
     };
     check_problems(targets.len(), a.restarts, chain.dof())?;
     let problems = with_restarts(chain, &ws, &targets, a.restarts);
-    let (mut env, device) =
-        make_backend(a.backend, chain, ik_params(pose, &opts), ws, None, problems.targets.len(), 0, a.threads)?;
+    let (mut env, device) = make_backend(BackendSpec {
+        kind: a.backend,
+        chain,
+        params: ik_params(pose, &opts),
+        workspace: ws,
+        collision: None,
+        n_envs: problems.targets.len(),
+        seed: 0,
+        threads: a.threads,
+    })?;
     eprintln!("{}: {} targets × {} starts on {device}", chain.name, targets.len(), a.restarts);
     let t0 = Instant::now();
     let sol = best_of(solve(env.as_mut(), chain, &problems.starts, &problems.targets, &opts), a.restarts);

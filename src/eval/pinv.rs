@@ -9,7 +9,7 @@ use std::sync::Arc;
 use super::episodes::validation_episodes;
 use super::recording::record_episodes;
 use super::{evaluate, test_episodes, FailureBreakdown, Metrics};
-use crate::backend::{make_backend, BackendKind};
+use crate::backend::{make_backend, BackendKind, BackendSpec};
 use crate::collision::CollisionModel;
 use crate::env::{Control, EnvParams, Task};
 use crate::error::Result;
@@ -65,7 +65,18 @@ pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &Pinv
     let params = EnvParams { task: s.task, control: Control::Pinv, collisions: s.collisions, ..s.env };
     let (starts, targets) =
         if s.validation { validation_episodes(&ws, s.episodes) } else { test_episodes(&ws, s.episodes) };
-    let make = |n| make_backend(s.backend, &robot.chain, params, ws.clone(), collision.clone(), n, 0, s.threads);
+    let make = |n_envs| {
+        make_backend(BackendSpec {
+            kind: s.backend,
+            chain: &robot.chain,
+            params,
+            workspace: ws.clone(),
+            collision: collision.clone(),
+            n_envs,
+            seed: 0,
+            threads: s.threads,
+        })
+    };
     let (mut env, device) = make(s.episodes)?;
     let f = evaluate(env.as_mut(), &starts, &targets, params.episode_len, |_, _| {});
     if let Some((path, k)) = &s.record {

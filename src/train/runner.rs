@@ -14,7 +14,7 @@ use super::divergence::diverged;
 use super::log::{IterationLog, MetricsLog};
 use super::progress::{Progress, RunShape};
 use crate::backend::gpu::policy::GpuRollout;
-use crate::backend::{make_backend, EnvBackend};
+use crate::backend::{make_backend, BackendSpec, EndedEpisode, EnvBackend};
 use crate::collision::{CollisionModel, SphereModel};
 use crate::config::TrainConfig;
 use crate::env::{EnvParams, ObsLayout};
@@ -114,9 +114,6 @@ impl FinalEval {
     }
 }
 
-/// (final distance, return, length) of an episode that ended during a rollout.
-type EndedEpisode = (f32, f32, u32);
-
 /// Means over the episodes that ended in a rollout (NaN when none did).
 struct RolloutStats {
     ret: f64,
@@ -130,14 +127,14 @@ struct RolloutStats {
 
 fn rollout_stats(ends: &[EndedEpisode], episode_len: u32) -> RolloutStats {
     let n = ends.len() as f64;
-    let mean = |f: &dyn Fn(&(f32, f32, u32)) -> f64| ends.iter().map(f).sum::<f64>() / n;
+    let mean = |f: &dyn Fn(&EndedEpisode) -> f64| ends.iter().map(f).sum::<f64>() / n;
     RolloutStats {
-        ret: mean(&|e| e.1 as f64),
-        len: mean(&|e| e.2 as f64),
-        sr1: mean(&|e| (e.0 < 0.01) as u8 as f64),
-        sr5: mean(&|e| (e.0 < 0.05) as u8 as f64),
-        dist_cm: mean(&|e| 100.0 * e.0 as f64),
-        collision_rate: mean(&|e| (e.2 < episode_len) as u8 as f64),
+        ret: mean(&|e| e.ret as f64),
+        len: mean(&|e| e.length as f64),
+        sr1: mean(&|e| (e.distance < 0.01) as u8 as f64),
+        sr5: mean(&|e| (e.distance < 0.05) as u8 as f64),
+        dist_cm: mean(&|e| 100.0 * e.distance as f64),
+        collision_rate: mean(&|e| (e.length < episode_len) as u8 as f64),
     }
 }
 
@@ -239,8 +236,16 @@ impl Trainer {
         let n = cfg.ppo.n_envs;
         let curriculum = Curriculum::new(cfg.agent.curriculum(), &cfg.curriculum, cfg.collisions);
         let region = ws.checked_region(&robot.chain.name, curriculum.region, MIN_REGION_POINTS)?;
-        let (mut env, device) =
-            make_backend(cfg.backend, &robot.chain, params, ws.clone(), collision.clone(), n, cfg.seed, cfg.threads)?;
+        let (mut env, device) = make_backend(BackendSpec {
+            kind: cfg.backend,
+            chain: &robot.chain,
+            params,
+            workspace: ws.clone(),
+            collision: collision.clone(),
+            n_envs: n,
+            seed: cfg.seed,
+            threads: cfg.threads,
+        })?;
         if env.as_gpu().is_some() && !cfg.ppo.normalize_observations {
             crate::backend::gpu::policy::check_shape(layout.dim(), robot.chain.dof(), &cfg.ppo.hidden)?;
         }
@@ -471,8 +476,7 @@ impl Trainer {
         Some((r.ends, r.last_values))
     }
 
-    /// Fills the rollout buffer; returns (final distance, return, length) of each episode that
-    /// ended.
+    /// Fills the rollout buffer; returns each episode that ended.
     fn rollout(&mut self) -> Vec<EndedEpisode> {
         let n = self.cfg.ppo.n_envs;
         let dim = self.ac.obs_dim;
@@ -514,7 +518,7 @@ impl Trainer {
             }
             for e in 0..n {
                 if dones[e] != 0.0 {
-                    ends.push((o.ends.distance[e], o.ends.ret[e], o.ends.length[e]));
+                    ends.push(o.ends.episode(e));
                 }
             }
             self.buf.record_step(&obs, &actions, &log_probs, &values, &rewards, &dones);
@@ -617,16 +621,16 @@ impl Trainer {
 
     /// `n` environments like the run's, for evaluation.
     fn eval_backend(&self, n: usize) -> Result<Box<dyn EnvBackend>> {
-        let (env, _) = make_backend(
-            self.cfg.backend,
-            &self.robot.chain,
-            self.params,
-            self.ws.clone(),
-            self.collision.clone(),
-            n,
-            self.cfg.seed,
-            self.cfg.threads,
-        )?;
+        let (env, _) = make_backend(BackendSpec {
+            kind: self.cfg.backend,
+            chain: &self.robot.chain,
+            params: self.params,
+            workspace: self.ws.clone(),
+            collision: self.collision.clone(),
+            n_envs: n,
+            seed: self.cfg.seed,
+            threads: self.cfg.threads,
+        })?;
         Ok(env)
     }
 

@@ -6,6 +6,7 @@ use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
 use super::GpuBackend;
+use crate::backend::EndedEpisode;
 use crate::policy::ActorCritic;
 use crate::ppo::RolloutBuffer;
 
@@ -91,12 +92,12 @@ pub struct GpuRollout {
 }
 
 /// What one rollout produced besides the buffer: the critic's values after the last step and,
-/// for every episode that ended, (final distance, return, length).
+/// every episode that ended.
 pub struct RolloutResult {
     /// `(n_envs,)`.
     pub last_values: Vec<f32>,
     /// Ended episodes.
-    pub ends: Vec<(f32, f32, u32)>,
+    pub ends: Vec<EndedEpisode>,
 }
 
 impl GpuRollout {
@@ -257,7 +258,10 @@ impl GpuRollout {
         buf.dones.copy_from_slice(sl(p.r_done, rows));
         buf.len = self.n_steps;
         let (dist, ret, len) = (sl(p.r_end_dist, rows), sl(p.r_end_ret, rows), sl(p.r_end_len, rows));
-        let ends = (0..rows).filter(|&i| buf.dones[i] != 0.0).map(|i| (dist[i], ret[i], len[i] as u32)).collect();
+        let ends = (0..rows)
+            .filter(|&i| buf.dones[i] != 0.0)
+            .map(|i| EndedEpisode { distance: dist[i], ret: ret[i], length: len[i] as u32 })
+            .collect();
         RolloutResult { last_values: sl(p.r_last_value, env.n).to_vec(), ends }
     }
 }
