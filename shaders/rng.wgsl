@@ -1,5 +1,7 @@
 // Counter-based random numbers, the twin of src/rng.rs: pcg4d (Jarzynski & Olano 2020) with
-// 32-bit integer arithmetic only. Prepended to every kernel that draws random numbers.
+// 32-bit integer arithmetic only. Prepended to every kernel that draws random numbers. The unit
+// tests of src/rng.rs pin pcg4d's words and Box–Muller's values for fixed keys: these functions
+// must give the same.
 
 fn pcg_mix(v: vec4<u32>) -> vec4<u32> {
     var r = v;

@@ -118,6 +118,35 @@ mod tests {
         assert_ne!(pcg4d(1, 2, 3, 4), pcg4d(2, 2, 3, 4));
     }
 
+    /// Fixed outputs for fixed keys, computed from the published algorithm: `shaders/rng.wgsl`
+    /// must give the same words, so a change here is a change of every draw on both backends.
+    #[test]
+    fn pcg4d_gives_the_pinned_words() {
+        assert_eq!(pcg4d(0, 0, 0, 0), [0x0f02_f829, 0x2d56_8769, 0x32b0_c43b, 0xd325_48ea]);
+        assert_eq!(pcg4d(1, 2, 3, 4), [0x3622_cd16, 0xf114_71d8, 0xe110_9b3f, 0x02b9_4c2f]);
+        assert_eq!(pcg4d(7, 123, 45, 16), [0xc447_962b, 0x5f5e_4283, 0xed93_5541, 0x058e_3be2]);
+        assert_eq!(pcg4d(u32::MAX, u32::MAX, u32::MAX, u32::MAX), [0x974e_d892, 0xc015_dc67, 0x9f95_5760, 0xa1bb_a208]);
+    }
+
+    /// Box–Muller of the pinned words against the same formula in f64 (the f32 logarithm,
+    /// square root and sine differ from it, and from WGSL's builtins, by a few ulp).
+    #[test]
+    fn normals_give_the_pinned_values() {
+        let cases = [
+            ((1, 2, 3, 4), [0.643_618_15, -0.246_822_96, 2.051_27, 0.137_337_18]),
+            ((7, 123, 45, 16), [-1.187_590_4, 1.225_005_2, 2.272_827_8, 0.311_845_7]),
+        ];
+        for ((seed, env, step, stream), want) in cases {
+            let got = KeyedRng { seed }.normals(env, step, stream);
+            for (g, w) in got.iter().zip(want) {
+                assert!((g - w).abs() <= 2e-6, "key ({seed}, {env}, {step}, {stream}): {got:?}, pinned {want:?}");
+            }
+        }
+        assert_eq!(box_muller(0, 0), (0.0, 0.0), "u1 = 1: radius 0");
+        let (c, s) = box_muller(0x8000_0000, 0x2000_0000);
+        assert!((c - 0.832_554_6).abs() <= 1e-6 && (s - 0.832_554_6).abs() <= 1e-6, "{c} {s}");
+    }
+
     #[test]
     fn uniform_and_normal_moments() {
         let rng = KeyedRng { seed: 7 };

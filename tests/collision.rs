@@ -20,6 +20,9 @@ use reachrl::robot::load_robot;
 use reachrl::workspace::{Workspace, WorkspaceSpec};
 use reachrl::Error;
 
+#[path = "support/reference_robots.rs"]
+mod reference_robots;
+
 /// A 3-link arm about z, joints 0.3 m apart at height 0.1 m: base (box below the arm's plane),
 /// link1 (an upright capsule 0.1 m out), link2 (a sphere 0.2 m out around a short cylinder),
 /// link3 (a mesh named by `mesh`).
@@ -300,22 +303,21 @@ fn model_fitted_on_the_fly_is_cached_and_config_overrides_apply() {
 
 #[test]
 fn shipped_models_load_and_match_the_upstream_meshes() {
-    let root = std::env::var("REACHRL_REFERENCE_ROBOTS")
-        .unwrap_or_else(|_| format!("{}/../shared/reference-robots", env!("CARGO_MANIFEST_DIR")));
     for name in ["panda", "jaco7", "jaco6", "ur5"] {
         let robot = load_robot(name).unwrap();
         let model = CollisionModel::for_robot(&robot, Path::new("/nonexistent")).unwrap();
         assert!(model.spheres.groups.len() >= 7 && !model.spheres.pairs.is_empty(), "{name}");
         let upstream = match name {
-            "panda" => format!("{root}/panda/panda_hand.urdf"),
-            _ => format!("{root}/{name}/{name}.urdf"),
+            "panda" => "panda/panda_hand.urdf".to_owned(),
+            _ => format!("{name}/{name}.urdf"),
         };
-        if !Path::new(&upstream).is_file() {
-            eprintln!("skipping the mesh comparison: no {upstream} (set REACHRL_REFERENCE_ROBOTS)");
+        let Some(upstream) =
+            reference_robots::file(&upstream, &format!("{name}: sphere model against the upstream meshes"))
+        else {
             continue;
-        }
+        };
         let mut exact = robot.clone();
-        exact.collision = reachrl::robot::read_collision_elements(Path::new(&upstream)).unwrap();
+        exact.collision = reachrl::robot::read_collision_elements(&upstream).unwrap();
         let (g, _) = RobotGeometry::from_robot(&exact).unwrap();
         let c = compare(&robot, &g, &model, 5000, 11, &|_| ()).unwrap().total;
         let (missed, false_alarms) = (c.missed_rate(), c.false_alarm_rate());

@@ -5,6 +5,9 @@ use reachrl::math::{Quat, Real};
 use reachrl::rng::{unit_f32, KeyedRng};
 use reachrl::robot::{load_robot, shipped, Chain};
 
+#[path = "support/reference_robots.rs"]
+mod reference_robots;
+
 #[derive(serde::Deserialize)]
 struct Reference {
     joint_names: Vec<String>,
@@ -67,13 +70,6 @@ fn shipped_robots_match_reference_fk() {
 /// The upstream descriptions, meshes and all, load as any user URDF would and give the same FK.
 #[test]
 fn upstream_urdfs_load_with_meshes_and_match_reference() {
-    let root = std::env::var("REACHRL_REFERENCE_ROBOTS")
-        .unwrap_or_else(|_| format!("{}/../shared/reference-robots", env!("CARGO_MANIFEST_DIR")));
-    let root = std::path::Path::new(&root);
-    if !root.is_dir() {
-        eprintln!("skipping: no reference robots at {} (set REACHRL_REFERENCE_ROBOTS)", root.display());
-        return;
-    }
     let cases = [
         ("panda", "panda/panda_hand.urdf", "base", "fer_hand_tcp"),
         ("jaco7", "jaco7/jaco7.urdf", "world", "j2s7s300_end_effector"),
@@ -82,10 +78,14 @@ fn upstream_urdfs_load_with_meshes_and_match_reference() {
     ];
     let dir = tempfile::tempdir().unwrap();
     for (name, urdf, base, ee) in cases {
+        let Some(urdf) = reference_robots::file(urdf, &format!("{name}: upstream URDF against the FK reference"))
+        else {
+            continue;
+        };
         let cfg = dir.path().join(format!("{name}.toml"));
         let text = format!(
             "name = \"{name}\"\nurdf = \"{}\"\nbase_link = \"{base}\"\nee_link = \"{ee}\"\nworkspace_z = [-0.1, 0.9]\n",
-            root.join(urdf).display()
+            urdf.display()
         );
         std::fs::write(&cfg, text).unwrap();
         let robot = load_robot(cfg.to_str().unwrap()).unwrap();
