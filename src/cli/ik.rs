@@ -8,6 +8,7 @@ use serde::Serialize;
 
 use super::common::{check_json, maybe_json, WorkspaceArgs};
 use crate::backend::{make_backend, BackendKind, BackendSpec};
+use crate::env::params::Base;
 use crate::error::{Error, Result};
 use crate::ik::{best_of, ik_params, random_targets, read_targets, solutions_csv, solve, with_restarts, IkOptions};
 use crate::robot::load_robot;
@@ -43,6 +44,10 @@ pub struct Args {
     /// DLS damping.
     #[arg(long, default_value_t = 0.05)]
     damping: f32,
+    /// Plain DLS steps instead of Agent 6's (DLS with joint-limit handling away from the
+    /// target, the default: it solves a few more targets at some extra time per iteration).
+    #[arg(long)]
+    plain_dls: bool,
     /// Where the solver runs.
     #[arg(long, value_enum, default_value = "cpu")]
     backend: BackendKind,
@@ -128,6 +133,7 @@ pub fn run(a: Args) -> Result<()> {
         tol_rot: a.tol_rot,
         max_iters: a.max_iters,
         damping: a.damping,
+        base: if a.plain_dls { Base::Dls } else { IkOptions::default().base },
         ..Default::default()
     };
     check_problems(targets.len(), a.restarts, chain.dof())?;

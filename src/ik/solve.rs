@@ -5,6 +5,7 @@
 use serde::Serialize;
 
 use crate::backend::{EnvBackend, EnvState};
+use crate::env::params::{Base, JointLimitParams};
 use crate::env::{Control, EnvParams, Task};
 use crate::kinematics::{forward, orientation_difference, rotation_angle, JointFrames};
 use crate::math::{Quat, Real, Vec3};
@@ -26,11 +27,22 @@ pub struct IkOptions {
     pub step: Real,
     /// Iterations between convergence checks (a readback on the GPU).
     pub check_every: u32,
+    /// The step: plain DLS, or Agent 6's (DLS with joint-limit handling away from the target),
+    /// which solves a few more targets at the default restarts (`docs/results.md`).
+    pub base: Base,
 }
 
 impl Default for IkOptions {
     fn default() -> Self {
-        IkOptions { tol_pos: 1e-3, tol_rot: 0.05, max_iters: 300, damping: 0.05, step: 1.0, check_every: 10 }
+        IkOptions {
+            tol_pos: 1e-3,
+            tol_rot: 0.05,
+            max_iters: 300,
+            damping: 0.05,
+            step: 1.0,
+            check_every: 10,
+            base: Base::Nullspace(JointLimitParams::default()),
+        }
     }
 }
 
@@ -65,6 +77,7 @@ pub fn ik_params(pose: bool, opts: &IkOptions) -> EnvParams {
     p.gain = opts.step / p.dt;
     p.damping = opts.damping;
     p.episode_len = u32::MAX;
+    p.base = opts.base;
     p
 }
 
