@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::kinematics::joint_limits::JointLimitParams;
 use crate::math::Real;
 
 /// What the end-effector must reach.
@@ -24,25 +25,6 @@ pub enum Control {
     Hybrid,
     /// `qd_cmd = qd_pinv`; actions are ignored (agent 5).
     Pinv,
-}
-
-/// Agent 6's joint-limit handling on top of DLS (see [`crate::kinematics::joint_limits`]).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct JointLimitParams {
-    /// Null-space pull toward mid-range (rad/s at a joint limit; 0: off).
-    pub gain: Real,
-    /// Weighted-least-norm strength: how much a joint moving toward its limit is held back
-    /// (0: off).
-    pub weighting: Real,
-    /// Within this distance to the target (m) plain DLS takes over.
-    pub handover: Real,
-}
-
-impl Default for JointLimitParams {
-    fn default() -> Self {
-        JointLimitParams { gain: 0.25, weighting: 0.5, handover: 0.05 }
-    }
 }
 
 /// The base controller: the velocity Agents 5/6 follow and the hybrid agents correct.

@@ -13,9 +13,29 @@
 //! `qd = W⁻¹Jᵀ(J W⁻¹ Jᵀ + k²I)⁻¹ (v − J z) + z` ([`super::dls::dls_weighted`]). Continuous
 //! joints have neither term.
 
-use crate::env::params::JointLimitParams;
-use crate::math::{Lane, MAX_DOF};
+use serde::{Deserialize, Serialize};
+
+use crate::math::{Lane, Real, MAX_DOF};
 use crate::robot::Chain;
+
+/// The parameters of Agent 6's joint-limit handling (the terms above).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct JointLimitParams {
+    /// Null-space pull toward mid-range (rad/s at a joint limit; 0: off).
+    pub gain: Real,
+    /// Weighted-least-norm strength: how much a joint moving toward its limit is held back
+    /// (0: off).
+    pub weighting: Real,
+    /// Within this distance to the target (m) plain DLS takes over.
+    pub handover: Real,
+}
+
+impl Default for JointLimitParams {
+    fn default() -> Self {
+        JointLimitParams { gain: 0.25, weighting: 0.5, handover: 0.05 }
+    }
+}
 
 /// Per joint: the inverse weight and the null-space velocity.
 pub struct LimitTerms<L: Lane> {
