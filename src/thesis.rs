@@ -264,6 +264,16 @@ const POSE: [(&str, [[f32; 3]; 7]); 4] = [
     ),
 ];
 
+/// The thesis's row for `robot`, task and agent from Tables 7.3/7.4 when `collisions`, else from
+/// Tables 7.1/7.2.
+pub fn thesis_row_for(robot: &str, pose: bool, collisions: bool, agent: u8, switching: bool) -> Option<ThesisRow> {
+    if collisions {
+        thesis_row_collisions(robot, pose, agent, switching)
+    } else {
+        thesis_row(robot, pose, agent, switching)
+    }
+}
+
 /// The thesis's row for `robot`, `pose` task, `agent` (1–4, or 5 for Pseudo) and switching.
 pub fn thesis_row(robot: &str, pose: bool, agent: u8, switching: bool) -> Option<ThesisRow> {
     let col = match (agent, switching) {

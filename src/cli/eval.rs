@@ -14,7 +14,7 @@ use crate::eval::episodes::N_TEST_EPISODES;
 use crate::eval::pinv::{evaluate_pinv, PinvSetup};
 use crate::eval::{FailureBreakdown, Metrics};
 use crate::report::eval_table::{eval_table, EvalRow};
-use crate::thesis::{thesis_row, thesis_row_collisions};
+use crate::thesis::thesis_row_for;
 use crate::train::Trainer;
 
 /// Agents `eval` can run without a checkpoint.
@@ -235,8 +235,7 @@ pub fn run(a: Args) -> Result<()> {
             breakdowns.push(format!("{name}, {}: {}", a.agent.name(), r.failures));
         }
         // The thesis has no Agent 6; its Pseudo row is the one to read it against.
-        let th =
-            if a.collisions { thesis_row_collisions(&name, pose, 5, false) } else { thesis_row(&name, pose, 5, false) };
+        let th = thesis_row_for(&name, pose, a.collisions, 5, false);
         rows.push(EvalRow { robot: name.clone(), agent: a.agent.name().into(), metrics: m, thesis: th });
         let failures = a.failures.then_some(r.failures);
         out.push(EvalJson {
@@ -284,11 +283,7 @@ fn baseline_rows(a: &Args, t: &Trainer) -> Result<Vec<EvalRow>> {
         };
         let r = evaluate_pinv(&t.robot, &spec, &a.ws.cache(), &setup)?;
         let (name, pose) = (&t.robot.chain.name, cfg.task == Task::Pose);
-        let thesis = match (label, cfg.collisions) {
-            ("5", false) => thesis_row(name, pose, 5, false),
-            ("5", true) => thesis_row_collisions(name, pose, 5, false),
-            _ => None,
-        };
+        let thesis = (label == "5").then(|| thesis_row_for(name, pose, cfg.collisions, 5, false)).flatten();
         rows.push(EvalRow { robot: name.clone(), agent: label.into(), metrics: r.metrics, thesis });
     }
     Ok(rows)

@@ -14,7 +14,7 @@ use crate::eval::Metrics;
 use crate::report::curve::{plot_panels, Panel};
 use crate::report::thesis_tables::{agent_rows, ResultTable, Row, TrainedSteps, AGENT_6, BEST, TABLES};
 use crate::robot::load_robot;
-use crate::thesis::{thesis_row, thesis_row_collisions};
+use crate::thesis::thesis_row_for;
 use crate::train::finish::{curve_points, EVAL_FILE};
 use crate::train::FinalEval;
 use crate::workspace::cache::load_or_sample;
@@ -124,13 +124,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
         }
         let mut rows = Vec::new();
         for (label, cfg) in &robots {
-            let thesis = |agent: u8, sw: bool| {
-                if collisions {
-                    thesis_row_collisions(label, pose, agent, sw)
-                } else {
-                    thesis_row(label, pose, agent, sw)
-                }
-            };
+            let thesis = |agent: u8, sw: bool| thesis_row_for(label, pose, collisions, agent, sw);
             // Agent 5, evaluated now on the same test episodes.
             let robot = load_robot(&cfg.robot)?;
             let spec = WorkspaceSpec::for_robot(&robot.config, cfg.workspace.samples, cfg.workspace.seed);

@@ -8,7 +8,7 @@ use super::runner::{FinalEval, Trainer};
 use crate::env::Task;
 use crate::error::{Error, Result};
 use crate::report::curve::{plot_panels, Panel, Reference, SeriesLabelPosition};
-use crate::thesis::{thesis_row, thesis_row_collisions};
+use crate::thesis::thesis_row_for;
 
 /// The final evaluation's file in a run directory.
 pub const EVAL_FILE: &str = "eval.json";
@@ -66,10 +66,7 @@ pub fn draw_learning_curve(t: &Trainer) -> Result<PathBuf> {
     let curve = |f: fn(&CurvePoint) -> f64| pts.iter().map(|p| (p.env_steps / 1e6, f(p))).collect::<Vec<_>>();
     let agent = u8::from(t.cfg.agent);
     let pose = t.cfg.task == Task::Pose;
-    let thesis = match t.cfg.collisions {
-        true => thesis_row_collisions(&t.robot.chain.name, pose, agent, false),
-        false => thesis_row(&t.robot.chain.name, pose, agent, false),
-    };
+    let thesis = thesis_row_for(&t.robot.chain.name, pose, t.cfg.collisions, agent, false);
     let reference = |label: &str, v: Option<f32>, series: usize| {
         v.map(|y| Reference { label: format!("thesis {label} (agent {agent})"), y: f64::from(y), series })
     };

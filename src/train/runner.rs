@@ -33,7 +33,7 @@ use crate::ppo::{act, compute_returns, update, RolloutBuffer, Updater};
 use crate::report::eval_table::EvalRow;
 use crate::rng::{index, KeyedRng, Stream};
 use crate::robot::{load_robot, Robot};
-use crate::thesis::{thesis_row, thesis_row_collisions};
+use crate::thesis::thesis_row_for;
 use crate::workspace::cache::load_or_sample;
 use crate::workspace::sample::MIN_REGION_POINTS;
 use crate::workspace::{Workspace, WorkspaceSpec};
@@ -101,10 +101,7 @@ impl FinalEval {
             robot: self.robot.clone(),
             agent: label,
             metrics,
-            thesis: match metrics.collision_rate {
-                Some(_) => thesis_row_collisions(&self.robot, pose, agent, sw),
-                None => thesis_row(&self.robot, pose, agent, sw),
-            },
+            thesis: thesis_row_for(&self.robot, pose, metrics.collision_rate.is_some(), agent, sw),
         };
         let mut rows = vec![row(agent.to_string(), self.policy, false)];
         if let Some(m) = self.switching {
