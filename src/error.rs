@@ -370,4 +370,14 @@ impl Error {
     pub fn writing(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io { action: "writing", path: path.into(), source }
     }
+
+    /// A CSV error while `action` ("reading", "writing") `path`: an I/O failure as such, any
+    /// other (a malformed record, with its line) as an error in the file's content.
+    pub fn csv(action: &'static str, path: impl Into<PathBuf>, e: csv::Error) -> Self {
+        let (path, message) = (path.into(), e.to_string());
+        match e.into_kind() {
+            csv::ErrorKind::Io(source) => Error::Io { action, path, source },
+            _ => Error::Config { path, message },
+        }
+    }
 }

@@ -249,32 +249,50 @@ impl ResultTable {
     /// trained and configured environment steps (empty for the Pseudo row and missing runs),
     /// `short` (`yes` where the run trained fewer steps than its config asks for), source.
     pub fn csv(&self) -> String {
-        let mut s = String::from("table,robot,agent,metric,reachrl,thesis,trained_steps,config_steps,short,source\n");
+        let mut w = csv::Writer::from_writer(Vec::new());
         for r in &self.rows {
-            let (trained, config, short) = match r.steps {
-                Some(st) => (st.trained.to_string(), st.config.to_string(), if st.short() { "yes" } else { "no" }),
-                None => (String::new(), String::new(), ""),
+            let (trained_steps, config_steps, short) = match r.steps {
+                Some(st) => (Some(st.trained), Some(st.config), if st.short() { "yes" } else { "no" }),
+                None => (None, None, ""),
             };
             for c in Column::of(self.pose, self.collisions) {
-                let ours = match &r.metrics {
+                let reachrl = match &r.metrics {
                     Some(m) => c.ours(m).map(|v| v.to_string()).unwrap_or_default(),
                     None => "missing".to_owned(),
                 };
-                // f32's shortest round-trip form: the thesis's 3.2, not its f64 widening.
-                let th = r.thesis.as_ref().and_then(|t| c.thesis(t)).map(|v| v.to_string()).unwrap_or_default();
-                let _ = writeln!(
-                    s,
-                    "{},{},{},{},{ours},{th},{trained},{config},{short},{}",
-                    self.id,
-                    r.robot,
-                    r.agent,
-                    c.title(),
-                    r.source.replace(',', ";")
-                );
+                let cell = CsvCell {
+                    table: &self.id,
+                    robot: &r.robot,
+                    agent: &r.agent,
+                    metric: c.title(),
+                    reachrl,
+                    // f32's shortest round-trip form: the thesis's 3.2, not its f64 widening.
+                    thesis: r.thesis.as_ref().and_then(|t| c.thesis(t)).map(|v| v.to_string()),
+                    trained_steps,
+                    config_steps,
+                    short,
+                    source: &r.source,
+                };
+                w.serialize(cell).expect("writing to memory does not fail");
             }
         }
-        s
+        String::from_utf8(w.into_inner().expect("writing to memory does not fail")).expect("the cells are UTF-8")
     }
+}
+
+/// One line of [`ResultTable::csv`]; the header is these field names.
+#[derive(serde::Serialize)]
+struct CsvCell<'a> {
+    table: &'a str,
+    robot: &'a str,
+    agent: &'a str,
+    metric: &'a str,
+    reachrl: String,
+    thesis: Option<String>,
+    trained_steps: Option<u64>,
+    config_steps: Option<u64>,
+    short: &'static str,
+    source: &'a str,
 }
 
 #[cfg(test)]

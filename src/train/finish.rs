@@ -4,9 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
+use super::log::MetricsTable;
 use super::runner::{FinalEval, Trainer};
 use crate::env::Task;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::report::curve::{plot_panels, Panel, Reference, SeriesLabelPosition};
 use crate::thesis::thesis_row_for;
 
@@ -36,14 +37,13 @@ pub struct CurvePoint {
 
 /// Reads the curve columns of a run's `metrics.csv`.
 pub fn curve_points(path: &Path) -> Result<Vec<CurvePoint>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::reading(path, e))?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name);
-    let cols = ["env_steps", "episode_return", "success_1cm", "success_5cm", "final_distance_cm"].map(col);
-    Ok(lines
-        .map(|l| {
-            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect();
+    let table = MetricsTable::read(path)?;
+    let cols =
+        ["env_steps", "episode_return", "success_1cm", "success_5cm", "final_distance_cm"].map(|c| table.column(c));
+    Ok(table
+        .rows
+        .iter()
+        .map(|v| {
             let get = |c: Option<usize>| c.and_then(|i| v.get(i).copied()).unwrap_or(f64::NAN);
             CurvePoint {
                 env_steps: get(cols[0]),
@@ -97,12 +97,13 @@ pub const TOPIC_METRICS: &str = "/train/metrics";
 /// iteration, the sum of its and the earlier iterations' `rollout_s` and `update_s` (time spent
 /// on evaluations and checkpoints, and between the calls of a resumed run, is not counted). A
 /// log without those columns gets one second per iteration; times always increase.
-fn training_clock(header: &[&str], rows: &[Vec<f64>]) -> Vec<u64> {
-    let col = |name: &str| header.iter().position(|h| *h == name);
-    let (rollout, update) = (col("rollout_s"), col("update_s"));
+fn training_clock(table: &MetricsTable) -> Vec<u64> {
+    let (rollout, update) = (table.column("rollout_s"), table.column("update_s"));
     let mut elapsed = 0.0;
     let mut last = 0;
-    rows.iter()
+    table
+        .rows
+        .iter()
         .enumerate()
         .map(|(i, row)| {
             let t = match (rollout, update) {
@@ -123,30 +124,20 @@ fn training_clock(header: &[&str], rows: &[Vec<f64>]) -> Vec<u64> {
 /// every CSV column a number, logged at the training time the iteration ended (seconds since
 /// the run began training, rollouts and updates only).
 pub fn write_metrics_mcap(run_dir: &Path) -> Result<PathBuf> {
-    let csv = run_dir.join("metrics.csv");
-    let text = std::fs::read_to_string(&csv).map_err(|e| Error::reading(&csv, e))?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    let lines: Vec<&str> = lines.collect();
-    let values: Vec<Vec<f64>> =
-        lines.iter().map(|l| l.split(',').map(|v| v.parse().unwrap_or(f64::NAN)).collect()).collect();
-    let clock = training_clock(&header, &values);
-    let props: Vec<String> = header.iter().map(|h| format!(r#""{h}":{{"type":"number"}}"#)).collect();
+    let table = MetricsTable::read(&run_dir.join("metrics.csv"))?;
+    let clock = training_clock(&table);
+    let props: Vec<String> = table.header.iter().map(|h| format!(r#""{h}":{{"type":"number"}}"#)).collect();
     let schema = format!(r#"{{"title":"reachrl.TrainMetrics","type":"object","properties":{{{}}}}}"#, props.join(","));
     let mut f = crate::io::mcap_json::McapJson::create(&run_dir.join("metrics.mcap"))?;
     let ch = f.channel(TOPIC_METRICS, "reachrl.TrainMetrics", &schema)?;
-    for (line, log_time) in lines.iter().zip(clock) {
-        let row: serde_json::Map<String, serde_json::Value> = header
+    for (values, log_time) in table.rows.iter().zip(clock) {
+        let row: serde_json::Map<String, serde_json::Value> = table
+            .header
             .iter()
-            .zip(line.split(','))
+            .zip(values)
             .map(|(h, v)| {
-                (
-                    h.to_string(),
-                    v.parse::<f64>()
-                        .ok()
-                        .and_then(serde_json::Number::from_f64)
-                        .map_or(serde_json::Value::Null, serde_json::Value::Number),
-                )
+                let number = serde_json::Number::from_f64(*v);
+                (h.clone(), number.map_or(serde_json::Value::Null, serde_json::Value::Number))
             })
             .collect();
         f.write(ch, log_time, &row)?;
