@@ -3,26 +3,28 @@
 //! baseline x86-64, whose SSE2 vectors are a quarter of AVX-512's width). The same scalar code
 //! is vectorised each time, with no reassociation, so every path gives the same bits.
 
-/// tanh as Eigen's rational approximation (odd degree-13 over even degree-6 polynomial, input
-/// clamped to ±9): within 2e-7 of the exact value and branch-free, so it vectorises. The
-/// standard library's `tanh` is a scalar libm call.
-#[inline(always)]
+/// Inputs beyond ±`TANH_CLAMP` give tanh(±`TANH_CLAMP`) (1 − 3e-8 in exact arithmetic).
+pub const TANH_CLAMP: f32 = 9.0;
+
+/// The numerator of the rational tanh as a polynomial in x² (times x), highest degree first.
 #[allow(clippy::excessive_precision)]
+pub const TANH_NUMERATOR: [f32; 7] =
+    [-2.760_768_5e-16, 2.000_188e-13, -8.604_672e-11, 5.122_297e-8, 1.485_722_4e-5, 6.372_619_3e-4, 4.893_524_6e-3];
+
+/// The denominator of the rational tanh as a polynomial in x², highest degree first.
+#[allow(clippy::excessive_precision)]
+pub const TANH_DENOMINATOR: [f32; 4] = [1.198_258_4e-6, 1.185_347_1e-4, 2.268_434_6e-3, 4.893_525e-3];
+
+/// tanh as Eigen's rational approximation (odd degree-13 over even degree-6 polynomial, input
+/// clamped to ±[`TANH_CLAMP`]): within 4e-7 of the exact value and branch-free, so it
+/// vectorises. The standard library's `tanh` is a scalar libm call. The policy kernel
+/// (`shaders/policy.wgsl`) evaluates the same coefficients in the same order.
+#[inline(always)]
 pub fn tanh(x: f32) -> f32 {
-    let x = x.clamp(-9.0, 9.0);
+    let x = x.clamp(-TANH_CLAMP, TANH_CLAMP);
     let x2 = x * x;
-    let mut p = -2.760_768_5e-16_f32;
-    p = p * x2 + 2.000_188e-13;
-    p = p * x2 + -8.604_672e-11;
-    p = p * x2 + 5.122_297e-8;
-    p = p * x2 + 1.485_722_4e-5;
-    p = p * x2 + 6.372_619_3e-4;
-    p = p * x2 + 4.893_524_6e-3;
-    let mut q = 1.198_258_4e-6_f32;
-    q = q * x2 + 1.185_347_1e-4;
-    q = q * x2 + 2.268_434_6e-3;
-    q = q * x2 + 4.893_525e-3;
-    x * p / q
+    let horner = |c: &[f32]| c[1..].iter().fold(c[0], |acc, &k| acc * x2 + k);
+    x * horner(&TANH_NUMERATOR) / horner(&TANH_DENOMINATOR)
 }
 
 #[inline(always)]
