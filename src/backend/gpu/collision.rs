@@ -22,7 +22,7 @@ pub const SHADER: &str = concat!(
 pub const MAX_LINKS: usize = crate::collision::spheres::MAX_LINKS;
 
 /// Offsets (in floats) of the collision table's parts within the kernels' `chain` buffer, and
-/// the counts: the WGSL `SphereTable`.
+/// the counts: the WGSL `SphereTable` (checked against the shader by `super::mirror`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
 pub struct SphereTable {
@@ -65,13 +65,28 @@ pub fn chain_with_spheres(chain: &Chain, model: &SphereModel) -> (Vec<f32>, Sphe
     (t, table)
 }
 
-/// Mirror of the WGSL `CollisionParams` uniform (32 bytes).
+/// Mirror of the WGSL `CollisionParams` uniform (32 bytes): the configuration count and
+/// dof, then the collision table's `SphereTable` fields (checked against the shader by
+/// `super::mirror`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct CollisionParams {
     pub n: u32,
     pub dof: u32,
-    pub table: SphereTable,
+    pub links: u32,
+    pub spheres: u32,
+    pub groups: u32,
+    pub pairs: u32,
+    pub n_links: u32,
+    pub n_pairs: u32,
+}
+
+impl CollisionParams {
+    /// `n` configurations of `dof` joints against the collision table at `t`.
+    pub fn new(n: usize, dof: usize, t: SphereTable) -> Self {
+        let SphereTable { links, spheres, groups, pairs, n_links, n_pairs } = t;
+        CollisionParams { n: n as u32, dof: dof as u32, links, spheres, groups, pairs, n_links, n_pairs }
+    }
 }
 
 /// Smallest signed sphere-pair distance of each configuration of `qs` `(n, dof)` (negative:
@@ -81,7 +96,7 @@ pub fn min_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, 
     let d = &ctx.device;
     let n = qs.len() / chain.dof();
     let (table, offsets) = chain_with_spheres(chain, model);
-    let params = CollisionParams { n: n as u32, dof: chain.dof() as u32, table: offsets };
+    let params = CollisionParams::new(n, chain.dof(), offsets);
     let init = |label, bytes: &[u8], usage| {
         let data: &[u8] = if bytes.is_empty() { &[0; 4] } else { bytes };
         d.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents: data, usage })
@@ -129,13 +144,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn params_mirror_has_the_wgsl_size() {
-        assert_eq!(std::mem::size_of::<CollisionParams>(), 32);
-        assert_eq!(std::mem::offset_of!(CollisionParams, table), 8);
-    }
-
-    #[test]
     fn shader_validates() {
-        super::super::validate_wgsl(SHADER);
+        super::super::mirror::validate(SHADER);
     }
 }

@@ -20,7 +20,8 @@ pub const SHADER: &str = concat!(
 /// Floats per joint in the chain table (origin 12, kind, lower, upper, velocity).
 pub const JOINT_FLOATS: usize = 16;
 
-/// Mirror of the WGSL `Params` uniform: 48 four-byte fields, 192 bytes, no implicit padding.
+/// Mirror of the WGSL `Params` uniform: 48 four-byte fields, 192 bytes, no implicit padding
+/// (checked against the shader by `super::mirror`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
 pub struct Params {
@@ -219,19 +220,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn params_mirror_has_the_wgsl_size_and_offsets() {
-        assert_eq!(std::mem::size_of::<Params>(), 192);
-        assert_eq!(std::mem::offset_of!(Params, dt), 48);
-        assert_eq!(std::mem::offset_of!(Params, o_q), 80);
-        assert_eq!(std::mem::offset_of!(Params, u_t), 132);
-        assert_eq!(std::mem::offset_of!(Params, n_pairs), 156);
-        assert_eq!(std::mem::offset_of!(Params, c_pairs), 172);
-        assert_eq!(std::mem::offset_of!(Params, base), 176);
-        assert_eq!(std::mem::offset_of!(Params, ns_handover), 188);
-    }
-
-    #[test]
     fn shader_validates() {
-        super::super::validate_wgsl(SHADER);
+        super::super::mirror::validate(SHADER);
     }
 }

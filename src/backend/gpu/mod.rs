@@ -7,6 +7,8 @@
 pub mod collision;
 pub mod device;
 pub mod env_step;
+#[cfg(test)]
+mod mirror;
 pub mod policy;
 
 use std::sync::Arc;
@@ -310,15 +312,6 @@ pub(crate) fn compute_pipelines<const N: usize>(
             cache: None,
         })
     })
-}
-
-/// Parses and validates a WGSL source with naga (no adapter needed).
-#[cfg(test)]
-pub(crate) fn validate_wgsl(source: &str) {
-    let module = naga::front::wgsl::parse_str(source).expect("WGSL parses");
-    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
-        .validate(&module)
-        .expect("WGSL validates");
 }
 
 /// Maps `buf`, copies it out as `T`s, unmaps.

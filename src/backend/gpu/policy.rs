@@ -39,7 +39,7 @@ pub fn check_shape(obs_dim: usize, act_dim: usize, hidden: &[usize]) -> crate::R
 }
 
 /// Mirror of the WGSL `PolicyParams` uniform: 28 four-byte fields, then 16 layer widths
-/// (offset 112, 16-byte aligned); 176 bytes.
+/// (offset 112, 16-byte aligned); 176 bytes (checked against the shader by `super::mirror`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct PolicyParams {
@@ -271,13 +271,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn params_mirror_has_the_wgsl_size_and_offsets() {
-        assert_eq!(std::mem::size_of::<PolicyParams>(), 176);
-        assert_eq!(std::mem::offset_of!(PolicyParams, gamma), 100);
-        assert_eq!(std::mem::offset_of!(PolicyParams, widths), 112);
-    }
-
-    #[test]
     fn shape_limits_match_the_shader() {
         assert!(SHADER.contains(&format!("const MAX_WIDTH: u32 = {MAX_WIDTH}u;")));
         assert_eq!(MAX_LAYERS + 1, PolicyParams::default().widths.len());
@@ -288,6 +281,6 @@ mod tests {
 
     #[test]
     fn shader_validates() {
-        super::super::validate_wgsl(SHADER);
+        super::super::mirror::validate(SHADER);
     }
 }
