@@ -3,8 +3,6 @@
 // `min_distance`. Rust twin: src/backend/gpu/collision.rs. Compiled after frames.wgsl and
 // spheres.wgsl.
 
-const MAX_DOF: u32 = 12u;
-
 struct CollisionParams {
     n: u32, dof: u32, links: u32, spheres: u32,
     groups: u32, pairs: u32, n_links: u32, n_pairs: u32,
@@ -17,7 +15,7 @@ struct CollisionParams {
 @group(0) @binding(2) var<storage, read> qs: array<f32>;
 @group(0) @binding(3) var<storage, read_write> out: array<f32>;
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(WORKGROUP)
 fn check(@builtin(global_invocation_id) gid: vec3<u32>) {
     let e = gid.x;
     if (e >= cp.n) { return; }

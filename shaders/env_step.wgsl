@@ -4,13 +4,9 @@
 // Its Rust twin, src/backend/gpu/env_step.rs, owns the bind-group layout and the Params mirror.
 // Compiled after rng.wgsl, frames.wgsl and spheres.wgsl.
 
-const MAX_DOF: u32 = 12u;
-const PI: f32 = 3.14159265358979;
-const STREAM_RESET: u32 = 0u;
-
 struct Params {
-    n_envs: u32, dof: u32, obs_dim: u32, task: u32,             // task: 0 reach, 1 pose
-    control: u32, episode_len: u32, seed: u32, n_reset: u32,   // control: 0 pure, 1 hybrid, 2 pinv
+    n_envs: u32, dof: u32, obs_dim: u32, task: u32,             // task: TASK_*
+    control: u32, episode_len: u32, seed: u32, n_reset: u32,   // control: CONTROL_*
     collisions: u32, with_pinv: u32, with_orientation: u32, point_stride: u32,
     dt: f32, damping: f32, gain: f32, success_radius: f32,
     w_pos: f32, w_vel: f32, w_ori: f32, w_coll: f32,
@@ -20,13 +16,13 @@ struct Params {
     o_end_obs: u32, u_t: u32, u_clock: u32, u_term: u32,
     u_trunc: u32, u_end_len: u32, n_links: u32, n_pairs: u32,
     c_links: u32, c_spheres: u32, c_groups: u32, c_pairs: u32,
-    base: u32, ns_gain: f32, ns_weighting: f32, ns_handover: f32, // base: 0 dls, 1 joint-limit (Agent 6)
+    base: u32, ns_gain: f32, ns_weighting: f32, ns_handover: f32, // base: BASE_*
 };
 
 @group(0) @binding(0) var<uniform> p: Params;
-// Per joint 16 floats: origin rotation columns x, y, z (9), translation (3), kind, lower, upper,
-// velocity; then the end-effector offset (12 floats) at MAX_DOF * 16; then, for collision-aware
-// tasks, the collision table of spheres.wgsl at the c_* offsets.
+// The chain table of frames.wgsl: per joint JOINT_FLOATS floats; then the end-effector offset
+// (12 floats) at MAX_DOF * JOINT_FLOATS; then, for collision-aware tasks, the collision table of
+// spheres.wgsl at the c_* offsets.
 @group(0) @binding(1) var<storage, read> chain: array<f32>;
 // Workspace points, point_stride floats each: q (dof), position (3), quaternion x y z w (4).
 @group(0) @binding(2) var<storage, read> points: array<f32>;
@@ -36,11 +32,6 @@ struct Params {
 @group(0) @binding(6) var<storage, read_write> us: array<u32>;
 // Explicit (start, target) point indices for reset_to: starts at [0, n), targets at [n, 2n).
 @group(0) @binding(7) var<storage, read> start_target: array<u32>;
-
-fn joint_kind(i: u32) -> u32 { return u32(chain[i * 16u + 12u]); }
-fn joint_lower(i: u32) -> f32 { return chain[i * 16u + 13u]; }
-fn joint_upper(i: u32) -> f32 { return chain[i * 16u + 14u]; }
-fn joint_velocity(i: u32) -> f32 { return chain[i * 16u + 15u]; }
 
 // ---- math.rs ----
 fn wrap_angle(a: f32) -> f32 {
@@ -124,18 +115,18 @@ var<private> qd_limited: array<f32, MAX_DOF>;
 fn forward() -> Iso {
     var t = iso_identity();
     for (var i = 0u; i < p.dof; i++) {
-        t = iso_mul(t, chain_iso(i * 16u));
+        t = iso_mul(t, chain_iso(i * JOINT_FLOATS));
         jpos[i] = t.t;
         jaxis[i] = t.r[2];
         t = move_along_z(t, joint_kind(i), q[i]);
     }
-    return iso_mul(t, chain_iso(MAX_DOF * 16u));
+    return iso_mul(t, chain_iso(MAX_DOF * JOINT_FLOATS));
 }
 
 fn jacobian(p_ee: vec3<f32>) {
     for (var i = 0u; i < p.dof; i++) {
         let ax = jaxis[i];
-        if (joint_kind(i) == 2u) {
+        if (joint_kind(i) == JOINT_PRISMATIC) {
             jlin[i] = ax;
             jang[i] = vec3<f32>(0.0);
         } else {
@@ -150,7 +141,7 @@ fn cholesky_solve(m: u32) {
     for (var j = 0u; j < m; j++) {
         var d = a[j * 6u + j];
         for (var k = 0u; k < j; k++) { d -= a[j * 6u + k] * a[j * 6u + k]; }
-        d = sqrt(max(d, 1.17549435e-38));
+        d = sqrt(max(d, MIN_POSITIVE));
         a[j * 6u + j] = d;
         for (var i = j + 1u; i < m; i++) {
             var s = a[i * 6u + j];
@@ -203,7 +194,7 @@ fn limit_terms() {
     for (var i = 0u; i < p.dof; i++) {
         inv_w[i] = 1.0;
         zns[i] = 0.0;
-        if (joint_kind(i) == 1u) { continue; }
+        if (joint_kind(i) == JOINT_CONTINUOUS) { continue; }
         let lo = joint_lower(i);
         let hi = joint_upper(i);
         let mid = 0.5 * (lo + hi);
@@ -249,12 +240,12 @@ fn measure(tpos: vec3<f32>, tquat: vec4<f32>) -> Measure {
     jacobian(ee.t);
     var m = 3u;
     var w = vec3<f32>(0.0);
-    if (p.task == 1u) {
+    if (p.task == TASK_POSE) {
         m = 6u;
         w = rotation_error(ee_quat, tquat) * p.gain;
     }
     dls(m, dx * p.gain, w);
-    if (p.base == 1u) {
+    if (p.base == BASE_JOINT_LIMIT) {
         limit_terms();
         dls_weighted(m, dx * p.gain, w);
         // Plain DLS within the hand-over distance.
@@ -268,8 +259,8 @@ fn measure(tpos: vec3<f32>, tquat: vec4<f32>) -> Measure {
 // ---- env/integrate.rs ----
 fn command(e: u32) {
     for (var i = 0u; i < p.dof; i++) {
-        if (p.control == 0u) { cmd[i] = actions[e * p.dof + i]; }
-        else if (p.control == 1u) { cmd[i] = qd_pinv[i] + actions[e * p.dof + i]; }
+        if (p.control == CONTROL_PURE) { cmd[i] = actions[e * p.dof + i]; }
+        else if (p.control == CONTROL_HYBRID) { cmd[i] = qd_pinv[i] + actions[e * p.dof + i]; }
         else { cmd[i] = qd_pinv[i]; }
     }
 }
@@ -278,7 +269,7 @@ fn integrate() {
     for (var i = 0u; i < p.dof; i++) {
         let vmax = joint_velocity(i);
         let v = clamp(cmd[i], -vmax, vmax);
-        if (joint_kind(i) != 1u) {
+        if (joint_kind(i) != JOINT_CONTINUOUS) {
             let next = clamp(q[i] + v * p.dt, joint_lower(i), joint_upper(i));
             qd[i] = (next - q[i]) / p.dt;
             q[i] = next;
@@ -293,7 +284,7 @@ fn integrate() {
 fn reward(dist: f32, speed: f32, beta: f32, collided: bool) -> f32 {
     var r = exp(-p.w_pos * dist * dist) - p.w_vel * speed / (1.0 + dist);
     if (p.collisions != 0u && collided) { r -= p.w_coll; }
-    if (p.task == 1u) { r += exp(-p.w_ori * beta * beta); }
+    if (p.task == TASK_POSE) { r += exp(-p.w_ori * beta * beta); }
     return r;
 }
 
@@ -361,7 +352,7 @@ fn reset_env(e: u32) {
     start_episode(e, start, tgt);
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(WORKGROUP)
 fn step(@builtin(global_invocation_id) gid: vec3<u32>) {
     let e = gid.x;
     if (e >= p.n_envs) { return; }
@@ -408,14 +399,14 @@ fn step(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(WORKGROUP)
 fn reset(@builtin(global_invocation_id) gid: vec3<u32>) {
     let e = gid.x;
     if (e >= p.n_envs) { return; }
     reset_env(e);
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(WORKGROUP)
 fn reset_to(@builtin(global_invocation_id) gid: vec3<u32>) {
     let e = gid.x;
     if (e >= p.n_envs) { return; }

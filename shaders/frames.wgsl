@@ -1,6 +1,13 @@
 // Rigid transforms and the canonical joint motion (about or along local z), the twin of
 // src/kinematics/fk.rs. Prepended to every kernel that computes frames; the kernel declares
-// `chain`, its table of joint origins.
+// `chain`, its chain table: per joint JOINT_FLOATS floats, the origin (rotation columns,
+// translation) then kind, limits and velocity at JOINT_KIND, JOINT_LOWER, JOINT_UPPER and
+// JOINT_VELOCITY (src/backend/gpu/env_step.rs `chain_table`).
+
+fn joint_kind(i: u32) -> u32 { return u32(chain[i * JOINT_FLOATS + JOINT_KIND]); }
+fn joint_lower(i: u32) -> f32 { return chain[i * JOINT_FLOATS + JOINT_LOWER]; }
+fn joint_upper(i: u32) -> f32 { return chain[i * JOINT_FLOATS + JOINT_UPPER]; }
+fn joint_velocity(i: u32) -> f32 { return chain[i * JOINT_FLOATS + JOINT_VELOCITY]; }
 
 struct Iso { r: mat3x3<f32>, t: vec3<f32> };
 
@@ -12,10 +19,10 @@ fn iso_identity() -> Iso {
     return Iso(mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0)), vec3<f32>(0.0));
 }
 
-// Joint motion v applied to frame t: kind 2 = prismatic (along z), else rotation about z.
+// Joint motion v applied to frame t: along z for a prismatic joint, else rotation about z.
 fn move_along_z(t: Iso, kind: u32, v: f32) -> Iso {
     var o = t;
-    if (kind == 2u) {
+    if (kind == JOINT_PRISMATIC) {
         o.t = t.t + t.r[2] * v;
     } else {
         let s = sin(v); let c = cos(v);

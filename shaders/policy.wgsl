@@ -4,9 +4,6 @@
 // time-limit bootstrap of src/train/runner.rs. Rust twin: src/backend/gpu/policy.rs.
 // Compiled after rng.wgsl.
 
-const MAX_WIDTH: u32 = 256u;
-const STREAM_ACTION: u32 = 16u;
-
 struct PolicyParams {
     n_envs: u32, obs_dim: u32, act_dim: u32, n_layers: u32,
     seed: u32, critic_off: u32, log_std_off: u32, o_obs: u32,
@@ -15,7 +12,7 @@ struct PolicyParams {
     r_act: u32, r_logp: u32, r_value: u32, r_reward: u32,
     r_done: u32, r_end_dist: u32, r_end_ret: u32, r_end_len: u32,
     r_last_value: u32, gamma: f32, pad0: u32, pad1: u32,
-    widths: array<vec4<u32>, 4>,
+    widths: array<vec4<u32>, (MAX_LAYERS + 1u) / 4u>,
 };
 
 @group(0) @binding(0) var<uniform> pp: PolicyParams;
@@ -65,7 +62,7 @@ fn normal(e: u32, clock: u32, k: u32) -> f32 {
 }
 
 // Samples the actions of step `counter[0]` and records observation, action and log-prob.
-@compute @workgroup_size(64)
+@compute @workgroup_size(WORKGROUP)
 fn act(@builtin(global_invocation_id) gid: vec3<u32>) {
     let e = gid.x;
     if (e >= pp.n_envs) { return; }
@@ -79,7 +76,7 @@ fn act(@builtin(global_invocation_id) gid: vec3<u32>) {
         let ls = weights[pp.log_std_off + k];
         let a = h0[k] + exp(ls) * normal(e, clock, k);
         let z = (a - h0[k]) * exp(-ls);
-        logp += -0.5 * z * z - ls - 0.9189385;
+        logp += -0.5 * z * z - ls - HALF_LN_2PI;
         rollout[pp.r_act + row * pp.act_dim + k] = a;
         env_actions[e * pp.act_dim + k] = clamp(a, -limits[k], limits[k]);
     }
@@ -89,7 +86,7 @@ fn act(@builtin(global_invocation_id) gid: vec3<u32>) {
 // The critic's value of the observation of step `counter[0]`, in its own dispatch before the
 // environment step. (Running the critic after the actor in the same invocation gave wrong
 // values on llvmpipe, cause not established; separate kernels also need fewer registers.)
-@compute @workgroup_size(64)
+@compute @workgroup_size(WORKGROUP)
 fn value(@builtin(global_invocation_id) gid: vec3<u32>) {
     let e = gid.x;
     if (e >= pp.n_envs) { return; }
@@ -99,7 +96,7 @@ fn value(@builtin(global_invocation_id) gid: vec3<u32>) {
 }
 
 // After the environment step: reward (+ γ·V(final obs) on truncation), done, episode ends.
-@compute @workgroup_size(64)
+@compute @workgroup_size(WORKGROUP)
 fn record(@builtin(global_invocation_id) gid: vec3<u32>) {
     let e = gid.x;
     if (e >= pp.n_envs) { return; }
@@ -127,7 +124,7 @@ fn tick() {
 }
 
 // The critic's values of the observations after the last step.
-@compute @workgroup_size(64)
+@compute @workgroup_size(WORKGROUP)
 fn last_value(@builtin(global_invocation_id) gid: vec3<u32>) {
     let e = gid.x;
     if (e >= pp.n_envs) { return; }

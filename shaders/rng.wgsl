@@ -42,6 +42,6 @@ fn box_muller(w0: u32, w1: u32) -> vec2<f32> {
     let u1 = 1.0 - unit_f32(w0);
     let u2 = unit_f32(w1);
     let r = sqrt(-2.0 * log(u1));
-    let a = 2.0 * 3.14159265358979 * u2;
+    let a = 2.0 * PI * u2;
     return vec2<f32>(r * cos(a), r * sin(a));
 }

@@ -2,11 +2,10 @@
 // src/collision/spheres.rs: link frames at the joint values `sq`, then the smallest signed
 // sphere-pair distance over the tested link pairs, skipping a pair (or a sphere) whose bounding
 // sphere shows it cannot go below the best so far. The collision table follows the chain table
-// in `chain`: per link 13 floats (the joint it follows, −1 for the base, then its offset), per
-// sphere 4 (centre, radius), per group 8 (link, first sphere, count, 0, bounding centre,
-// radius), per tested pair 2 group indices. Compiled after frames.wgsl.
-
-const MAX_LINKS: u32 = 32u;
+// in `chain`: per link LINK_FLOATS floats (the joint it follows, −1 for the base, then its
+// offset), per sphere SPHERE_FLOATS (centre, radius), per group GROUP_FLOATS (link, first sphere,
+// count, 0, bounding centre, radius), per tested pair PAIR_FLOATS group indices
+// (src/backend/gpu/collision.rs `chain_with_spheres`). Compiled after frames.wgsl.
 
 // Offsets into `chain` and counts; the kernel's parameters carry them.
 struct SphereTable { links: u32, spheres: u32, groups: u32, pairs: u32, n_links: u32, n_pairs: u32 };
@@ -19,13 +18,13 @@ var<private> poses: array<Iso, MAX_LINKS>;
 fn link_frames(dof: u32, st: SphereTable) {
     var t = iso_identity();
     for (var i = 0u; i < dof; i++) {
-        t = iso_mul(t, chain_iso(i * 16u));
-        t = move_along_z(t, u32(chain[i * 16u + 12u]), sq[i]);
+        t = iso_mul(t, chain_iso(i * JOINT_FLOATS));
+        t = move_along_z(t, joint_kind(i), sq[i]);
         moving[i] = t;
     }
     for (var l = 0u; l < st.n_links; l++) {
-        let after = chain[st.links + l * 13u];
-        let offset = chain_iso(st.links + l * 13u + 1u);
+        let after = chain[st.links + l * LINK_FLOATS];
+        let offset = chain_iso(st.links + l * LINK_FLOATS + 1u);
         if (after < 0.0) {
             poses[l] = offset;
         } else {
@@ -39,7 +38,7 @@ fn to_world(link: u32, c: vec3<f32>) -> vec3<f32> {
 }
 
 fn sphere_centre(st: SphereTable, s: u32) -> vec3<f32> {
-    let o = st.spheres + s * 4u;
+    let o = st.spheres + s * SPHERE_FLOATS;
     return vec3<f32>(chain[o], chain[o + 1u], chain[o + 2u]);
 }
 
@@ -60,8 +59,8 @@ fn dist2(a: vec3<f32>, b: vec3<f32>) -> f32 {
 fn sphere_scan(st: SphereTable, below: f32, first_only: bool) -> f32 {
     var best = below;
     for (var p = 0u; p < st.n_pairs; p++) {
-        let ga = st.groups + u32(chain[st.pairs + 2u * p]) * 8u;
-        let gb = st.groups + u32(chain[st.pairs + 2u * p + 1u]) * 8u;
+        let ga = st.groups + u32(chain[st.pairs + PAIR_FLOATS * p]) * GROUP_FLOATS;
+        let gb = st.groups + u32(chain[st.pairs + PAIR_FLOATS * p + 1u]) * GROUP_FLOATS;
         let la = u32(chain[ga]);
         let lb = u32(chain[gb]);
         let ba = to_world(la, vec3<f32>(chain[ga + 4u], chain[ga + 5u], chain[ga + 6u]));
@@ -72,11 +71,11 @@ fn sphere_scan(st: SphereTable, below: f32, first_only: bool) -> f32 {
         let fb = u32(chain[gb + 1u]);
         for (var i = fa; i < fa + u32(chain[ga + 2u]); i++) {
             let ca = to_world(la, sphere_centre(st, i));
-            let ra = chain[st.spheres + i * 4u + 3u];
+            let ra = chain[st.spheres + i * SPHERE_FLOATS + 3u];
             if (!closer_than(dist2(ca, bb), ra + rb, best)) { continue; }
             for (var j = fb; j < fb + u32(chain[gb + 2u]); j++) {
                 let d2 = dist2(ca, to_world(lb, sphere_centre(st, j)));
-                let r = ra + chain[st.spheres + j * 4u + 3u];
+                let r = ra + chain[st.spheres + j * SPHERE_FLOATS + 3u];
                 if (closer_than(d2, r, best)) {
                     // The overlap is decided; its size may round to 0 in sqrt(d2) - r.
                     if (first_only) { return -3.0e38; }

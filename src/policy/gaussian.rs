@@ -1,7 +1,7 @@
 //! The diagonal Gaussian action distribution with a state-independent log standard deviation.
 
-/// ln(2π)/2.
-const HALF_LN_2PI: f32 = 0.918_938_5;
+/// ln(2π)/2 (also the policy kernel's, through the WGSL prelude).
+pub const HALF_LN_2PI: f32 = 0.918_938_5;
 
 /// Log-density of `a` under N(mean, exp(log_std)²), summed over dimensions.
 #[inline]

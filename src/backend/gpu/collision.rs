@@ -11,15 +11,26 @@ use super::env_step::chain_table;
 use crate::collision::SphereModel;
 use crate::robot::Chain;
 
-/// The kernel source, after the shared WGSL it uses.
-pub const SHADER: &str = concat!(
-    include_str!("../../../shaders/frames.wgsl"),
-    include_str!("../../../shaders/spheres.wgsl"),
-    include_str!("../../../shaders/collision.wgsl")
-);
+/// The kernel source: the prelude, then the shared WGSL it uses, then the kernel.
+pub fn shader() -> String {
+    super::prelude::kernel_source(&[
+        include_str!("../../../shaders/frames.wgsl"),
+        include_str!("../../../shaders/spheres.wgsl"),
+        include_str!("../../../shaders/collision.wgsl"),
+    ])
+}
 
 /// Links the kernels hold frames for.
 pub const MAX_LINKS: usize = crate::collision::spheres::MAX_LINKS;
+
+/// Floats per link in the collision table: the joint it follows (−1 for the base), its offset.
+pub const LINK_FLOATS: usize = 13;
+/// Floats per sphere: centre, radius.
+pub const SPHERE_FLOATS: usize = 4;
+/// Floats per sphere group: link, first sphere, count, 0, bounding centre, bounding radius.
+pub const GROUP_FLOATS: usize = 8;
+/// Floats per tested pair: two group indices.
+pub const PAIR_FLOATS: usize = 2;
 
 /// Offsets (in floats) of the collision table's parts within the kernels' `chain` buffer, and
 /// the counts: the WGSL `SphereTable` (checked against the shader by `super::mirror`).
@@ -39,21 +50,31 @@ pub fn chain_with_spheres(chain: &Chain, model: &SphereModel) -> (Vec<f32>, Sphe
     let mut t = chain_table(chain);
     let links = t.len() as u32;
     for l in &chain.links {
-        t.push(l.after_joint.map_or(-1.0, |j| j as f32));
         let m = l.offset.matrix3;
-        for col in [m.x_axis, m.y_axis, m.z_axis, l.offset.translation] {
-            t.extend_from_slice(&col.to_array());
+        let mut row = [0.0; LINK_FLOATS];
+        row[0] = l.after_joint.map_or(-1.0, |j| j as f32);
+        for (k, col) in [m.x_axis, m.y_axis, m.z_axis, l.offset.translation].iter().enumerate() {
+            row[1 + 3 * k..4 + 3 * k].copy_from_slice(&col.to_array());
         }
+        t.extend(row);
     }
     let spheres = t.len() as u32;
-    t.extend(model.spheres.iter().flat_map(|s| [s.center[0], s.center[1], s.center[2], s.radius]));
+    for s in &model.spheres {
+        let row: [f32; SPHERE_FLOATS] = [s.center[0], s.center[1], s.center[2], s.radius];
+        t.extend(row);
+    }
     let groups = t.len() as u32;
     for g in &model.groups {
-        let b = g.bound;
-        t.extend([g.link as f32, g.first as f32, g.count as f32, 0.0, b.center[0], b.center[1], b.center[2], b.radius]);
+        let (b, first, count) = (g.bound, g.first as f32, g.count as f32);
+        let row: [f32; GROUP_FLOATS] =
+            [g.link as f32, first, count, 0.0, b.center[0], b.center[1], b.center[2], b.radius];
+        t.extend(row);
     }
     let pairs = t.len() as u32;
-    t.extend(model.pairs.iter().flatten().map(|&g| g as f32));
+    for p in &model.pairs {
+        let row: [f32; PAIR_FLOATS] = p.map(|g| g as f32);
+        t.extend(row);
+    }
     let table = SphereTable {
         links,
         spheres,
@@ -108,7 +129,7 @@ pub fn min_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, 
         init("qs", bytemuck::cast_slice(qs), ro),
         init("distances", &vec![0u8; 4 * n], ro | wgpu::BufferUsages::COPY_SRC),
     ];
-    let [pipeline] = super::compute_pipelines(d, "collision.wgsl", SHADER, None, ["check"]);
+    let [pipeline] = super::compute_pipelines(d, "collision.wgsl", &shader(), None, ["check"]);
     let layout = pipeline.get_bind_group_layout(0);
     let entries: Vec<wgpu::BindGroupEntry> = buffers
         .iter()
@@ -132,7 +153,7 @@ pub fn min_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, 
             enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("collision"), timestamp_writes: None });
         pass.set_pipeline(&pipeline);
         pass.set_bind_group(0, &bind, &[]);
-        pass.dispatch_workgroups((n as u32).div_ceil(64), 1, 1);
+        pass.dispatch_workgroups((n as u32).div_ceil(super::WORKGROUP), 1, 1);
     }
     enc.copy_buffer_to_buffer(&buffers[3], 0, &readback, 0, Some((4 * n) as u64));
     ctx.queue.submit([enc.finish()]);
@@ -145,6 +166,6 @@ mod tests {
 
     #[test]
     fn shader_validates() {
-        super::super::mirror::validate(SHADER);
+        super::super::mirror::validate(&shader());
     }
 }

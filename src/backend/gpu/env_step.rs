@@ -1,5 +1,6 @@
-//! Rust twin of `shaders/env_step.wgsl`: the `Params` uniform mirror, the packing of the chain
-//! and workspace tables, the state-buffer layout, and the bind-group layout and pipelines.
+//! Rust twin of `shaders/env_step.wgsl`: the `Params` uniform mirror and the codes of its
+//! enumerations, the packing of the chain and workspace tables, the state-buffer layout, and the
+//! bind-group layout and pipelines.
 
 use bytemuck::{Pod, Zeroable};
 
@@ -9,16 +10,58 @@ use crate::math::MAX_DOF;
 use crate::robot::{Chain, JointKind};
 use crate::workspace::Workspace;
 
-/// The kernel source, after the shared WGSL it uses.
-pub const SHADER: &str = concat!(
-    include_str!("../../../shaders/rng.wgsl"),
-    include_str!("../../../shaders/frames.wgsl"),
-    include_str!("../../../shaders/spheres.wgsl"),
-    include_str!("../../../shaders/env_step.wgsl")
-);
+/// The kernel source: the prelude, then the shared WGSL it uses, then the kernel.
+pub fn shader() -> String {
+    super::prelude::kernel_source(&[
+        include_str!("../../../shaders/rng.wgsl"),
+        include_str!("../../../shaders/frames.wgsl"),
+        include_str!("../../../shaders/spheres.wgsl"),
+        include_str!("../../../shaders/env_step.wgsl"),
+    ])
+}
 
-/// Floats per joint in the chain table (origin 12, kind, lower, upper, velocity).
+/// Floats per joint in the chain table: the origin (rotation columns, translation: 12), then
+/// kind, lower and upper limit and velocity at these positions.
 pub const JOINT_FLOATS: usize = 16;
+/// Position of the joint's kind code in its row.
+pub const JOINT_KIND: usize = 12;
+/// Position of the lower limit in a joint's row.
+pub const JOINT_LOWER: usize = 13;
+/// Position of the upper limit in a joint's row.
+pub const JOINT_UPPER: usize = 14;
+/// Position of the velocity limit in a joint's row.
+pub const JOINT_VELOCITY: usize = 15;
+
+/// The chain table's code of a revolute joint.
+pub const JOINT_REVOLUTE: u32 = 0;
+/// The chain table's code of a continuous joint.
+pub const JOINT_CONTINUOUS: u32 = 1;
+/// The chain table's code of a prismatic joint.
+pub const JOINT_PRISMATIC: u32 = 2;
+
+/// `Params::task` of reach targets.
+pub const TASK_REACH: u32 = 0;
+/// `Params::task` of pose targets.
+pub const TASK_POSE: u32 = 1;
+/// `Params::control` of pure RL (the action is the joint velocity).
+pub const CONTROL_PURE: u32 = 0;
+/// `Params::control` of hybrid control (DLS velocity + action).
+pub const CONTROL_HYBRID: u32 = 1;
+/// `Params::control` of DLS alone.
+pub const CONTROL_PINV: u32 = 2;
+/// `Params::base` of plain DLS.
+pub const BASE_DLS: u32 = 0;
+/// `Params::base` of DLS with joint-limit handling (Agent 6).
+pub const BASE_JOINT_LIMIT: u32 = 1;
+
+/// The chain table's code of a joint kind.
+pub fn joint_code(kind: JointKind) -> u32 {
+    match kind {
+        JointKind::Revolute => JOINT_REVOLUTE,
+        JointKind::Continuous => JOINT_CONTINUOUS,
+        JointKind::Prismatic => JOINT_PRISMATIC,
+    }
+}
 
 /// Mirror of the WGSL `Params` uniform: 48 four-byte fields, 192 bytes, no implicit padding
 /// (checked against the shader by `super::mirror`).
@@ -97,11 +140,14 @@ impl Params {
             n_envs: n as u32,
             dof: dof as u32,
             obs_dim: dim as u32,
-            task: (env.task == Task::Pose) as u32,
+            task: match env.task {
+                Task::Reach => TASK_REACH,
+                Task::Pose => TASK_POSE,
+            },
             control: match env.control {
-                Control::Pure => 0,
-                Control::Hybrid => 1,
-                Control::Pinv => 2,
+                Control::Pure => CONTROL_PURE,
+                Control::Hybrid => CONTROL_HYBRID,
+                Control::Pinv => CONTROL_PINV,
             },
             episode_len: env.episode_len,
             seed,
@@ -118,7 +164,10 @@ impl Params {
             w_vel: w.velocity,
             w_ori: w.orientation,
             w_coll: w.collision,
-            base: matches!(env.base, Base::Nullspace(_)) as u32,
+            base: match env.base {
+                Base::Dls => BASE_DLS,
+                Base::Nullspace(_) => BASE_JOINT_LIMIT,
+            },
             ns_gain: limits.gain,
             ns_weighting: limits.weighting,
             ns_handover: limits.handover,
@@ -161,14 +210,10 @@ pub fn chain_table(chain: &Chain) -> Vec<f32> {
     for (i, (o, j)) in chain.origins.iter().zip(&chain.joints).enumerate() {
         let row = &mut t[i * JOINT_FLOATS..(i + 1) * JOINT_FLOATS];
         put(row, o);
-        row[12] = match j.kind {
-            JointKind::Revolute => 0.0,
-            JointKind::Continuous => 1.0,
-            JointKind::Prismatic => 2.0,
-        };
-        row[13] = j.lower;
-        row[14] = j.upper;
-        row[15] = j.velocity;
+        row[JOINT_KIND] = joint_code(j.kind) as f32;
+        row[JOINT_LOWER] = j.lower;
+        row[JOINT_UPPER] = j.upper;
+        row[JOINT_VELOCITY] = j.velocity;
     }
     put(&mut t[MAX_DOF * JOINT_FLOATS..], &chain.ee_offset);
     t
@@ -210,7 +255,7 @@ impl Pipelines {
             immediate_size: 0,
         });
         let [step, reset, reset_to] =
-            super::compute_pipelines(device, "env_step.wgsl", SHADER, Some(&pl), ["step", "reset", "reset_to"]);
+            super::compute_pipelines(device, "env_step.wgsl", &shader(), Some(&pl), ["step", "reset", "reset_to"]);
         Pipelines { step, reset, reset_to }
     }
 }
@@ -221,6 +266,6 @@ mod tests {
 
     #[test]
     fn shader_validates() {
-        super::super::mirror::validate(SHADER);
+        super::super::mirror::validate(&shader());
     }
 }

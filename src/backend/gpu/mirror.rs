@@ -85,7 +85,7 @@ fn assert_layout(source: &str, name: &str, size: usize, rust: &[Member]) {
 #[test]
 fn env_step_params() {
     assert_mirror!(
-        env_step::SHADER,
+        env_step::shader(),
         Params {
             n_envs,
             dof,
@@ -142,7 +142,7 @@ fn env_step_params() {
 #[test]
 fn policy_params() {
     assert_mirror!(
-        policy::SHADER,
+        policy::shader(),
         PolicyParams {
             n_envs,
             obs_dim,
@@ -179,7 +179,7 @@ fn policy_params() {
 
 #[test]
 fn collision_params_and_sphere_table() {
-    assert_mirror!(collision::SHADER, CollisionParams { n, dof, links, spheres, groups, pairs, n_links, n_pairs });
-    assert_mirror!(collision::SHADER, SphereTable { links, spheres, groups, pairs, n_links, n_pairs });
-    assert_mirror!(env_step::SHADER, SphereTable { links, spheres, groups, pairs, n_links, n_pairs });
+    assert_mirror!(collision::shader(), CollisionParams { n, dof, links, spheres, groups, pairs, n_links, n_pairs });
+    assert_mirror!(collision::shader(), SphereTable { links, spheres, groups, pairs, n_links, n_pairs });
+    assert_mirror!(env_step::shader(), SphereTable { links, spheres, groups, pairs, n_links, n_pairs });
 }

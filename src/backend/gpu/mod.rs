@@ -10,6 +10,7 @@ pub mod env_step;
 #[cfg(test)]
 mod mirror;
 pub mod policy;
+pub mod prelude;
 
 use std::sync::Arc;
 
@@ -25,6 +26,7 @@ use crate::workspace::Workspace;
 pub use device::{AdapterChoice, GpuContext};
 use env_step::{chain_table, point_table, Params, Pipelines};
 
+/// Invocations per workgroup of the per-environment kernels (`WORKGROUP` in the prelude).
 const WORKGROUP: u32 = 64;
 
 /// N environments on a GPU.

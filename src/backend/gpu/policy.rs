@@ -10,15 +10,19 @@ use crate::backend::EndedEpisode;
 use crate::policy::ActorCritic;
 use crate::ppo::RolloutBuffer;
 
-/// The kernel source, after the shared WGSL it uses.
-pub const SHADER: &str =
-    concat!(include_str!("../../../shaders/rng.wgsl"), include_str!("../../../shaders/policy.wgsl"));
+/// The kernel source: the prelude, then the shared WGSL it uses, then the kernel.
+pub fn shader() -> String {
+    super::prelude::kernel_source(&[
+        include_str!("../../../shaders/rng.wgsl"),
+        include_str!("../../../shaders/policy.wgsl"),
+    ])
+}
 
-/// The widest layer the kernel's per-invocation buffers hold (`MAX_WIDTH` in the shader): the
+/// The widest layer the kernel's per-invocation buffers hold (`MAX_WIDTH` in the prelude): the
 /// observation, every hidden layer and the action.
 pub const MAX_WIDTH: usize = 256;
 
-/// The most layers (hidden layers + the head) the uniform's 16 widths describe.
+/// The most layers (hidden layers + the head) the uniform's `MAX_LAYERS + 1` widths describe.
 pub const MAX_LAYERS: usize = 15;
 
 /// Refuses networks the kernel cannot hold: wider layers or more of them would be read past
@@ -71,7 +75,7 @@ pub struct PolicyParams {
     pub gamma: f32,
     pub pad0: u32,
     pub pad1: u32,
-    pub widths: [u32; 16],
+    pub widths: [u32; MAX_LAYERS + 1],
 }
 
 /// The policy kernels and the rollout buffers on the device.
@@ -112,7 +116,7 @@ impl GpuRollout {
             next += len;
             o as u32
         };
-        let mut widths = [0u32; 16];
+        let mut widths = [0u32; MAX_LAYERS + 1];
         for (w, s) in widths.iter_mut().zip(&ac.actor.sizes) {
             *w = *s as u32;
         }
@@ -188,7 +192,7 @@ impl GpuRollout {
         let [act, value, record, tick, last_value] = super::compute_pipelines(
             d,
             "policy.wgsl",
-            SHADER,
+            &shader(),
             Some(&pl),
             ["act", "value", "record", "tick", "last_value"],
         );
@@ -221,7 +225,7 @@ impl GpuRollout {
         let ctx = env.ctx.clone();
         ctx.queue.write_buffer(&self.weights, 0, bytemuck::cast_slice(params));
         ctx.queue.write_buffer(&self.counter, 0, bytemuck::cast_slice(&[0u32, clock]));
-        let groups = (env.n as u32).div_ceil(64);
+        let groups = (env.n as u32).div_ceil(super::WORKGROUP);
         let mut enc = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("rollout") });
         {
             let mut pass =
@@ -271,9 +275,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn shape_limits_match_the_shader() {
-        assert!(SHADER.contains(&format!("const MAX_WIDTH: u32 = {MAX_WIDTH}u;")));
-        assert_eq!(MAX_LAYERS + 1, PolicyParams::default().widths.len());
+    fn shape_limits() {
         check_shape(25, 7, &[256; 14]).unwrap();
         assert!(check_shape(25, 7, &[257]).is_err());
         assert!(check_shape(25, 7, &[16; 15]).is_err());
@@ -281,6 +283,6 @@ mod tests {
 
     #[test]
     fn shader_validates() {
-        super::super::mirror::validate(SHADER);
+        super::super::mirror::validate(&shader());
     }
 }
