@@ -1,7 +1,8 @@
 // The policy on the GPU, for the lockstep rollout: actor and critic MLP forward passes (tanh
 // hidden layers, linear heads) and Gaussian action sampling with the counter-based RNG, one
-// invocation per environment. Mirrors src/policy/mlp.rs, src/ppo/act.rs, src/rng.rs and the
-// time-limit bootstrap of src/train/runner.rs. Rust twin: src/backend/gpu/policy.rs.
+// invocation per environment. The hidden layers use the prelude's rational_tanh, the CPU's
+// approximation, not the builtin tanh. Mirrors src/policy/mlp.rs, src/ppo/act.rs, src/rng.rs
+// and the time-limit bootstrap of src/train/runner.rs. Rust twin: src/backend/gpu/policy.rs.
 // Compiled after rng.wgsl.
 
 struct PolicyParams {
@@ -47,7 +48,7 @@ fn mlp(base: u32, obs: u32, out_dim: u32) {
         for (var o = 0u; o < n_out; o++) {
             var s = weights[b + o];
             for (var i = 0u; i < n_in; i++) { s += weights[off + o * n_in + i] * h0[i]; }
-            h1[o] = select(s, tanh(clamp(s, -9.0, 9.0)), hidden);
+            h1[o] = select(s, rational_tanh(s), hidden);
         }
         for (var o = 0u; o < n_out; o++) { h0[o] = h1[o]; }
         off = b + n_out;

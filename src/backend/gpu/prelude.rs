@@ -1,8 +1,8 @@
 //! The WGSL prelude: every constant the kernels share with the Rust side — array sizes, random
-//! stream ids, the codes and strides of the uploaded tables, the uniforms' enumerations —
-//! written out from the Rust definitions and put in front of every kernel source, so each has
-//! one definition. The `.wgsl` files use these names and declare
-//! none of them.
+//! stream ids, the codes and strides of the uploaded tables, the uniforms' enumerations — and the
+//! policy's rational tanh, written out from the Rust definitions and put in front of every
+//! kernel source, so each has one definition. The `.wgsl` files use these names and declare none
+//! of them.
 
 use std::fmt::Write;
 
@@ -13,6 +13,7 @@ use super::env_step::{
 };
 use super::policy::{MAX_LAYERS, MAX_WIDTH};
 use crate::math::{MAX_DOF, PI};
+use crate::policy::activation::{TANH_CLAMP, TANH_DENOMINATOR, TANH_NUMERATOR};
 use crate::policy::gaussian::HALF_LN_2PI;
 use crate::rng::Stream;
 
@@ -23,7 +24,7 @@ pub fn kernel_source(parts: &[&str]) -> String {
     s
 }
 
-/// The WGSL declarations of the shared constants.
+/// The WGSL declarations of the shared constants and of `rational_tanh`.
 pub fn prelude() -> String {
     let counts = [
         ("MAX_DOF", MAX_DOF),
@@ -65,18 +66,36 @@ pub fn prelude() -> String {
     for (name, v) in reals() {
         writeln!(s, "const {name}: f32 = {};", literal(v)).unwrap();
     }
+    s.push_str(&rational_tanh());
     s
 }
 
 /// The real constants.
-fn reals() -> [(&'static str, f32); 3] {
-    [("PI", PI), ("MIN_POSITIVE", f32::MIN_POSITIVE), ("HALF_LN_2PI", HALF_LN_2PI)]
+fn reals() -> [(&'static str, f32); 4] {
+    [("PI", PI), ("MIN_POSITIVE", f32::MIN_POSITIVE), ("HALF_LN_2PI", HALF_LN_2PI), ("TANH_CLAMP", TANH_CLAMP)]
 }
 
 /// A WGSL literal of exactly `x`: the shortest decimal of `x` widened to f64, which the
 /// abstract-float literal holds exactly and converts back to `x` without rounding.
 fn literal(x: f32) -> String {
     format!("{:?}", f64::from(x))
+}
+
+/// `rational_tanh`, the WGSL twin of `crate::policy::activation::tanh`: the same clamp, the
+/// same coefficients, evaluated in the same (Horner) order.
+fn rational_tanh() -> String {
+    let horner = |name: &str, c: &[f32]| {
+        let mut s = format!("    var {name} = {};\n", literal(c[0]));
+        for &k in &c[1..] {
+            writeln!(s, "    {name} = {name} * x2 + {};", literal(k)).unwrap();
+        }
+        s
+    };
+    format!(
+        "fn rational_tanh(v: f32) -> f32 {{\n    let x = clamp(v, -TANH_CLAMP, TANH_CLAMP);\n    let x2 = x * x;\n{}{}    return x * p / q;\n}}\n",
+        horner("p", &TANH_NUMERATOR),
+        horner("q", &TANH_DENOMINATOR)
+    )
 }
 
 #[cfg(test)]
