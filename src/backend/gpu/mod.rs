@@ -7,7 +7,10 @@
 pub mod collision;
 pub mod device;
 pub mod env_step;
+#[cfg(test)]
+mod mirror;
 pub mod policy;
+pub mod prelude;
 
 use std::sync::Arc;
 
@@ -23,6 +26,7 @@ use crate::workspace::Workspace;
 pub use device::{AdapterChoice, GpuContext};
 use env_step::{chain_table, point_table, Params, Pipelines};
 
+/// Invocations per workgroup of the per-environment kernels (`WORKGROUP` in the prelude).
 const WORKGROUP: u32 = 64;
 
 /// N environments on a GPU.
@@ -310,15 +314,6 @@ pub(crate) fn compute_pipelines<const N: usize>(
             cache: None,
         })
     })
-}
-
-/// Parses and validates a WGSL source with naga (no adapter needed).
-#[cfg(test)]
-pub(crate) fn validate_wgsl(source: &str) {
-    let module = naga::front::wgsl::parse_str(source).expect("WGSL parses");
-    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
-        .validate(&module)
-        .expect("WGSL validates");
 }
 
 /// Maps `buf`, copies it out as `T`s, unmaps.
