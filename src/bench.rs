@@ -248,7 +248,7 @@ pub fn training_throughput(
     cache: Option<&std::path::PathBuf>,
 ) -> crate::Result<(f64, Duration)> {
     with_scratch_trainer(&format!("threads = {threads}\nprecision = \"{}\"\n", precision.name()), cache, |t| {
-        let steps = (iterations as usize * t.cfg.rollout_len()) as f64;
+        let steps = (iterations as usize * t.policy.cfg.rollout_len()) as f64;
         let out = t.run(Some(iterations), false)?;
         Ok((steps / out.wall_s, Duration::from_secs_f64(out.wall_s)))
     })

@@ -6,7 +6,7 @@ use std::process::Command;
 
 use reachrl::config::TrainConfig;
 use reachrl::rng::KeyedRng;
-use reachrl::train::Trainer;
+use reachrl::train::{TrainedPolicy, Trainer};
 use tract_onnx::prelude::*;
 
 const CONFIG: &str = r#"
@@ -58,13 +58,13 @@ fn onnx_actor_matches_the_programs_forward_pass() {
     assert!(said.contains("  observation_layout:\n    q[0:2] joint positions"), "{said}");
     assert!(!String::from_utf8_lossy(&out.stderr).contains("evaluating"), "nothing is evaluated");
 
-    let t = Trainer::open(&run, Some(&cache)).unwrap();
+    let t = TrainedPolicy::load(&run).unwrap();
     let (n, dim, dof) = (64usize, t.ac.obs_dim, t.ac.act_dim);
     // Observations around the running mean, wide enough that some normalised entries clip and
     // some actions hit the velocity limits.
     let rng = KeyedRng { seed: 5 };
     let obs: Vec<f32> = (0..n * dim).map(|i| 3.0 * rng.normals(i as u32, 0, 0)[0]).collect();
-    let want = t.deterministic_actions(&obs, n);
+    let want = t.actions(&obs);
 
     let model = tract_onnx::onnx().model_for_path(&onnx).unwrap();
     let meta = |key: &str| -> String {

@@ -19,7 +19,7 @@ fn learns_to_reach(precision: Precision) {
     let out = t.run(None, false).unwrap();
     assert!(out.finished);
     let after = t.final_eval().unwrap().policy;
-    println!("{precision:?} ({}): before: {before:?}\nafter:  {after:?}", t.ac.kernel.name());
+    println!("{precision:?} ({}): before: {before:?}\nafter:  {after:?}", t.policy.ac.kernel.name());
     // Measured: MAE 52.7 → 6.9 cm, SR@5cm 0.01 → 0.52 (seed 0). The thresholds leave margin.
     assert!(after.mae_cm < 0.25 * before.mae_cm, "MAE {} cm → {} cm", before.mae_cm, after.mae_cm);
     assert!(after.sr_5cm >= 0.35, "SR@5cm {}", after.sr_5cm);

@@ -64,20 +64,20 @@ fn resumed_run_ends_with_the_same_weights_in(precision: Precision) {
     let out = a.run(None, false).unwrap();
     assert!(out.finished && out.iterations_run == 4);
     // The permissive thresholds make the curriculum advance at each check (every 400 steps).
-    assert_eq!(a.state.curriculum.region, 4, "{:?}", a.state.curriculum.history);
+    assert_eq!(a.policy.state.curriculum.region, 4, "{:?}", a.policy.state.curriculum.history);
 
     let split = tempfile::tempdir().unwrap();
     let mut b = Trainer::create(config(), split.path(), Some(&cache_dir)).unwrap();
     assert_eq!(b.run(Some(2), false).unwrap().iterations_run, 2);
     drop(b);
     let mut b = Trainer::resume(&split.path().join("resume"), Some(&cache_dir)).unwrap();
-    assert_eq!(b.state.iteration, 2);
-    assert_eq!((b.cfg.precision, b.ac.kernel), (Some(precision), precision.kernel()));
+    assert_eq!(b.policy.state.iteration, 2);
+    assert_eq!((b.policy.cfg.precision, b.policy.ac.kernel), (Some(precision), precision.kernel()));
     let out = b.run(None, false).unwrap();
     assert!(out.finished && out.iterations_run == 2);
 
-    assert!(a.ac.params == b.ac.params, "{precision:?}: weights differ after resume");
-    assert_eq!(a.state, b.state);
+    assert!(a.policy.ac.params == b.policy.ac.params, "{precision:?}: weights differ after resume");
+    assert_eq!(a.policy.state, b.policy.state);
     let rows = |d: &Path| std::fs::read_to_string(d.join("resume/metrics.csv")).unwrap().lines().count();
     assert_eq!(rows(straight.path()), 5);
     assert_eq!(rows(split.path()), 5, "resume keeps one row per iteration");

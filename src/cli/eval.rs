@@ -15,7 +15,7 @@ use crate::eval::pinv::{evaluate_pinv, PinvSetup};
 use crate::eval::{FailureBreakdown, Metrics};
 use crate::report::eval_table::{eval_table, EvalRow};
 use crate::thesis::thesis_row_for;
-use crate::train::Trainer;
+use crate::train::{TrainedPolicy, World};
 
 /// Agents `eval` can run without a checkpoint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -261,10 +261,9 @@ pub fn run(a: Args) -> Result<()> {
     maybe_json(a.json.as_deref(), &out)
 }
 
-/// Evaluates a trained run's newest checkpoint.
-/// Agents 5 and 6 on the test episodes of the run `t` (its workspace, episode length, damping
+/// Agents 5 and 6 on the test episodes of the run of `t` (its workspace, episode length, damping
 /// and gain), as table rows.
-fn baseline_rows(a: &Args, t: &Trainer) -> Result<Vec<EvalRow>> {
+fn baseline_rows(a: &Args, t: &TrainedPolicy) -> Result<Vec<EvalRow>> {
     let cfg = &t.cfg;
     let spec = crate::workspace::WorkspaceSpec::for_robot(&t.robot.config, cfg.workspace.samples, cfg.workspace.seed);
     let mut rows = Vec::new();
@@ -289,15 +288,17 @@ fn baseline_rows(a: &Args, t: &Trainer) -> Result<Vec<EvalRow>> {
     Ok(rows)
 }
 
+/// Evaluates a trained run's newest checkpoint.
 fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
-    let mut t = Trainer::open(dir, a.ws.cache_dir.as_ref())?;
+    let mut t = TrainedPolicy::load(dir)?;
     if let Some(p) = a.precision {
         t.ac.kernel = p.kernel();
     }
+    let world = World::load(&t.cfg, &t.robot, a.ws.cache_dir.as_ref())?;
     eprintln!("evaluating {} on {} test episodes", t.cfg.name, a.episodes);
-    let (e, explained) = t.final_eval_explained(a.episodes, a.switching, a.failures)?;
+    let (e, explained) = t.final_eval_explained(&world, a.episodes, a.switching, a.failures)?;
     if let Some(path) = &a.mcap {
-        let (path, c) = t.record_episodes(a.mcap_episodes(), a.switching, path)?;
+        let (path, c) = t.record_episodes(&world, a.mcap_episodes(), a.switching, path)?;
         eprintln!("recorded {} episodes ({} steps) to {}", c.episodes, c.steps, path.display());
     }
     let pose = t.cfg.task == Task::Pose;

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use crate::error::Result;
-use crate::train::Trainer;
+use crate::train::TrainedPolicy;
 
 /// Arguments of `reachrl export`.
 #[derive(Debug, clap::Args)]
@@ -15,14 +15,15 @@ pub struct Args {
     /// The ONNX file to write.
     #[arg(long)]
     onnx: PathBuf,
-    /// Cache directory for workspaces.
-    #[arg(long)]
-    cache_dir: Option<PathBuf>,
+    /// Ignored: exporting reads the run's weights only, no workspace (accepted so that command
+    /// lines naming a cache directory keep working).
+    #[arg(long = "cache-dir", value_name = "CACHE_DIR")]
+    _cache_dir: Option<PathBuf>,
 }
 
 /// Writes the file.
 pub fn run(a: Args) -> Result<()> {
-    let t = Trainer::open(&a.checkpoint, a.cache_dir.as_ref())?;
+    let t = TrainedPolicy::load(&a.checkpoint)?;
     let bytes = t.actor_onnx();
     crate::io::write_atomic(&a.onnx, &bytes)?;
     println!(

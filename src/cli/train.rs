@@ -95,21 +95,22 @@ pub fn run(a: Args) -> Result<()> {
         }
         (None, None) => unreachable!("clap requires --config or --resume"),
     };
+    let (cfg, robot) = (&t.policy.cfg, &t.policy.robot);
     eprintln!(
         "training {} ({}, {:?}, agent {}): {} steps in {} iterations of {} envs × {} steps, {} threads, {} → {}",
-        t.cfg.name,
-        t.robot.chain.name,
-        t.cfg.task,
-        u8::from(t.cfg.agent),
-        crate::report::table::thousands(t.cfg.total_steps()),
+        cfg.name,
+        robot.chain.name,
+        cfg.task,
+        u8::from(cfg.agent),
+        crate::report::table::thousands(cfg.total_steps()),
         t.total_iterations(),
-        t.cfg.ppo.n_envs,
-        t.cfg.ppo.n_steps,
-        t.cfg.threads,
-        t.ac.kernel.name(),
+        cfg.ppo.n_envs,
+        cfg.ppo.n_steps,
+        cfg.threads,
+        t.policy.ac.kernel.name(),
         t.run_dir.display()
     );
-    if let Some(note) = rounding_note(&t.cfg) {
+    if let Some(note) = rounding_note(cfg) {
         eprintln!("{note}");
     }
     let outcome = t.run(a.iterations, !a.quiet)?;
@@ -117,7 +118,7 @@ pub fn run(a: Args) -> Result<()> {
         "{} iterations in {:.1} s ({} steps so far)",
         outcome.iterations_run,
         outcome.wall_s,
-        crate::report::table::thousands(t.state.env_steps)
+        crate::report::table::thousands(t.policy.state.env_steps)
     );
     let png = draw_learning_curve(&t)?;
     eprintln!("drew {}", png.display());
@@ -126,10 +127,11 @@ pub fn run(a: Args) -> Result<()> {
         return Ok(());
     }
     let e = finish(&t)?;
-    let pose = t.cfg.task == Task::Pose;
-    let agent = u8::from(t.cfg.agent);
+    let cfg = &t.policy.cfg;
+    let pose = cfg.task == Task::Pose;
+    let agent = u8::from(cfg.agent);
     let rows = e.rows(pose, agent);
-    println!("final evaluation on {} test episodes:", t.cfg.eval.episodes);
+    println!("final evaluation on {} test episodes:", cfg.eval.episodes);
     print!("{}", eval_table(&rows, pose));
     maybe_json(a.json.as_deref(), &e)
 }

@@ -106,7 +106,7 @@ fn run_one(run: &SweepRun, o: &RunOptions, bar: &ProgressBar) -> Result<RunStatu
         cfg.validate(Path::new("the sweep's --steps/--threads"))?;
         Trainer::create(cfg, &o.runs_dir, o.cache_dir.as_ref())?
     };
-    let resumed_from = resumable.then_some(t.state.iteration);
+    let resumed_from = resumable.then_some(t.policy.state.iteration);
     // A terminal shows the worker's bar; a log (Slurm, nohup) gets one line per iteration.
     let progress = if !o.progress {
         Progress::Silent
@@ -120,7 +120,7 @@ fn run_one(run: &SweepRun, o: &RunOptions, bar: &ProgressBar) -> Result<RunStatu
     draw_learning_curve(&t)?;
     bar.set_message(format!("{}: final evaluation", run.config.name));
     let e = finish(&t)?;
-    for row in e.rows(t.cfg.task == crate::env::Task::Pose, u8::from(t.cfg.agent)) {
+    for row in e.rows(t.policy.cfg.task == crate::env::Task::Pose, u8::from(t.policy.cfg.agent)) {
         let _ = multi_line(bar, &format!("{}: result {}", run.config.name, row.summary()));
     }
     Ok(RunStatus::Finished { resumed_from, wall_s: outcome.wall_s, eval_s: start.elapsed().as_secs_f64() })

@@ -4,7 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use super::runner::{FinalEval, Trainer};
+use super::evaluation::FinalEval;
+use super::runner::Trainer;
 use crate::env::Task;
 use crate::error::{Error, Result};
 use crate::report::curve::{plot_panels, Panel, Reference, SeriesLabelPosition};
@@ -64,9 +65,10 @@ pub fn curve_points(path: &Path) -> Result<Vec<CurvePoint>> {
 pub fn draw_learning_curve(t: &Trainer) -> Result<PathBuf> {
     let pts = curve_points(t.metrics_path())?;
     let curve = |f: fn(&CurvePoint) -> f64| pts.iter().map(|p| (p.env_steps / 1e6, f(p))).collect::<Vec<_>>();
-    let agent = u8::from(t.cfg.agent);
-    let pose = t.cfg.task == Task::Pose;
-    let thesis = thesis_row_for(&t.robot.chain.name, pose, t.cfg.collisions, agent, false);
+    let (cfg, robot) = (&t.policy.cfg, &t.policy.robot);
+    let agent = u8::from(cfg.agent);
+    let pose = cfg.task == Task::Pose;
+    let thesis = thesis_row_for(&robot.chain.name, pose, cfg.collisions, agent, false);
     let reference = |label: &str, v: Option<f32>, series: usize| {
         v.map(|y| Reference { label: format!("thesis {label} (agent {agent})"), y: f64::from(y), series })
     };
@@ -85,7 +87,7 @@ pub fn draw_learning_curve(t: &Trainer) -> Result<PathBuf> {
     distance.legend = SeriesLabelPosition::UpperRight;
     distance.references.extend(reference("MAE", thesis.and_then(|r| r.mae_cm), 0));
     let (png, svg) = (t.run_dir.join("learning_curve.png"), t.run_dir.join("learning_curve.svg"));
-    let title = format!("{} ({})", t.cfg.name, t.robot.chain.name);
+    let title = format!("{} ({})", cfg.name, robot.chain.name);
     plot_panels(&title, "environment steps (millions)", &[ret, success, distance], &png, &svg)?;
     Ok(png)
 }

@@ -1,12 +1,20 @@
 //! The training runner: rollout → GAE → update, the curriculum schedule, metrics logs,
-//! divergence checks and checkpoints with resume.
+//! divergence checks and checkpoints with resume; the trained policy a run directory holds,
+//! and its evaluation, export and recordings.
 
 pub mod checkpoint;
 pub mod curriculum;
 pub mod divergence;
+pub mod evaluation;
 pub mod finish;
 pub mod log;
 pub mod progress;
+pub mod rollout;
 pub mod runner;
+pub mod trained;
+pub mod world;
 
-pub use runner::{FinalEval, TrainOutcome, Trainer};
+pub use evaluation::FinalEval;
+pub use runner::{TrainOutcome, Trainer};
+pub use trained::TrainedPolicy;
+pub use world::World;

@@ -42,7 +42,7 @@ fn checkpoint_reader_never_panics() {
     let cfg = TrainConfig::parse(&text, Path::new("fuzz.toml")).unwrap();
     let mut t = Trainer::create(cfg, dir.path(), Some(&dir.path().join("cache"))).unwrap();
     t.run(None, false).unwrap();
-    let (n_params, obs_dim) = (t.ac.params.len(), t.ac.obs_dim);
+    let (n_params, obs_dim) = (t.policy.ac.params.len(), t.policy.ac.obs_dim);
     drop(t);
     let root: PathBuf = dir.path().join("fuzz/checkpoints");
     let original: Vec<Vec<u8>> = FILES.iter().map(|f| std::fs::read(root.join(f)).unwrap()).collect();

@@ -8,7 +8,6 @@ use wgpu::util::DeviceExt;
 use super::GpuBackend;
 use crate::backend::EndedEpisode;
 use crate::policy::ActorCritic;
-use crate::ppo::RolloutBuffer;
 
 /// The kernel source, after the shared WGSL it uses.
 pub const SHADER: &str =
@@ -91,13 +90,64 @@ pub struct GpuRollout {
     last_value: wgpu::ComputePipeline,
 }
 
-/// What one rollout produced besides the buffer: the critic's values after the last step and,
-/// every episode that ended.
-pub struct RolloutResult {
-    /// `(n_envs,)`.
-    pub last_values: Vec<f32>,
-    /// Ended episodes.
-    pub ends: Vec<EndedEpisode>,
+/// One rollout as read back: T steps × N environments, step-major (`x[t * N + env]`), in the
+/// layout of the rollout storage buffer.
+pub struct RolloutRead {
+    data: Vec<f32>,
+    params: PolicyParams,
+    rows: usize,
+}
+
+impl RolloutRead {
+    fn slice(&self, offset: u32, len: usize) -> &[f32] {
+        &self.data[offset as usize..offset as usize + len]
+    }
+
+    /// Observations `(T·N, obs_dim)`.
+    pub fn obs(&self) -> &[f32] {
+        self.slice(self.params.r_obs, self.rows * self.params.obs_dim as usize)
+    }
+
+    /// Sampled actions, before clipping `(T·N, act_dim)`.
+    pub fn actions(&self) -> &[f32] {
+        self.slice(self.params.r_act, self.rows * self.params.act_dim as usize)
+    }
+
+    /// Log-probabilities of the sampled actions `(T·N,)`.
+    pub fn log_probs(&self) -> &[f32] {
+        self.slice(self.params.r_logp, self.rows)
+    }
+
+    /// Value estimates `(T·N,)`.
+    pub fn values(&self) -> &[f32] {
+        self.slice(self.params.r_value, self.rows)
+    }
+
+    /// Rewards, with `γ·V(final obs)` added on truncated steps `(T·N,)`.
+    pub fn rewards(&self) -> &[f32] {
+        self.slice(self.params.r_reward, self.rows)
+    }
+
+    /// 1 where the episode ended after this step `(T·N,)`.
+    pub fn dones(&self) -> &[f32] {
+        self.slice(self.params.r_done, self.rows)
+    }
+
+    /// The critic's values after the last step `(N,)`.
+    pub fn last_values(&self) -> &[f32] {
+        self.slice(self.params.r_last_value, self.params.n_envs as usize)
+    }
+
+    /// Every episode that ended, in step-major order.
+    pub fn ends(&self) -> Vec<EndedEpisode> {
+        let (p, col) = (&self.params, |offset| self.slice(offset, self.rows));
+        let (dist, ret, len) = (col(p.r_end_dist), col(p.r_end_ret), col(p.r_end_len));
+        let dones = self.dones();
+        (0..self.rows)
+            .filter(|&i| dones[i] != 0.0)
+            .map(|i| EndedEpisode { distance: dist[i], ret: ret[i], length: len[i] as u32 })
+            .collect()
+    }
 }
 
 impl GpuRollout {
@@ -209,15 +259,9 @@ impl GpuRollout {
         }
     }
 
-    /// Runs one rollout with weights `params` starting at noise clock `clock`, fills `buf` and
-    /// refreshes the environment's host mirror.
-    pub fn collect(
-        &mut self,
-        env: &mut GpuBackend,
-        params: &[f32],
-        clock: u32,
-        buf: &mut RolloutBuffer,
-    ) -> RolloutResult {
+    /// Runs one rollout with weights `params` starting at noise clock `clock`, refreshes the
+    /// environment's host mirror and returns what the rollout recorded.
+    pub fn collect(&mut self, env: &mut GpuBackend, params: &[f32], clock: u32) -> RolloutRead {
         let ctx = env.ctx.clone();
         ctx.queue.write_buffer(&self.weights, 0, bytemuck::cast_slice(params));
         ctx.queue.write_buffer(&self.counter, 0, bytemuck::cast_slice(&[0u32, clock]));
@@ -245,24 +289,9 @@ impl GpuRollout {
         }
         enc.copy_buffer_to_buffer(&self.rollout, 0, &self.readback, 0, Some((4 * self.len) as u64));
         ctx.queue.submit([enc.finish()]);
-        let r: Vec<f32> = super::read_buffer(&ctx, &self.readback);
+        let data: Vec<f32> = super::read_buffer(&ctx, &self.readback);
         env.read_back();
-        let p = &self.params;
-        let rows = self.n_steps * env.n;
-        let sl = |o: u32, len: usize| &r[o as usize..o as usize + len];
-        buf.obs.copy_from_slice(sl(p.r_obs, rows * buf.obs_dim));
-        buf.actions.copy_from_slice(sl(p.r_act, rows * buf.act_dim));
-        buf.log_probs.copy_from_slice(sl(p.r_logp, rows));
-        buf.values.copy_from_slice(sl(p.r_value, rows));
-        buf.rewards.copy_from_slice(sl(p.r_reward, rows));
-        buf.dones.copy_from_slice(sl(p.r_done, rows));
-        buf.len = self.n_steps;
-        let (dist, ret, len) = (sl(p.r_end_dist, rows), sl(p.r_end_ret, rows), sl(p.r_end_len, rows));
-        let ends = (0..rows)
-            .filter(|&i| buf.dones[i] != 0.0)
-            .map(|i| EndedEpisode { distance: dist[i], ret: ret[i], length: len[i] as u32 })
-            .collect();
-        RolloutResult { last_values: sl(p.r_last_value, env.n).to_vec(), ends }
+        RolloutRead { data, params: self.params, rows: self.n_steps * env.n }
     }
 }
 

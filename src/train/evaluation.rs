@@ -1,0 +1,144 @@
+//! A trained policy on episodes of its run's world: the deterministic policy (with switching
+//! where asked) on given start and target points, the final evaluation on the fixed test
+//! episodes with the failure breakdown, and MCAP recordings of test episodes.
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use super::trained::TrainedPolicy;
+use super::world::World;
+use crate::env::Task;
+use crate::error::Result;
+use crate::eval::recording::RecordCounts;
+use crate::eval::{evaluate, test_episodes, EpisodeFinals, FailureBreakdown, Metrics};
+use crate::report::eval_table::EvalRow;
+use crate::thesis::thesis_row_for;
+
+/// Evaluation figures of a trained policy, without and with switching.
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
+pub struct FinalEval {
+    /// Robot.
+    pub robot: String,
+    /// Run name.
+    pub run: String,
+    /// Environment steps trained.
+    pub env_steps: u64,
+    /// Deterministic policy.
+    pub policy: Metrics,
+    /// With switching (hybrid agents).
+    pub switching: Option<Metrics>,
+}
+
+impl FinalEval {
+    /// The table rows: the policy, and with switching, each beside the thesis's row.
+    pub fn rows(&self, pose: bool, agent: u8) -> Vec<EvalRow> {
+        let row = |label: String, metrics: Metrics, sw: bool| EvalRow {
+            robot: self.robot.clone(),
+            agent: label,
+            metrics,
+            thesis: thesis_row_for(&self.robot, pose, metrics.collision_rate.is_some(), agent, sw),
+        };
+        let mut rows = vec![row(agent.to_string(), self.policy, false)];
+        if let Some(m) = self.switching {
+            rows.push(row(format!("{agent}/Sw"), m, true));
+        }
+        rows
+    }
+}
+
+impl TrainedPolicy {
+    /// The deterministic policy's metrics on `starts`/`targets` (point indices of `world`).
+    pub fn evaluate_on(
+        &self,
+        world: &World,
+        starts: &[u32],
+        targets: &[u32],
+        switching: Option<f32>,
+    ) -> Result<Metrics> {
+        Ok(self.metrics_of(&self.finals_on(world, starts, targets, switching)?))
+    }
+
+    /// The evaluation metrics (MAE, RMSE, success rates, MJV) for this run's task.
+    fn metrics_of(&self, f: &EpisodeFinals) -> Metrics {
+        let pose = self.params.task == Task::Pose;
+        Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, pose, self.params.collisions)
+    }
+
+    /// Each episode's final state under the deterministic policy on `starts`/`targets`.
+    fn finals_on(
+        &self,
+        world: &World,
+        starts: &[u32],
+        targets: &[u32],
+        switching: Option<f32>,
+    ) -> Result<EpisodeFinals> {
+        let n = starts.len();
+        let (mut env, _) = world.backend(self, n)?;
+        Ok(evaluate(env.as_mut(), starts, targets, self.params.episode_len, self.controller(n, switching)))
+    }
+
+    /// The final evaluation: the run's test episodes, without and (hybrid agents) with switching.
+    pub fn final_eval(&self, world: &World) -> Result<FinalEval> {
+        Ok(self.final_eval_explained(world, self.cfg.eval.episodes, self.cfg.agent.hybrid(), false)?.0)
+    }
+
+    /// The first `episodes` test episodes, without and (if `switching`) with switching, and from
+    /// the same episodes why they fail, per agent label (`3`, `3/Sw`), with the escape survey of
+    /// the failures if `escapes`.
+    pub fn final_eval_explained(
+        &self,
+        world: &World,
+        episodes: usize,
+        switching: bool,
+        escapes: bool,
+    ) -> Result<(FinalEval, Vec<(String, FailureBreakdown)>)> {
+        let ws = &*world.workspace;
+        let (starts, targets) = test_episodes(ws, episodes);
+        let agent = u8::from(self.cfg.agent);
+        let chain = &self.robot.chain;
+        let survey = escapes.then_some((&self.params, ws, &targets[..]));
+        let explain = |label: String, f: &EpisodeFinals| (label, FailureBreakdown::explain(chain, f, survey));
+        let plain = self.finals_on(world, &starts, &targets, None)?;
+        let mut failures = vec![explain(agent.to_string(), &plain)];
+        let switching = match switching {
+            true => {
+                let f = self.finals_on(world, &starts, &targets, Some(self.cfg.eval.switching_radius))?;
+                failures.push(explain(format!("{agent}/Sw"), &f));
+                Some(self.metrics_of(&f))
+            }
+            false => None,
+        };
+        let eval = FinalEval {
+            robot: chain.name.clone(),
+            run: self.cfg.name.clone(),
+            env_steps: self.state.env_steps,
+            policy: self.metrics_of(&plain),
+            switching,
+        };
+        Ok((eval, failures))
+    }
+
+    /// Records the first `episodes` test episodes of the deterministic policy (with switching
+    /// if asked) to the MCAP file `path`.
+    pub fn record_episodes(
+        &self,
+        world: &World,
+        episodes: usize,
+        switching: bool,
+        path: &Path,
+    ) -> Result<(PathBuf, RecordCounts)> {
+        let (starts, targets) = test_episodes(&world.workspace, episodes);
+        let (mut env, _) = world.backend(self, episodes)?;
+        let radius = switching.then_some(self.cfg.eval.switching_radius);
+        crate::eval::recording::record_episodes(
+            env.as_mut(),
+            &self.robot.chain,
+            &starts,
+            &targets,
+            &self.params,
+            path,
+            self.controller(episodes, radius),
+        )
+    }
+}

@@ -1,0 +1,144 @@
+//! A trained policy, as a run directory holds it: the run's config and robot, the actor and
+//! critic, the observation normalisation, the action limits and the observation layout, with
+//! the counters of the training that produced it. Reading one needs neither a workspace nor
+//! environments; evaluation builds its own from the policy's config (`train::evaluation`).
+
+use std::path::Path;
+
+use super::checkpoint::{self, TrainerState};
+use super::curriculum::Curriculum;
+use crate::config::TrainConfig;
+use crate::env::{EnvParams, ObsLayout};
+use crate::error::{Error, Result};
+use crate::eval::policy::policy_actions;
+use crate::policy::matmul::Precision;
+use crate::policy::normalize::{ObsNorm, CLIP};
+use crate::policy::{ActorCritic, MlpCache};
+use crate::robot::{load_robot, Robot};
+
+/// The networks of a run and everything needed to turn observations into actions.
+pub struct TrainedPolicy {
+    /// The run's configuration.
+    pub cfg: TrainConfig,
+    /// The robot.
+    pub robot: Robot,
+    /// The environment the policy acts in.
+    pub params: EnvParams,
+    /// The observation layout the networks read.
+    pub layout: ObsLayout,
+    /// The networks.
+    pub ac: ActorCritic,
+    /// The observation statistics of runs that normalise.
+    pub obs_norm: Option<ObsNorm>,
+    /// Velocity limit of each joint: the actions' bounds.
+    pub limits: Vec<f32>,
+    /// Counters and curriculum of the training so far.
+    pub state: TrainerState,
+}
+
+/// The resolved config a run directory holds; runs stored before the precision was a choice
+/// trained in fp32.
+pub fn read_config(run_dir: &Path) -> Result<TrainConfig> {
+    let cfg_path = run_dir.join("config.toml");
+    let text = std::fs::read_to_string(&cfg_path).map_err(|e| Error::reading(&cfg_path, e))?;
+    let mut cfg = TrainConfig::parse(&text, &cfg_path)?;
+    cfg.precision.get_or_insert(Precision::Fp32);
+    Ok(cfg)
+}
+
+impl TrainedPolicy {
+    /// The untrained policy of `cfg` on `robot`: freshly initialised networks, empty observation
+    /// statistics, zero counters.
+    pub fn new(cfg: TrainConfig, robot: Robot) -> Self {
+        let params = cfg.env_params();
+        let dof = robot.chain.dof();
+        let layout = ObsLayout::new(dof, &params);
+        let ac = ActorCritic::new(layout.dim(), dof, &cfg.ppo.hidden, cfg.ppo.log_std_init, cfg.seed)
+            .with_precision(cfg.precision.unwrap_or(Precision::Fp32));
+        let curriculum = Curriculum::new(cfg.agent.curriculum(), &cfg.curriculum, cfg.collisions);
+        TrainedPolicy {
+            obs_norm: cfg.ppo.normalize_observations.then(|| ObsNorm::new(layout.dim(), CLIP)),
+            limits: robot.chain.joints.iter().map(|j| j.velocity).collect(),
+            state: TrainerState { iteration: 0, env_steps: 0, clock: 0, curriculum },
+            cfg,
+            robot,
+            params,
+            layout,
+            ac,
+        }
+    }
+
+    /// The policy of the finished or interrupted run in `run_dir`: its newest intact checkpoint
+    /// (or the shipped policy of `sweep ship`), nothing written.
+    pub fn load(run_dir: &Path) -> Result<Self> {
+        let cfg = read_config(run_dir)?;
+        let robot = load_robot(&cfg.robot)?;
+        let mut p = Self::new(cfg, robot);
+        let (params, norm, state, dir) =
+            checkpoint::load_params(run_dir, p.ac.params.len(), p.ac.obs_dim, p.cfg.ppo.normalize_observations)?;
+        p.ac.params = params;
+        p.obs_norm = norm;
+        p.state = state;
+        eprintln!("opened {} at iteration {} ({})", p.cfg.name, p.state.iteration, dir.display());
+        Ok(p)
+    }
+
+    /// The networks' input for raw observations: normalised when the run normalises.
+    pub fn network_input(&self, raw: &[f32], out: &mut Vec<f32>) {
+        match &self.obs_norm {
+            Some(norm) => norm.apply(raw, out),
+            None => {
+                out.clear();
+                out.extend_from_slice(raw);
+            }
+        }
+    }
+
+    /// The deterministic controller for batches of `n` raw observations: the actor's mean after
+    /// the run's normalisation, clipped to the velocity limits, zero within `switching` (m) of
+    /// the target where given.
+    pub fn controller(&self, n: usize, switching: Option<f32>) -> impl FnMut(&[f32], &mut Vec<f32>) + '_ {
+        let (mut input, mut cache) = (Vec::new(), MlpCache::default());
+        move |obs, actions| {
+            self.network_input(obs, &mut input);
+            policy_actions(&self.ac, &input, obs, n, self.layout, &self.limits, switching, &mut cache, actions)
+        }
+    }
+
+    /// The deterministic actions the program applies for raw observations `obs`
+    /// `(n, obs_dim)`, `(n, dof)`.
+    pub fn actions(&self, obs: &[f32]) -> Vec<f32> {
+        let mut actions = Vec::new();
+        self.controller(obs.len() / self.ac.obs_dim, None)(obs, &mut actions);
+        actions
+    }
+
+    /// What an exported actor needs beside its weights: observation layout, action meaning,
+    /// units (the ONNX file's metadata).
+    pub fn actor_metadata(&self) -> Vec<(String, String)> {
+        crate::export::metadata::actor_metadata(&crate::export::metadata::ActorFacts {
+            run: &self.cfg.name,
+            chain: &self.robot.chain,
+            params: &self.params,
+            agent: u8::from(self.cfg.agent),
+            env_steps: self.state.env_steps,
+            limits: &self.limits,
+            normalised: self.obs_norm.is_some(),
+        })
+    }
+
+    /// The actor as ONNX, with the run's observation normalisation, action limits and
+    /// [`TrainedPolicy::actor_metadata`].
+    pub fn actor_onnx(&self) -> Vec<u8> {
+        let doc = format!(
+            "reachrl actor of run '{}' ({}, {:?}, agent {}, {} steps). Input: observation [batch, {}] in the layout of docs/design.md and the metadata's observation_layout. Outputs: action_mean, and action = action_mean clipped to the joint velocity limits (rad/s); hybrid agents (3, 4) command the DLS velocity plus action.",
+            self.cfg.name,
+            self.robot.chain.name,
+            self.cfg.task,
+            u8::from(self.cfg.agent),
+            self.state.env_steps,
+            self.ac.obs_dim
+        );
+        crate::export::onnx::actor_onnx(&self.ac, self.obs_norm.as_ref(), &self.limits, &doc, &self.actor_metadata())
+    }
+}

@@ -1,0 +1,52 @@
+//! What a run's environments are built from besides the robot and the task: the sampled
+//! workspace (reset points, targets, test episodes) and, for collision-aware runs, the sphere
+//! model. Training holds one for its whole run; evaluating a stored policy loads one only when
+//! it evaluates.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use super::trained::TrainedPolicy;
+use crate::backend::{make_backend, BackendSpec, EnvBackend};
+use crate::collision::{CollisionModel, SphereModel};
+use crate::config::TrainConfig;
+use crate::error::Result;
+use crate::io::cache_dir::cache_dir;
+use crate::robot::Robot;
+use crate::workspace::cache::load_or_sample;
+use crate::workspace::{Workspace, WorkspaceSpec};
+
+/// The workspace and collision model of a run.
+pub struct World {
+    /// The sampled workspace.
+    pub workspace: Arc<Workspace>,
+    /// The sphere model of collision-aware runs.
+    pub collision: Option<Arc<SphereModel>>,
+}
+
+impl World {
+    /// The workspace and collision model `cfg` asks for on `robot`, from the cache (`cache`, or
+    /// the default cache directory) or sampled and fitted now.
+    pub fn load(cfg: &TrainConfig, robot: &Robot, cache: Option<&PathBuf>) -> Result<Self> {
+        let spec = WorkspaceSpec::for_robot(&robot.config, cfg.workspace.samples, cfg.workspace.seed);
+        let collision = CollisionModel::spheres_if(cfg.collisions, robot, &cache_dir(cache))?;
+        let (ws, _, _) = load_or_sample(&robot.chain, &spec, collision.as_deref(), &cache_dir(cache))?;
+        Ok(World { workspace: Arc::new(ws), collision })
+    }
+
+    /// `n` environments of `policy`'s run, on the run's backend; with a description of the
+    /// device.
+    pub fn backend(&self, policy: &TrainedPolicy, n: usize) -> Result<(Box<dyn EnvBackend>, String)> {
+        let cfg = &policy.cfg;
+        make_backend(BackendSpec {
+            kind: cfg.backend,
+            chain: &policy.robot.chain,
+            params: policy.params,
+            workspace: self.workspace.clone(),
+            collision: self.collision.clone(),
+            n_envs: n,
+            seed: cfg.seed,
+            threads: cfg.threads,
+        })
+    }
+}
