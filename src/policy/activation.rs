@@ -169,16 +169,13 @@ mod tests {
         tanh_grad_portable(&mut g_want, &want);
         let mut s_want = vec![0.5; 10];
         column_sums_portable(&mut s_want, &xs);
-        let widths: [(
-            bool,
-            unsafe fn(&mut [f32], &[f32], bool),
-            unsafe fn(&mut [f32], &[f32]),
-            unsafe fn(&mut [f32], &[f32]),
-        ); 2] = [
-            (width() == Width::Avx512, avx512::bias_tanh, avx512::tanh_grad, avx512::column_sums),
-            (width() != Width::Portable, avx2::bias_tanh, avx2::tanh_grad, avx2::column_sums),
+        type Kernels =
+            (unsafe fn(&mut [f32], &[f32], bool), unsafe fn(&mut [f32], &[f32]), unsafe fn(&mut [f32], &[f32]));
+        let widths: [(bool, Kernels); 2] = [
+            (width() == Width::Avx512, (avx512::bias_tanh, avx512::tanh_grad, avx512::column_sums)),
+            (width() != Width::Portable, (avx2::bias_tanh, avx2::tanh_grad, avx2::column_sums)),
         ];
-        for (_, bias_tanh, tanh_grad, column_sums) in widths.into_iter().filter(|w| w.0) {
+        for (_, (bias_tanh, tanh_grad, column_sums)) in widths.into_iter().filter(|w| w.0) {
             let mut got = xs.clone();
             let mut g = xs.clone();
             let mut sums = vec![0.5; 10];

@@ -121,7 +121,7 @@ fn run_one(run: &SweepRun, o: &RunOptions, bar: &ProgressBar) -> Result<RunStatu
     bar.set_message(format!("{}: final evaluation", run.config.name));
     let e = finish(&t)?;
     for row in e.rows(t.policy.cfg.task == crate::env::Task::Pose, u8::from(t.policy.cfg.agent)) {
-        let _ = multi_line(bar, &format!("{}: result {}", run.config.name, row.summary()));
+        multi_line(bar, &format!("{}: result {}", run.config.name, row.summary()));
     }
     Ok(RunStatus::Finished { resumed_from, wall_s: outcome.wall_s, eval_s: start.elapsed().as_secs_f64() })
 }

@@ -88,6 +88,7 @@ impl TileConfig {
 /// [`available`] must be true; `mp` and `np` must be multiples of 32, `kp` a positive multiple of
 /// 32, `ldc ≥ np`, the slices at least `mp·kp` and `kp·np` long and `c` valid for `mp` rows of
 /// stride `ldc`.
+#[allow(clippy::too_many_arguments)] // the operands and their tile-padded shape, as the kernel takes them
 pub unsafe fn multiply(
     a: &[u16],
     b: &[u16],
@@ -98,7 +99,7 @@ pub unsafe fn multiply(
     np: usize,
     kp: usize,
 ) {
-    assert!(mp % 32 == 0 && np % 32 == 0 && kp % 32 == 0 && kp > 0 && ldc >= np);
+    assert!(mp.is_multiple_of(32) && np.is_multiple_of(32) && kp.is_multiple_of(32) && kp > 0 && ldc >= np);
     assert!(a.len() >= mp * kp && b.len() >= kp * np);
     let cfg = TileConfig::full_tiles();
     asm!("ldtilecfg [{}]", in(reg) cfg.0.as_ptr(), options(nostack, readonly));

@@ -26,7 +26,7 @@ pub unsafe fn multiply(
     np: usize,
     kp: usize,
 ) {
-    assert!(mp % 32 == 0 && np % 32 == 0 && kp % 2 == 0 && ldc >= np);
+    assert!(mp.is_multiple_of(32) && np.is_multiple_of(32) && kp.is_multiple_of(2) && ldc >= np);
     assert!(a.len() >= mp * kp && b.len() >= kp * np);
     let row_b = 2 * np;
     for m0 in (0..mp).step_by(ROWS) {
