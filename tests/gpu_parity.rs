@@ -190,7 +190,7 @@ fn lockstep_gpu_rollout_matches_the_cpu_rollout() {
         d(&c.rewards, &g.rewards),
     );
     eprintln!("rollout CPU vs GPU: |Δobs| {obs:.1e}, |Δaction| {act:.1e}, |Δlog π| {logp:.1e}, |Δvalue| {val:.1e}, |Δreward| {rew:.1e}");
-    // Measured on llvmpipe: 4.1e-4, 4.5e-6, 1.9e-6, 1.5e-5, 9.9e-6.
+    // Measured on llvmpipe: 3.3e-4, 4.5e-6, 1.9e-6, 1.5e-5, 1.3e-5.
     assert!(obs < 5e-3 && act < 1e-4 && logp < 1e-4 && val < 1e-3 && rew < 1e-4);
 }
 
