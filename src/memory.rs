@@ -1,6 +1,7 @@
 //! Memory estimates checked before large allocations: a request that cannot fit (a billion
 //! environments, hidden layers 100,000 wide, 4·10⁹ workspace samples) is refused with the
-//! estimate and the machine's available memory, instead of aborting inside the allocator.
+//! estimate and the machine's available memory, instead of aborting inside the allocator. Also
+//! the process's peak resident set size, which a sweep records per run.
 
 use crate::error::{Error, Result};
 
@@ -27,6 +28,21 @@ pub fn check(what: impl FnOnce() -> String, bytes: f64, advice: &str) -> Result<
     }
 }
 
+/// This process's peak resident set size since it started or since the last
+/// [`reset_peak_rss`] (bytes): Linux's `VmHWM`; `None` where the platform does not say.
+pub fn peak_rss() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = text.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib.saturating_mul(1024))
+}
+
+/// Lowers [`peak_rss`] to the current resident set size, so that the next reading is the peak of
+/// what runs from now on (Linux ≥ 4.0, `/proc/self/clear_refs`). Returns whether it did.
+pub fn reset_peak_rss() -> bool {
+    std::fs::write("/proc/self/clear_refs", "5").is_ok()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -40,5 +56,26 @@ mod tests {
         check(|| "nothing".into(), 1.0, "").unwrap();
         let e = check(|| "a test buffer".into(), 1e30, "ask for less").unwrap_err().to_string();
         assert!(e.contains("a test buffer needs about") && e.contains("GiB is available; ask for less"), "{e}");
+    }
+
+    #[test]
+    fn the_peak_follows_a_touched_buffer_and_resets() {
+        let Some(before) = peak_rss() else {
+            eprintln!("skipping: this platform does not report the peak resident set size");
+            return;
+        };
+        const MIB_64: usize = 64 << 20;
+        let buffer = vec![1u8; MIB_64];
+        std::hint::black_box(&buffer);
+        let with_buffer = peak_rss().unwrap();
+        assert!(with_buffer >= before.max(MIB_64 as u64), "peak {with_buffer} B after touching 64 MiB");
+        drop(buffer);
+        if reset_peak_rss() {
+            let after = peak_rss().unwrap();
+            assert!(
+                after + (MIB_64 as u64) / 2 <= with_buffer,
+                "peak {after} B after the reset, {with_buffer} B before"
+            );
+        }
     }
 }

@@ -107,6 +107,15 @@ fn killed_sweep_resumes_without_losing_or_repeating_runs() {
     }
     child.kill().unwrap();
     child.wait().unwrap();
+    // The killed sweep has already written the finished run's line, with its peak memory where
+    // the platform reports it.
+    let killed = summary(&runs);
+    assert_eq!(killed.len(), 1, "{killed:?}");
+    assert_eq!((killed[0]["name"].as_str(), killed[0]["status"].as_str()), (Some(names[0]), Some("finished")));
+    if cfg!(target_os = "linux") {
+        let peak = killed[0]["peak_rss_mib"].as_f64().unwrap();
+        assert!(peak > 1.0 && peak < 4096.0, "peak RSS {peak} MiB");
+    }
     let first_result = std::fs::read(runs.join(names[0]).join("eval.json")).unwrap();
     let first_mtime = std::fs::metadata(runs.join(names[0]).join("eval.json")).unwrap().modified().unwrap();
 

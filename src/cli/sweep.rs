@@ -7,7 +7,7 @@ use super::common::rounding_note;
 use crate::error::{Error, Result};
 use crate::io::lock::DirLock;
 use crate::report::table::Table;
-use crate::sweep::runner::{run_sweep, write_summary, RunOptions, RunStatus};
+use crate::sweep::runner::{run_sweep, write_summary, RunOptions, RunReport, RunStatus};
 use crate::sweep::slurm::{script, Shard, SlurmOptions};
 use crate::sweep::{Sweep, SweepRun};
 
@@ -243,23 +243,27 @@ fn run_runs(a: RunArgs) -> Result<()> {
         cache_dir: a.cache_dir.clone(),
         progress: !a.quiet,
     };
-    let reports = run_sweep(&mine, &o);
     let summary = match shard {
         Some(s) => runs_dir.join(format!("sweep_summary.shard{}of{}.json", s.index, s.count)),
-        None => write_summary(&runs_dir, &reports)?,
+        None => runs_dir.join("sweep_summary.json"),
     };
-    if shard.is_some() {
-        crate::io::json::write_json(&summary, &reports)?;
-    }
+    // Each run's line is written as it ends; workers take turns with the file.
+    let summary_turn = std::sync::Mutex::new(());
+    let record = |r: &RunReport| {
+        let _turn = summary_turn.lock().unwrap_or_else(|e| e.into_inner());
+        if let Err(e) = write_summary(&summary, std::slice::from_ref(r)) {
+            eprintln!("warning: {}'s line of {} was not written: {e}", r.name, summary.display());
+        }
+    };
+    let reports = run_sweep(&mine, &o, &record);
     let mut t = Table::new(["run", "status", "detail"]);
     for r in &reports {
         let (status, detail) = match &r.status {
             RunStatus::Skipped => ("skipped", "finished before".to_owned()),
-            RunStatus::Finished { resumed_from: Some(k), wall_s, eval_s } => {
-                ("finished", format!("resumed at iteration {k}; {wall_s:.0} s training, {eval_s:.0} s evaluation"))
-            }
-            RunStatus::Finished { wall_s, eval_s, .. } => {
-                ("finished", format!("{wall_s:.0} s training, {eval_s:.0} s evaluation"))
+            RunStatus::Finished { resumed_from, wall_s, eval_s, peak_rss_mib } => {
+                let resumed = resumed_from.map(|k| format!("resumed at iteration {k}; ")).unwrap_or_default();
+                let peak = peak_rss_mib.map(|m| format!(", peak RSS {m:.0} MiB")).unwrap_or_default();
+                ("finished", format!("{resumed}{wall_s:.0} s training, {eval_s:.0} s evaluation{peak}"))
             }
             RunStatus::Failed { error } => ("FAILED", error.clone()),
         };

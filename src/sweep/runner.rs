@@ -1,7 +1,8 @@
 //! Runs the runs of a sweep on this machine with a pool of workers. Each run trains in its own
 //! directory under the sweep's runs directory; a finished run (one with `eval.json`) is skipped,
 //! an interrupted one resumes from its newest checkpoint, and a run that fails or panics is
-//! reported without stopping the others. The summary is written as `sweep_summary.json`.
+//! reported without stopping the others. Each run's line of the summary is written as the run
+//! ends, so a sweep that is killed keeps the lines of the runs it finished.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
@@ -50,6 +51,10 @@ pub enum RunStatus {
         wall_s: f64,
         /// Wall time of the learning curve and the final evaluation (s).
         eval_s: f64,
+        /// The process's peak resident set size while the run trained and was evaluated (MiB),
+        /// where the platform reports it. With one worker the peak is reset as the run starts, so
+        /// it is the run's own; with several it is the peak of the runs that trained beside it.
+        peak_rss_mib: Option<f64>,
     },
     /// It failed; the error says why.
     Failed {
@@ -71,6 +76,9 @@ pub struct RunReport {
 }
 
 fn run_one(run: &SweepRun, o: &RunOptions, bar: &ProgressBar) -> Result<RunStatus> {
+    if o.workers == 1 {
+        crate::memory::reset_peak_rss();
+    }
     let dir = o.runs_dir.join(&run.config.name);
     let want = o.steps.unwrap_or_else(|| run.config.total_steps());
     if is_finished(&dir) {
@@ -123,7 +131,12 @@ fn run_one(run: &SweepRun, o: &RunOptions, bar: &ProgressBar) -> Result<RunStatu
     for row in e.rows(t.policy.cfg.task == crate::env::Task::Pose, u8::from(t.policy.cfg.agent)) {
         multi_line(bar, &format!("{}: result {}", run.config.name, row.summary()));
     }
-    Ok(RunStatus::Finished { resumed_from, wall_s: outcome.wall_s, eval_s: start.elapsed().as_secs_f64() })
+    Ok(RunStatus::Finished {
+        resumed_from,
+        wall_s: outcome.wall_s,
+        eval_s: start.elapsed().as_secs_f64(),
+        peak_rss_mib: crate::memory::peak_rss().map(|b| b as f64 / (1024.0 * 1024.0)),
+    })
 }
 
 /// Prints `line` above the bars on a terminal, or on stderr (a log) where there are none.
@@ -139,8 +152,9 @@ fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
     p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default()
 }
 
-/// Runs `runs` with `o.workers` workers; returns one report per run, in `runs` order.
-pub fn run_sweep(runs: &[&SweepRun], o: &RunOptions) -> Vec<RunReport> {
+/// Runs `runs` with `o.workers` workers, handing each run's report to `on_report` as the run
+/// ends; returns one report per run, in `runs` order.
+pub fn run_sweep(runs: &[&SweepRun], o: &RunOptions, on_report: &(dyn Fn(&RunReport) + Sync)) -> Vec<RunReport> {
     let multi = if o.progress {
         MultiProgress::new()
     } else {
@@ -187,8 +201,9 @@ pub fn run_sweep(runs: &[&SweepRun], o: &RunOptions) -> Vec<RunReport> {
                     }
                     overall.inc(1);
                     let dir = o.runs_dir.join(&run.config.name);
-                    reports.lock().expect("no worker panics while holding the lock")[i] =
-                        Some(RunReport { name: run.config.name.clone(), dir, status });
+                    let report = RunReport { name: run.config.name.clone(), dir, status };
+                    on_report(&report);
+                    reports.lock().expect("no worker panics while holding the lock")[i] = Some(report);
                 }
                 bar.finish_and_clear();
             });
@@ -198,11 +213,10 @@ pub fn run_sweep(runs: &[&SweepRun], o: &RunOptions) -> Vec<RunReport> {
     reports.into_inner().expect("workers have ended").into_iter().map(|r| r.expect("every run reported")).collect()
 }
 
-/// Merges `reports` into `runs_dir/sweep_summary.json` (runs not in `reports`, from earlier
-/// calls with other `--only` selections, keep their lines).
-pub fn write_summary(runs_dir: &Path, reports: &[RunReport]) -> Result<PathBuf> {
-    let path = runs_dir.join("sweep_summary.json");
-    let mut merged: Vec<serde_json::Value> = match std::fs::read_to_string(&path) {
+/// Merges `reports` into the summary at `path`, e.g. `<runs dir>/sweep_summary.json` (runs not
+/// in `reports`, from earlier calls or other `--only` selections, keep their lines).
+pub fn write_summary(path: &Path, reports: &[RunReport]) -> Result<()> {
+    let mut merged: Vec<serde_json::Value> = match std::fs::read_to_string(path) {
         Err(_) => Vec::new(),
         Ok(t) => serde_json::from_str(&t).unwrap_or_else(|e| {
             eprintln!("warning: {} is unreadable ({e}); starting it afresh", path.display());
@@ -216,6 +230,5 @@ pub fn write_summary(runs_dir: &Path, reports: &[RunReport]) -> Result<PathBuf> 
             None => merged.push(v),
         }
     }
-    crate::io::json::write_json(&path, &merged)?;
-    Ok(path)
+    crate::io::json::write_json(path, &merged)
 }
