@@ -123,7 +123,12 @@ fn killed_sweep_resumes_without_losing_or_repeating_runs() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let s = summary(&runs);
     let status = |n: &str| s.iter().find(|r| r["name"] == n).unwrap().clone();
-    assert_eq!(status(names[0])["status"], "skipped", "a finished run is not run again");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.lines().any(|l| l.contains(names[0]) && l.contains("| skipped")),
+        "a finished run is not run again: {stdout}"
+    );
+    assert_eq!(status(names[0]), killed[0], "the line of the call that trained it stays");
     let resumed = status(names[1]);
     assert_eq!(resumed["status"], "finished");
     assert!(resumed["resumed_from"].as_u64().unwrap() >= 1, "resumed from its checkpoint: {resumed}");

@@ -214,7 +214,8 @@ pub fn run_sweep(runs: &[&SweepRun], o: &RunOptions, on_report: &(dyn Fn(&RunRep
 }
 
 /// Merges `reports` into the summary at `path`, e.g. `<runs dir>/sweep_summary.json` (runs not
-/// in `reports`, from earlier calls or other `--only` selections, keep their lines).
+/// in `reports`, from earlier calls or other `--only` selections, keep their lines, and so does a
+/// run skipped now: its line from the call that trained it stays).
 pub fn write_summary(path: &Path, reports: &[RunReport]) -> Result<()> {
     let mut merged: Vec<serde_json::Value> = match std::fs::read_to_string(path) {
         Err(_) => Vec::new(),
@@ -226,6 +227,7 @@ pub fn write_summary(path: &Path, reports: &[RunReport]) -> Result<()> {
     for r in reports {
         let v = serde_json::to_value(r).expect("a run report serialises to JSON");
         match merged.iter_mut().find(|m| m["name"] == r.name.as_str()) {
+            Some(_) if r.status == RunStatus::Skipped => {}
             Some(m) => *m = v,
             None => merged.push(v),
         }
