@@ -49,7 +49,7 @@ macro_rules! training {
 
 /// Every shipped config whose robots are shipped too (the planar test arm's config reads its
 /// URDF from the repository, so it is not among them).
-pub const SHIPPED_CONFIGS: [ShippedConfig; 9] = [
+pub const SHIPPED_CONFIGS: [ShippedConfig; 10] = [
     ShippedConfig {
         path: "configs/sweep.toml",
         kind: ConfigKind::Sweep,
@@ -63,6 +63,7 @@ pub const SHIPPED_CONFIGS: [ShippedConfig; 9] = [
     training!("panda_reach_agent3_sigma037.toml"),
     training!("panda_reach_agent3_std037.toml"),
     training!("panda_reach_agent3_nullspace.toml"),
+    training!("panda_reach_agent2_pos20.toml"),
 ];
 
 /// The shipped config of `kind` that `path` names: `configs/<file>.toml` or the bare
