@@ -31,8 +31,13 @@ pub fn check(what: impl FnOnce() -> String, bytes: f64, advice: &str) -> Result<
 /// This process's peak resident set size since it started or since the last
 /// [`reset_peak_rss`] (bytes): Linux's `VmHWM`; `None` where the platform does not say.
 pub fn peak_rss() -> Option<u64> {
+    own_status_bytes("VmHWM:")
+}
+
+/// A size field of Linux's `/proc/self/status` (given in kB there), in bytes.
+fn own_status_bytes(field: &str) -> Option<u64> {
     let text = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = text.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let line = text.lines().find(|l| l.starts_with(field))?;
     let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kib.saturating_mul(1024))
 }
@@ -71,10 +76,13 @@ mod tests {
         assert!(with_buffer >= before.max(MIB_64 as u64), "peak {with_buffer} B after touching 64 MiB");
         drop(buffer);
         if reset_peak_rss() {
+            // Right after the reset the peak is the current size (other tests' threads may hold
+            // memory too; they raise both alike), far below the peak with the buffer.
             let after = peak_rss().unwrap();
+            let resident = own_status_bytes("VmRSS:").unwrap();
             assert!(
-                after + (MIB_64 as u64) / 2 <= with_buffer,
-                "peak {after} B after the reset, {with_buffer} B before"
+                after <= resident + (16 << 20),
+                "peak {after} B after the reset with {resident} B resident ({with_buffer} B before)"
             );
         }
     }
