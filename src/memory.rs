@@ -8,8 +8,14 @@ use crate::error::{Error, Result};
 /// The memory the operating system says is available to new allocations (bytes): Linux's
 /// `MemAvailable`; `None` where the platform does not say.
 pub fn available() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    proc_size_field("/proc/meminfo", "MemAvailable:")
+}
+
+/// A size field of a Linux `/proc` table such as `/proc/meminfo` or `/proc/self/status` (given in
+/// kB there), in bytes.
+fn proc_size_field(path: &str, field: &str) -> Option<u64> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let line = text.lines().find(|l| l.starts_with(field))?;
     let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kib.saturating_mul(1024))
 }
@@ -31,15 +37,7 @@ pub fn check(what: impl FnOnce() -> String, bytes: f64, advice: &str) -> Result<
 /// This process's peak resident set size since it started or since the last
 /// [`reset_peak_rss`] (bytes): Linux's `VmHWM`; `None` where the platform does not say.
 pub fn peak_rss() -> Option<u64> {
-    own_status_bytes("VmHWM:")
-}
-
-/// A size field of Linux's `/proc/self/status` (given in kB there), in bytes.
-fn own_status_bytes(field: &str) -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = text.lines().find(|l| l.starts_with(field))?;
-    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib.saturating_mul(1024))
+    proc_size_field("/proc/self/status", "VmHWM:")
 }
 
 /// Lowers [`peak_rss`] to the current resident set size, so that the next reading is the peak of
@@ -79,7 +77,7 @@ mod tests {
             // Right after the reset the peak is the current size (other tests' threads may hold
             // memory too; they raise both alike), far below the peak with the buffer.
             let after = peak_rss().unwrap();
-            let resident = own_status_bytes("VmRSS:").unwrap();
+            let resident = proc_size_field("/proc/self/status", "VmRSS:").unwrap();
             assert!(
                 after <= resident + (16 << 20),
                 "peak {after} B after the reset with {resident} B resident ({with_buffer} B before)"
