@@ -17,7 +17,9 @@ struct Params {
     u_trunc: u32, u_end_len: u32, n_links: u32, n_pairs: u32,
     c_links: u32, c_spheres: u32, c_groups: u32, c_pairs: u32,
     base: u32, ns_gain: f32, ns_weighting: f32, ns_handover: f32, // base: BASE_*
-    action_bound: f32, far_error_distance: f32, far_error_divisor: f32, _pad: u32,
+    action_bound: f32, far_error_distance: f32, far_error_divisor: f32, actuator: u32, // actuator: ACTUATOR_*
+    servo_displacement: f32, servo_displacement_carry: f32, servo_readback: f32, servo_readback_carry: f32,
+    with_positions: u32, orientation_error: u32, _pad1: u32, _pad2: u32, // orientation_error: ORIENTATION_*
 };
 
 @group(0) @binding(0) var<uniform> p: Params;
@@ -88,6 +90,18 @@ fn rotation_error(cur: vec4<f32>, goal: vec4<f32>) -> vec3<f32> {
     let s = length(v);
     if (s < 1e-7) { return v * 2.0; }
     return v * (2.0 * atan2(s, e.w) / s);
+}
+
+// kinematics/rotation.rs rpy_error: KDL's roll, pitch, yaw of goal ⊗ cur⁻¹.
+fn rpy_error(cur: vec4<f32>, goal: vec4<f32>) -> vec3<f32> {
+    let e = quat_mul(goal, quat_conj(cur));
+    let r00 = 1.0 - 2.0 * (e.y * e.y + e.z * e.z);
+    let r10 = 2.0 * (e.x * e.y + e.w * e.z);
+    let r20 = 2.0 * (e.x * e.z - e.w * e.y);
+    let r21 = 2.0 * (e.y * e.z + e.w * e.x);
+    let r22 = 1.0 - 2.0 * (e.x * e.x + e.y * e.y);
+    let pitch = atan2(-r20, sqrt(r00 * r00 + r10 * r10));
+    return vec3<f32>(atan2(r21, r22), pitch, atan2(r10, r00));
 }
 
 fn orientation_difference(cur: vec4<f32>, goal: vec4<f32>) -> vec4<f32> {
@@ -230,7 +244,7 @@ fn dls_weighted(m: u32, v_lin: vec3<f32>, v_ang: vec3<f32>) {
     }
 }
 
-struct Measure { dx: vec3<f32>, dq: vec4<f32>, beta: f32 };
+struct Measure { ee: vec3<f32>, dx: vec3<f32>, dq: vec4<f32>, beta: f32 };
 
 // env/measure.rs: FK → Jacobian → DLS at q (fills qd_pinv with the base controller's velocity).
 fn measure(tpos: vec3<f32>, tquat: vec4<f32>) -> Measure {
@@ -244,7 +258,11 @@ fn measure(tpos: vec3<f32>, tquat: vec4<f32>) -> Measure {
     var v = dx * p.gain;
     if (p.task == TASK_POSE) {
         m = 6u;
-        w = rotation_error(ee_quat, tquat) * p.gain;
+        if (p.orientation_error == ORIENTATION_RPY) {
+            w = rpy_error(ee_quat, tquat) * p.gain;
+        } else {
+            w = rotation_error(ee_quat, tquat) * p.gain;
+        }
     } else if (p.far_error_distance > 0.0) {
         // env/measure.rs far_error_scale.
         let far = p.far_error_distance < length(dx);
@@ -259,7 +277,7 @@ fn measure(tpos: vec3<f32>, tquat: vec4<f32>) -> Measure {
             for (var i = 0u; i < p.dof; i++) { qd_pinv[i] = qd_limited[i]; }
         }
     }
-    return Measure(dx, dq, rotation_angle(dq));
+    return Measure(ee.t, dx, dq, rotation_angle(dq));
 }
 
 // ---- env/integrate.rs ----
@@ -276,17 +294,31 @@ fn command(e: u32) {
     }
 }
 
+// qd holds the velocity read back after the previous step and receives this step's
+// (env/actuator.rs for the servo model).
 fn integrate() {
     for (var i = 0u; i < p.dof; i++) {
         let vmax = joint_velocity(i);
         let v = clamp(cmd[i], -vmax, vmax);
+        var rate = v;
+        var reading = v;
+        if (p.actuator == ACTUATOR_SERVO) {
+            rate = v * p.servo_displacement + qd[i] * p.servo_displacement_carry;
+            reading = v * p.servo_readback + qd[i] * p.servo_readback_carry;
+        }
         if (joint_kind(i) != JOINT_CONTINUOUS) {
-            let next = clamp(q[i] + v * p.dt, joint_lower(i), joint_upper(i));
-            qd[i] = (next - q[i]) / p.dt;
+            let free = q[i] + rate * p.dt;
+            let next = clamp(free, joint_lower(i), joint_upper(i));
+            let achieved = (next - q[i]) / p.dt;
+            if (p.actuator == ACTUATOR_SERVO) {
+                qd[i] = select(achieved, reading, !(next < free) && !(free < next));
+            } else {
+                qd[i] = achieved;
+            }
             q[i] = next;
         } else {
-            q[i] = wrap_angle(q[i] + v * p.dt);
-            qd[i] = v;
+            q[i] = wrap_angle(q[i] + rate * p.dt);
+            qd[i] = reading;
         }
     }
 }
@@ -317,6 +349,12 @@ fn write_obs(base: u32, m: Measure) {
     }
     if (p.with_orientation != 0u) {
         fs[o] = m.dq.w; fs[o + 1u] = m.dq.x; fs[o + 2u] = m.dq.y; fs[o + 3u] = m.dq.z;
+        o += 4u;
+    }
+    if (p.with_positions != 0u) {
+        let goal = m.ee + m.dx;
+        fs[o] = m.ee.x; fs[o + 1u] = m.ee.y; fs[o + 2u] = m.ee.z;
+        fs[o + 3u] = goal.x; fs[o + 4u] = goal.y; fs[o + 5u] = goal.z;
     }
 }
 
@@ -370,6 +408,7 @@ fn step(@builtin(global_invocation_id) gid: vec3<u32>) {
     let n = p.n_envs;
     for (var k = 0u; k < p.dof; k++) {
         q[k] = fs[p.o_q + k * n + e];
+        qd[k] = fs[p.o_qd + k * n + e];
         qd_pinv[k] = fs[p.o_qd_pinv + k * n + e];
     }
     command(e);

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use reachrl::backend::{CpuBackend, EnvBackend};
 use reachrl::env::integrate::integrate;
-use reachrl::env::{Control, EnvParams, ObsLayout, Task};
+use reachrl::env::{Actuator, Control, EnvParams, ObsLayout, Task};
 use reachrl::rng::KeyedRng;
 use reachrl::robot::{load_robot, Chain};
 use reachrl::workspace::{Workspace, WorkspaceSpec};
@@ -68,10 +68,10 @@ fn limits_clamp_and_continuous_joints_wrap() {
     let mut q: Vec<f32> = panda.joints.iter().map(|j| j.upper).collect();
     let cmd = vec![10.0; 7];
     let mut qd = vec![0.0; 7];
-    integrate(&panda, 0.01, &mut q, &cmd, &mut qd);
+    integrate(&panda, 0.01, &Actuator::Kinematic, &mut q, &cmd, &mut qd);
     assert!(qd.iter().all(|&v| v == 0.0), "a joint held at its limit has zero velocity: {qd:?}");
     let mut q: Vec<f32> = panda.joints.iter().map(|j| 0.5 * (j.lower + j.upper)).collect();
-    integrate(&panda, 0.01, &mut q, &cmd, &mut qd);
+    integrate(&panda, 0.01, &Actuator::Kinematic, &mut q, &cmd, &mut qd);
     for (v, j) in qd.iter().zip(&panda.joints) {
         assert!((v - j.velocity).abs() < 1e-3, "velocity clamped to the limit: {v} vs {}", j.velocity);
     }
@@ -79,7 +79,7 @@ fn limits_clamp_and_continuous_joints_wrap() {
     assert_eq!(format!("{:?}", jaco.joints[0].kind), "Continuous");
     let mut q = vec![3.139, 3.0, 0.0, 3.0, 0.0, 3.0, 0.0];
     let mut qd = vec![0.0; 7];
-    integrate(&jaco, 0.01, &mut q, &[0.6, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], &mut qd);
+    integrate(&jaco, 0.01, &Actuator::Kinematic, &mut q, &[0.6, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], &mut qd);
     assert!(q[0] < -3.13, "wrapped to −π side: {}", q[0]);
     assert!((qd[0] - 0.6).abs() < 1e-6);
 }

@@ -19,7 +19,7 @@ use reachrl::env::integrate::{command, integrate};
 use reachrl::env::observation::MAX_OBS_DIM;
 use reachrl::env::params::{Base, JointLimitParams};
 use reachrl::env::reward::reward;
-use reachrl::env::{measure, Control, EnvParams, ObsLayout, Task};
+use reachrl::env::{measure, Actuator, Control, EnvParams, ObsLayout, ServoModel, Task};
 use reachrl::math::{Quat, Vec3};
 use reachrl::rng::KeyedRng;
 use reachrl::robot::{load_robot, Robot};
@@ -141,17 +141,29 @@ fn simd_steps_match_the_scalar_kernel() {
     let mut worst = Worst::default();
     for (r, ws) in robots() {
         let dof = r.chain.dof();
-        // Agent 6's base as well as plain DLS.
+        // Agent 6's base as well as plain DLS; the servo model with positions observed.
         let bases = [Base::Dls, Base::Nullspace(JointLimitParams::default())];
-        for (task, base) in [Task::Reach, Task::Pose].into_iter().flat_map(|t| bases.map(|b| (t, b))) {
+        let cases = [Task::Reach, Task::Pose].into_iter().flat_map(|t| bases.map(|b| (t, b, false)));
+        for (task, base, servo) in cases.chain([(Task::Reach, Base::Dls, true), (Task::Pose, Base::Dls, true)]) {
             let mut p = EnvParams::new(task, Control::Hybrid);
             p.episode_len = 20;
             p.base = base;
+            if servo {
+                p.actuator = Actuator::Servo(ServoModel {
+                    displacement: 0.6,
+                    displacement_carry: 0.6,
+                    readback: 0.26,
+                    readback_carry: 0.56,
+                });
+                p.observe_positions = true;
+                p.orientation_error = reachrl::env::params::OrientationError::Rpy;
+            }
             // 37 = 2·16 + 5 = 4·8 + 5: a partial block at either width; 1: a lone environment.
             for n in [37, 1] {
                 for &kernel in &kernels {
                     let base = if base == Base::Dls { "dls" } else { "nullspace" };
-                    let what = format!("{} {task:?} {base} {n} envs {}", r.chain.name, kernel.name());
+                    let arm = if servo { " servo" } else { "" };
+                    let what = format!("{} {task:?} {base}{arm} {n} envs {}", r.chain.name, kernel.name());
                     let new = |k| CpuBackend::new(r.chain.clone(), p, ws.clone(), n, 3, 2).with_kernel(k);
                     let (mut scalar, mut simd) = (new(Kernel::Scalar), new(kernel));
                     scalar.reset();
@@ -231,34 +243,55 @@ fn a_partial_block_computes_what_a_full_block_does() {
     }
 }
 
+/// The scalar kernel's step is the per-environment functions, for the kinematic arm and for
+/// the servo model with positions in the observation (two steps, so that the servo's memory of
+/// the previous reading counts).
 #[test]
 fn the_scalar_kernel_is_the_per_environment_functions() {
+    let servo =
+        Actuator::Servo(ServoModel { displacement: 0.68, displacement_carry: 0.4, readback: 0.4, readback_carry: 0.1 });
     for (r, ws) in robots() {
         let (chain, dof) = (&r.chain, r.chain.dof());
         for task in [Task::Reach, Task::Pose] {
-            let p = EnvParams::new(task, Control::Hybrid);
-            let n = 9;
-            let mut env = CpuBackend::new(chain.clone(), p, ws.clone(), n, 2, 1).with_kernel(Kernel::Scalar);
-            env.reset();
-            let a = actions(&KeyedRng { seed: 4 }, n, dof, 0);
-            let before = env.state().clone();
-            env.step(&a);
-            let (s, o, dim) = (env.state(), env.outputs(), env.layout().dim());
-            for e in 0..n {
-                let get = |x: &[f32], rows: usize| (0..rows).map(|k| x[k * n + e]).collect::<Vec<_>>();
-                let (mut q, qd_pinv) = (get(&before.q, dof), get(&before.qd_pinv, dof));
-                let cmd = command(&p, &qd_pinv, &a[e * dof..(e + 1) * dof], dof);
-                let mut qd = vec![0.0; dof];
-                integrate(chain, p.dt, &mut q, &cmd[..dof], &mut qd);
-                let (tp, tq) = (get(&before.target_pos, 3), get(&before.target_quat, 4));
-                let m = measure(chain, &p, &q, Vec3::from_slice(&tp), Quat::from_slice(&tq));
-                let speed = qd.iter().map(|x| x * x).sum::<f32>().sqrt();
-                let rew = reward(&p, m.dx.length(), speed, m.beta, false).total();
-                let mut row = [0.0; MAX_OBS_DIM];
-                env.layout().write(&q, &qd, &m, p.success_radius, &mut row[..dim]);
-                assert_eq!(o.reward[e], rew, "{} {task:?} env {e}: reward", chain.name);
-                assert_eq!(o.obs[e * dim..(e + 1) * dim], row[..dim], "{} {task:?} env {e}: observation", chain.name);
-                assert_eq!(get(&s.qd_pinv, dof), m.qd_pinv[..dof], "{} {task:?} env {e}: DLS velocity", chain.name);
+            let kinematic = EnvParams::new(task, Control::Hybrid);
+            let rpy = reachrl::env::params::OrientationError::Rpy;
+            let authors = EnvParams { actuator: servo, observe_positions: true, orientation_error: rpy, ..kinematic };
+            for p in [kinematic, authors] {
+                let n = 9;
+                let mut env = CpuBackend::new(chain.clone(), p, ws.clone(), n, 2, 1).with_kernel(Kernel::Scalar);
+                env.reset();
+                for step in 0..2 {
+                    let a = actions(&KeyedRng { seed: 4 }, n, dof, step);
+                    let before = env.state().clone();
+                    env.step(&a);
+                    let (s, o, dim) = (env.state(), env.outputs(), env.layout().dim());
+                    for e in 0..n {
+                        let get = |x: &[f32], rows: usize| (0..rows).map(|k| x[k * n + e]).collect::<Vec<_>>();
+                        let (mut q, qd_pinv) = (get(&before.q, dof), get(&before.qd_pinv, dof));
+                        let cmd = command(&p, &qd_pinv, &a[e * dof..(e + 1) * dof], dof);
+                        let mut qd = get(&before.qd, dof);
+                        integrate(chain, p.dt, &p.actuator, &mut q, &cmd[..dof], &mut qd);
+                        let (tp, tq) = (get(&before.target_pos, 3), get(&before.target_quat, 4));
+                        let m = measure(chain, &p, &q, Vec3::from_slice(&tp), Quat::from_slice(&tq));
+                        let speed = qd.iter().map(|x| x * x).sum::<f32>().sqrt();
+                        let rew = reward(&p, m.dx.length(), speed, m.beta, false).total();
+                        let mut row = [0.0; MAX_OBS_DIM];
+                        env.layout().write(&q, &qd, &m, p.success_radius, &mut row[..dim]);
+                        let at = format!("{} {task:?} {:?} step {step} env {e}", chain.name, p.actuator);
+                        assert_eq!(o.reward[e], rew, "{at}: reward");
+                        assert_eq!(o.obs[e * dim..(e + 1) * dim], row[..dim], "{at}: observation");
+                        assert_eq!(get(&s.qd_pinv, dof), m.qd_pinv[..dof], "{at}: DLS velocity");
+                        assert_eq!(get(&s.qd, dof), qd, "{at}: velocity read back");
+                        if p.observe_positions {
+                            let x_ee = &row[dim - 6..dim - 3];
+                            assert_eq!(x_ee, m.ee_pos.to_array(), "{at}: x_ee");
+                            let x_target = &row[dim - 3..dim];
+                            for k in 0..3 {
+                                assert!((x_target[k] - tp[k]).abs() < 1e-6, "{at}: x_target {x_target:?} vs {tp:?}");
+                            }
+                        }
+                    }
+                }
             }
         }
     }

@@ -44,9 +44,11 @@ fn gpu_rollout_matches_cpu() {
         // Agent 6, and a hybrid agent on its base.
         ("panda", Task::Reach, Control::Pinv, limits, false),
         ("jaco6", Task::Pose, Control::Hybrid, limits, false),
-        // The thesis author's action bound (±1 rad/s) and far-error scaling (÷3 beyond 0.5 m).
+        // The thesis author's action bound (±1 rad/s) and far-error scaling (÷3 beyond 0.5 m),
+        // with the servo actuator, positions in the observation and the RPY orientation error.
         ("ur5", Task::Reach, Control::Pinv, Base::Dls, true),
         ("panda", Task::Reach, Control::Hybrid, Base::Dls, true),
+        ("jaco6", Task::Pose, Control::Pinv, Base::Dls, true),
     ] {
         let r = load_robot(robot).unwrap();
         let z = r.config.z_range();
@@ -58,6 +60,9 @@ fn gpu_rollout_matches_cpu() {
         p.base = base;
         if authors {
             (p.action_bound, p.far_error_distance, p.far_error_divisor) = (1.0, 0.5, 3.0);
+            p.actuator = reachrl::config::profile::Profile::ThesisCode.actuator(robot);
+            p.observe_positions = true;
+            p.orientation_error = reachrl::env::params::OrientationError::Rpy;
         }
         // Actions large enough to meet the bound where there is one.
         let scale = if authors { 1.5 } else { 0.2 };

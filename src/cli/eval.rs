@@ -132,14 +132,16 @@ pub struct Args {
     /// See --far-error-distance (the thesis author's Agent 5: 3).
     #[arg(long, default_value_t = 1.0, conflicts_with = "checkpoint")]
     far_error_divisor: f32,
-    /// Without --checkpoint: `thesis-code` runs Agent 5 as the thesis author's code did — each
-    /// shipped arm's variant in robots/thesis-code/, the author's points and test episodes
-    /// (data/thesis-code/, unless --point-set names others), velocities bounded at ±1 rad/s, the
-    /// error divided by 3 beyond 0.5 m, damping 0.001 for its undamped pseudo-inverse, collided
-    /// episodes read with the arm stopped at the contact. Its values override --action-bound,
-    /// --far-error-distance, --far-error-divisor, --damping and --gain. Run from the repository
-    /// root.
-    #[arg(long, value_enum, default_value = "default", conflicts_with = "checkpoint")]
+    /// `thesis-code` runs Agent 5 as the thesis author's code did — each shipped arm's variant
+    /// in robots/thesis-code/, the author's points and test episodes (data/thesis-code/, unless
+    /// --point-set names others), velocities bounded at ±1 rad/s, the error divided by 3 beyond
+    /// 0.5 m, damping 0.001 for its undamped pseudo-inverse, the fitted position-servo actuator,
+    /// collided episodes read with the arm stopped at the contact. Its values override
+    /// --action-bound, --far-error-distance, --far-error-divisor, --damping and --gain. Run from
+    /// the repository root. With --checkpoint: the policy keeps its robot, workspace and
+    /// observation, and runs under the profile's bound, base controller settings, actuator and
+    /// reading of collided episodes.
+    #[arg(long, value_enum, default_value = "default")]
     profile: Profile,
     /// Without --checkpoint: read a collided episode's final speed as 0, the arm stopped at the
     /// contact as the thesis author's physics stops it (part of --profile thesis-code).
@@ -252,9 +254,9 @@ pub fn run(a: Args) -> Result<()> {
         point_set,
         stopped_at_contact: a.stopped_at_contact || a.profile.stops_at_contacts(),
     };
-    // The profile's Agent 5 settings override the flags.
-    setup.env = a.profile.agent5(setup.env);
     for robot in &robots {
+        // The profile's settings override the flags.
+        setup.env = a.profile.runtime(setup.env, &robot.chain.name);
         setup.record = a.mcap.as_ref().map(|m| (mcap_path(m, &robot.chain.name, robots.len()), a.mcap_episodes()));
         let r = evaluate_pinv(robot, &a.ws.spec(robot), &a.ws.cache(), &setup)?;
         if let Some((path, k)) = &setup.record {
@@ -290,7 +292,10 @@ pub fn run(a: Args) -> Result<()> {
         });
     }
     let set = if a.validation { "validation" } else { "test" };
-    println!("{} {set} episodes, task {:?}, damping {}, gain {} 1/s", a.episodes, a.task, a.damping, a.gain);
+    println!(
+        "{} {set} episodes, task {:?}, damping {}, gain {} 1/s",
+        a.episodes, a.task, setup.env.damping, setup.env.gain
+    );
     if let Base::Nullspace(l) = setup.env.base {
         println!(
             "agent 6: null-space gain {} rad/s, weighting {}, plain DLS within {} m (thesis rows: Pseudo)",
@@ -336,6 +341,11 @@ fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
     let mut t = TrainedPolicy::load(dir)?;
     if let Some(p) = a.precision {
         t.ac.kernel = p.kernel();
+    }
+    if a.profile != Profile::Default {
+        t.params = a.profile.runtime(t.params, &t.robot.chain.name);
+        t.cfg.eval.stopped_at_contact |= a.profile.stops_at_contacts();
+        eprintln!("evaluating under --profile {:?}: {:?}", a.profile, t.params.actuator);
     }
     let world = World::load(&t.cfg, &t.robot, a.ws.cache_dir.as_ref())?;
     eprintln!("evaluating {} on {} test episodes", t.cfg.name, a.episodes);

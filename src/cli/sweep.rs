@@ -58,11 +58,15 @@ struct Select {
     /// Panda run, `*-coll` every collision-aware run).
     #[arg(long)]
     only: Option<String>,
+    /// Run every run under this profile (`thesis-code`: the thesis author's settings for every
+    /// key a run's config leaves out; see `reachrl train --help`); default: the file's own.
+    #[arg(long, value_enum)]
+    profile: Option<crate::config::profile::Profile>,
 }
 
 impl Select {
     fn load(&self) -> Result<(Sweep, Vec<SweepRun>)> {
-        let sweep = Sweep::load(&self.sweep)?;
+        let sweep = Sweep::load_as(&self.sweep, self.profile)?;
         let runs: Vec<SweepRun> = sweep.select(self.only.as_deref()).into_iter().cloned().collect();
         if runs.is_empty() {
             return Err(Error::InvalidValue {
@@ -81,8 +85,13 @@ impl Select {
         Ok((sweep, runs))
     }
 
+    /// `runs/<sweep name>`, or `runs/<sweep name>-thesis-code` under that profile.
     fn runs_dir(&self, given: &Option<PathBuf>, sweep: &Sweep) -> PathBuf {
-        given.clone().unwrap_or_else(|| PathBuf::from("runs").join(&sweep.name))
+        let name = match self.profile {
+            Some(crate::config::profile::Profile::ThesisCode) => format!("{}-thesis-code", sweep.name),
+            _ => sweep.name.clone(),
+        };
+        given.clone().unwrap_or_else(|| PathBuf::from("runs").join(name))
     }
 }
 

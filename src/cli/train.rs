@@ -56,6 +56,15 @@ pub struct Args {
     /// Also write the final evaluation as JSON.
     #[arg(long)]
     json: Option<PathBuf>,
+    /// Train under this profile (overrides the config's `profile`). `thesis-code` fills in
+    /// every key the config leaves out with the thesis author's setting: the arm's variant in
+    /// robots/thesis-code/, its point sets (data/thesis-code/), actions and commands bounded at
+    /// ±1 rad/s, the base controller's error divided by 3 beyond 0.5 m with damping 0.001, the
+    /// fitted position-servo actuator, end-effector and target positions in the observation,
+    /// γ 0.99, curriculum checks every 3 M steps (Panda) or 2 M (other arms), collided episodes
+    /// read as stopped. Set a key in the config to switch that setting back alone.
+    #[arg(long, value_enum, conflicts_with = "resume")]
+    profile: Option<crate::config::profile::Profile>,
 }
 
 /// Trains, then evaluates and draws the learning curve.
@@ -64,7 +73,7 @@ pub fn run(a: Args) -> Result<()> {
     let mut t = match (&a.config, &a.resume) {
         (_, Some(dir)) => Trainer::resume(dir, a.cache_dir.as_ref())?,
         (Some(path), None) => {
-            let mut cfg = TrainConfig::load(path)?;
+            let mut cfg = TrainConfig::load_as(path, a.profile)?;
             if let Some(s) = a.steps {
                 if s == 0 {
                     return Err(Error::InvalidValue {

@@ -1,17 +1,21 @@
 //! Profiles: named ways to run the thesis. `default` is this program's reading of the thesis's
 //! text (sampled workspaces, every link pair, its own Agent 5); `thesis-code` runs as the thesis
 //! author's code ran, as far as that is expressible (`docs/thesis_tables.md`, section "What the
-//! thesis's numbers depend on"). So far the profile covers Agent 5's evaluation: the robot
-//! variants of `robots/thesis-code/`, the author's fixed point sets and test episodes
-//! (`data/thesis-code/`), the ±1 rad/s action bound, the author's error scaling, and collided
-//! episodes read with the arm stopped at the contact. Each setting is also a flag or key of its
-//! own, so one can be switched alone.
+//! thesis's numbers depend on"): the robot variants of `robots/thesis-code/`, the author's fixed
+//! point sets and test episodes (`data/thesis-code/`), the ±1 rad/s action bound, the author's
+//! error scaling and near-undamped pseudo-inverse, PyBullet's position servo as a fitted
+//! actuator model, the end-effector and target positions in the observation, γ = 0.99 and the
+//! author's curriculum check period, and collided episodes read with the arm stopped at the
+//! contact. Each setting is also a flag or key of its own, so one can be switched alone: in a
+//! training config, `profile = "thesis-code"` fills in every key the file leaves out
+//! ([`Profile::fill`]), and a key the file sets wins.
 
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::env::EnvParams;
+use crate::env::params::OrientationError;
+use crate::env::{Actuator, EnvParams, ServoModel};
 use crate::error::{Error, Result};
 
 /// A named way to run.
@@ -34,6 +38,38 @@ pub const AUTHOR_FAR_ERROR: (f32, f32) = (0.5, 3.0);
 /// The DLS damping standing in for the author's undamped pseudo-inverse: small enough not to
 /// change its solutions away from singularities, large enough to keep the solve finite at them.
 pub const AUTHOR_DAMPING: f32 = 1e-3;
+
+/// PyBullet's position servo under the author's forces, fitted per arm by `tools/fit_servo.py`
+/// (pybullet 3.2.7, 24 episodes of each action kind from W4 starts; the fit's R² and its
+/// statistics against the measurement are in `docs/thesis_code.md`, section "Servo").
+pub const SERVO_FITS: [(&str, ServoModel); 4] = [
+    (
+        "panda",
+        ServoModel { displacement: 0.6827, displacement_carry: 0.4031, readback: 0.4000, readback_carry: 0.1058 },
+    ),
+    ("ur5", ServoModel { displacement: 0.5994, displacement_carry: 0.6176, readback: 0.2603, readback_carry: 0.5572 }),
+    (
+        "jaco6",
+        ServoModel { displacement: 0.7244, displacement_carry: 0.3565, readback: 0.3576, readback_carry: 0.2255 },
+    ),
+    (
+        "jaco7",
+        ServoModel { displacement: 0.7542, displacement_carry: 0.3141, readback: 0.3775, readback_carry: -0.0321 },
+    ),
+];
+
+/// The author's discount: SB3's default, the YAMLs' 0.95 being unused for PPO.
+pub const AUTHOR_GAMMA: f32 = 0.99;
+
+/// Steps between the author's curriculum checks: `evalFreqOnTraining`, 3 M on the Panda and
+/// 2 M on the other arms.
+pub fn author_check_period(arm: &str) -> u64 {
+    if arm == "panda" {
+        3_000_000
+    } else {
+        2_000_000
+    }
+}
 
 /// The robot variants' folder and the point sets' folder, relative to the repository root.
 const VARIANTS: &str = "robots/thesis-code";
@@ -63,8 +99,22 @@ impl Profile {
         self == Profile::ThesisCode
     }
 
-    /// Agent 5's environment settings under this profile.
-    pub fn agent5(self, p: EnvParams) -> EnvParams {
+    /// The actuator of `arm` (a shipped arm's name) under this profile: the fitted servo under
+    /// `thesis-code`, kinematic otherwise and for arms without a fit.
+    pub fn actuator(self, arm: &str) -> Actuator {
+        match self {
+            Profile::Default => Actuator::Kinematic,
+            Profile::ThesisCode => SERVO_FITS
+                .iter()
+                .find(|(name, _)| *name == arm)
+                .map_or(Actuator::Kinematic, |(_, s)| Actuator::Servo(*s)),
+        }
+    }
+
+    /// The environment settings of `arm` under this profile that leave the observation's
+    /// layout alone, so they apply to Agent 5 and to evaluating a trained policy alike: bound,
+    /// error scaling, damping, gain, orientation error and actuator.
+    pub fn runtime(self, p: EnvParams, arm: &str) -> EnvParams {
         match self {
             Profile::Default => p,
             Profile::ThesisCode => EnvParams {
@@ -73,17 +123,81 @@ impl Profile {
                 far_error_divisor: AUTHOR_FAR_ERROR.1,
                 damping: AUTHOR_DAMPING,
                 gain: 1.0,
+                actuator: self.actuator(arm),
+                orientation_error: OrientationError::Rpy,
                 ..p
             },
+        }
+    }
+
+    /// Fills in a training config's TOML `table` with this profile's value of every key the
+    /// table leaves out (a key it sets wins), and maps `robot` to its variant. Paths are made
+    /// absolute, so the filled config reads the same from anywhere.
+    pub fn fill(self, table: &mut toml::Table) -> Result<()> {
+        if self == Profile::Default {
+            return Ok(());
+        }
+        let Some(toml::Value::String(robot)) = table.get("robot").cloned() else { return Ok(()) };
+        let arm = crate::robot::shipped::find(&robot).map(|r| r.name);
+        table.insert("robot".into(), self.robot(&robot)?.into());
+        let mut defaults = toml::Table::new();
+        let mut env = toml::Table::new();
+        env.insert("action_bound".into(), toml::Value::Float(AUTHOR_ACTION_BOUND.into()));
+        env.insert("far_error_distance".into(), toml::Value::Float(AUTHOR_FAR_ERROR.0.into()));
+        env.insert("far_error_divisor".into(), toml::Value::Float(AUTHOR_FAR_ERROR.1.into()));
+        env.insert("damping".into(), toml::Value::Float(AUTHOR_DAMPING.into()));
+        env.insert("gain".into(), toml::Value::Float(1.0));
+        env.insert("observe_positions".into(), true.into());
+        env.insert("orientation_error".into(), "rpy".into());
+        let mut ppo = toml::Table::new();
+        ppo.insert("gamma".into(), toml::Value::Float(AUTHOR_GAMMA.into()));
+        let mut eval = toml::Table::new();
+        eval.insert("stopped_at_contact".into(), true.into());
+        if let Some(arm) = arm {
+            let actuator = toml::Value::try_from(self.actuator(arm)).map_err(|e| Error::InvalidValue {
+                what: "profile actuator".into(),
+                value: arm.into(),
+                valid: e.to_string(),
+            })?;
+            env.insert("actuator".into(), actuator);
+            let curriculum = toml::Table::from_iter([(
+                "eval_every".to_owned(),
+                toml::Value::Integer(author_check_period(arm) as i64),
+            )]);
+            defaults.insert("curriculum".into(), curriculum.into());
+            if let Some(set) = self.point_set()? {
+                let workspace =
+                    toml::Table::from_iter([("point_set".to_owned(), set.join(arm).display().to_string().into())]);
+                defaults.insert("workspace".into(), workspace.into());
+            }
+        }
+        defaults.insert("env".into(), env.into());
+        defaults.insert("ppo".into(), ppo.into());
+        defaults.insert("eval".into(), eval.into());
+        fill_missing(table, defaults);
+        Ok(())
+    }
+}
+
+/// Inserts every key of `defaults` that `table` lacks, section by section.
+fn fill_missing(table: &mut toml::Table, defaults: toml::Table) {
+    for (key, value) in defaults {
+        match (table.get_mut(&key), value) {
+            (Some(toml::Value::Table(mine)), toml::Value::Table(theirs)) => fill_missing(mine, theirs),
+            (Some(_), _) => {}
+            (None, value) => {
+                table.insert(key, value);
+            }
         }
     }
 }
 
 /// `relative` below the current directory, else below the source tree this binary was built
-/// from; an error naming both places when neither has it.
+/// from, as an absolute path; an error naming both places when neither has it.
 fn repository_path(relative: &Path) -> Result<PathBuf> {
     let built_from = Path::new(env!("CARGO_MANIFEST_DIR")).join(relative);
-    [relative.to_path_buf(), built_from.clone()].into_iter().find(|p| p.exists()).ok_or_else(|| Error::InvalidValue {
+    let found = [relative.to_path_buf(), built_from.clone()].into_iter().find(|p| p.exists());
+    found.and_then(|p| std::fs::canonicalize(p).ok()).ok_or_else(|| Error::InvalidValue {
         what: "--profile thesis-code".into(),
         value: relative.display().to_string(),
         valid: format!(
@@ -106,9 +220,32 @@ mod tests {
         assert_eq!(Profile::ThesisCode.robot("/some/robot").unwrap(), "/some/robot");
         assert_eq!(Profile::Default.robot("ur5").unwrap(), "ur5");
         assert!(Profile::ThesisCode.point_set().unwrap().unwrap().ends_with("data/thesis-code"));
-        let p = Profile::ThesisCode.agent5(EnvParams::new(Task::Reach, Control::Pinv));
+        let p = Profile::ThesisCode.runtime(EnvParams::new(Task::Reach, Control::Pinv), "ur5");
         assert_eq!((p.action_bound, p.far_error_distance, p.far_error_divisor, p.damping), (1.0, 0.5, 3.0, 1e-3));
-        let d = Profile::Default.agent5(EnvParams::new(Task::Reach, Control::Pinv));
+        assert_eq!(p.actuator, Actuator::Servo(SERVO_FITS[1].1));
+        assert_eq!(Profile::ThesisCode.actuator("planar2"), Actuator::Kinematic, "no fit: kinematic");
+        let d = Profile::Default.runtime(EnvParams::new(Task::Reach, Control::Pinv), "ur5");
         assert_eq!((d.action_bound, d.far_error_distance, d.damping), (0.0, 0.0, 0.05));
+        assert_eq!(d.actuator, Actuator::Kinematic);
+    }
+
+    /// The profile fills in what a config leaves out, and a key the config sets wins.
+    #[test]
+    fn a_config_key_overrides_the_profiles_value() {
+        let mut t: toml::Table =
+            toml::from_str("robot = \"panda\"\n[env]\naction_bound = 0.0\n[ppo]\nn_envs = 8\n").unwrap();
+        Profile::ThesisCode.fill(&mut t).unwrap();
+        let env = t["env"].as_table().unwrap();
+        assert_eq!(env["action_bound"].as_float(), Some(0.0), "set by the config");
+        assert_eq!(env["observe_positions"].as_bool(), Some(true));
+        assert_eq!(env["actuator"]["kind"].as_str(), Some("servo"));
+        assert_eq!(t["ppo"]["n_envs"].as_integer(), Some(8));
+        assert!((t["ppo"]["gamma"].as_float().unwrap() - 0.99).abs() < 1e-6);
+        assert_eq!(t["curriculum"]["eval_every"].as_integer(), Some(3_000_000));
+        assert!(t["workspace"]["point_set"].as_str().unwrap().ends_with("data/thesis-code/panda"));
+        assert!(t["robot"].as_str().unwrap().ends_with("robots/thesis-code/panda"));
+        let mut plain = t.clone();
+        Profile::Default.fill(&mut plain).unwrap();
+        assert_eq!(plain, t, "the default profile fills nothing");
     }
 }

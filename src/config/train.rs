@@ -91,6 +91,17 @@ pub struct EnvSection {
     pub far_error_distance: f32,
     /// See `far_error_distance`.
     pub far_error_divisor: f32,
+    /// How commands become motion and velocity readings: `{ kind = "kinematic" }` (the
+    /// thesis's text), or `{ kind = "servo", displacement, displacement_carry, readback,
+    /// readback_carry }`, a position servo's fitted response (`src/env/actuator.rs`,
+    /// `tools/fit_servo.py`).
+    pub actuator: crate::env::Actuator,
+    /// Also observe the end-effector and target positions (`x_ee`, `x_target`), as the thesis
+    /// author's code does.
+    pub observe_positions: bool,
+    /// Pose task: the orientation error the base controller tracks, `"rotation-vector"` or
+    /// `"rpy"` (the thesis author's KDL roll, pitch, yaw).
+    pub orientation_error: crate::env::params::OrientationError,
 }
 
 /// Which base controller (`[env] base`).
@@ -118,6 +129,9 @@ impl Default for EnvSection {
             action_bound: p.action_bound,
             far_error_distance: p.far_error_distance,
             far_error_divisor: p.far_error_divisor,
+            actuator: p.actuator,
+            observe_positions: p.observe_positions,
+            orientation_error: p.orientation_error,
         }
     }
 }
@@ -219,9 +233,17 @@ pub struct WorkspaceSection {
     pub seed: u32,
     /// Instead of sampling: a fixed point-set folder (`W1.csv` … `W4.csv`, `test_episodes.csv`;
     /// e.g. `data/thesis-code/panda` with `robots/thesis-code/panda`), relative to the config.
-    /// Each curriculum region draws from its file, the test episodes are the folder's.
+    /// Each curriculum region draws from its file, the test episodes are the folder's. `""`:
+    /// sample, also under a profile that has point sets.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub point_set: Option<String>,
+}
+
+impl WorkspaceSection {
+    /// The point-set folder, if episodes come from one (`""` samples).
+    pub fn point_set(&self) -> Option<&str> {
+        self.point_set.as_deref().filter(|s| !s.is_empty())
+    }
 }
 
 impl Default for WorkspaceSection {
@@ -254,11 +276,14 @@ pub struct EvalSection {
     pub episodes: usize,
     /// Switching radius (m): inside it hybrid agents use the DLS velocity alone.
     pub switching_radius: f32,
+    /// Read a collided episode's final speed as 0, the arm stopped at the contact as the thesis
+    /// author's physics stops it (`profile = "thesis-code"`).
+    pub stopped_at_contact: bool,
 }
 
 impl Default for EvalSection {
     fn default() -> Self {
-        EvalSection { episodes: 1000, switching_radius: 0.05 }
+        EvalSection { episodes: 1000, switching_radius: 0.05, stopped_at_contact: false }
     }
 }
 
@@ -269,6 +294,11 @@ pub struct TrainConfig {
     /// Run name (the run directory's name); defaults to the config file's stem.
     #[serde(default)]
     pub name: String,
+    /// `default` or `thesis-code`: the latter fills in every key this file leaves out with the
+    /// thesis author's setting (`src/config/profile.rs`; a key set here wins) and maps a
+    /// shipped robot to its variant in `robots/thesis-code/`.
+    #[serde(default)]
+    pub profile: super::profile::Profile,
     /// Robot: shipped name, robot directory, robot.toml or URDF (paths relative to the config).
     pub robot: String,
     /// Reach or pose.
@@ -328,8 +358,14 @@ impl TrainConfig {
     /// Reads (from disk, else the shipped copy of that name: [`super::shipped`]), parses and
     /// validates the config `--config` names; relative robot paths become relative to its folder.
     pub fn load(path: &Path) -> Result<Self> {
+        Self::load_as(path, None)
+    }
+
+    /// [`TrainConfig::load`] under `profile` where given (`--profile`), else under the file's
+    /// own `profile` key.
+    pub fn load_as(path: &Path, profile: Option<super::profile::Profile>) -> Result<Self> {
         let (text, shown) = super::shipped::read_config(super::shipped::ConfigKind::Training, path)?;
-        let mut cfg = Self::parse(&text, &shown)?;
+        let mut cfg = Self::parse_as(&text, &shown, profile)?;
         if cfg.name.is_empty() {
             cfg.name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
         }
@@ -339,7 +375,7 @@ impl TrainConfig {
                 cfg.robot = path.parent().unwrap_or(Path::new(".")).join(p).display().to_string();
             }
         }
-        if let Some(set) = cfg.workspace.point_set.as_mut() {
+        if let Some(set) = cfg.workspace.point_set.as_mut().filter(|s| !s.is_empty()) {
             if Path::new(set.as_str()).is_relative() {
                 *set = path.parent().unwrap_or(Path::new(".")).join(&*set).display().to_string();
             }
@@ -347,10 +383,29 @@ impl TrainConfig {
         Ok(cfg)
     }
 
-    /// Parses and validates TOML text; `path` names it in errors.
+    /// Parses and validates TOML text; `path` names it in errors. A `profile` fills in the
+    /// keys the text leaves out before the keys are read.
     pub fn parse(text: &str, path: &Path) -> Result<Self> {
-        let cfg: TrainConfig =
-            toml::from_str(text).map_err(|e| Error::Config { path: path.to_owned(), message: e.to_string() })?;
+        Self::parse_as(text, path, None)
+    }
+
+    /// [`TrainConfig::parse`] under `profile` where given (`--profile`), else under the text's
+    /// own `profile` key.
+    pub fn parse_as(text: &str, path: &Path, profile: Option<super::profile::Profile>) -> Result<Self> {
+        let bad = |message: String| Error::Config { path: path.to_owned(), message };
+        let mut table: toml::Table = toml::from_str(text).map_err(|e| bad(e.to_string()))?;
+        let named = match (profile, table.get("profile")) {
+            (Some(p), _) => p,
+            (None, None) => super::profile::Profile::Default,
+            (None, Some(v)) => v.clone().try_into().map_err(|e: toml::de::Error| bad(format!("profile: {e}")))?,
+        };
+        let cfg: TrainConfig = if named == super::profile::Profile::Default && table.get("profile").is_none() {
+            toml::from_str(text).map_err(|e| bad(e.to_string()))?
+        } else {
+            named.fill(&mut table)?;
+            table.insert("profile".into(), toml::Value::try_from(named).map_err(|e| bad(e.to_string()))?);
+            table.try_into().map_err(|e: toml::de::Error| bad(e.to_string()))?
+        };
         cfg.validate(path)?;
         Ok(cfg)
     }
@@ -373,6 +428,9 @@ impl TrainConfig {
         p.action_bound = self.env.action_bound;
         p.far_error_distance = self.env.far_error_distance;
         p.far_error_divisor = self.env.far_error_divisor;
+        p.actuator = self.env.actuator;
+        p.observe_positions = self.env.observe_positions;
+        p.orientation_error = self.env.orientation_error;
         p.base = match self.env.base {
             BaseKind::Dls => Base::Dls,
             BaseKind::Nullspace => Base::Nullspace(self.env.joint_limits),

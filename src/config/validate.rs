@@ -95,6 +95,13 @@ impl TrainConfig {
         if !(e.far_error_divisor.is_finite() && e.far_error_divisor >= 1.0) {
             return fail("env.far_error_divisor", e.far_error_divisor.to_string(), "a finite number ≥ 1");
         }
+        if let Some(s) = e.actuator.servo().filter(|s| !s.is_sane()) {
+            return fail(
+                "env.actuator",
+                format!("{s:?}"),
+                "finite coefficients with displacement_carry and readback_carry within (-1, 1)",
+            );
+        }
         let l = &e.joint_limits;
         for (k, v) in [
             ("env.joint_limits.gain", l.gain),

@@ -1,6 +1,8 @@
-//! Turning a commanded joint velocity into motion: clamp to velocity limits, integrate over dt,
-//! clamp to position limits (continuous joints wrap), and report the actual velocity.
+//! Turning a commanded joint velocity into motion: clamp to velocity limits, move the joint as
+//! the actuator does (kinematic: at the command; servo: [`super::actuator`]), clamp to position
+//! limits (continuous joints wrap), and report the velocity read back.
 
+use super::actuator::Actuator;
 use super::params::{Control, EnvParams};
 use crate::math::{wrap_angle, Lane, Real, MAX_DOF};
 use crate::robot::Chain;
@@ -23,20 +25,34 @@ pub fn command<L: Lane>(p: &EnvParams, qd_pinv: &[L], action: &[L], dof: usize) 
     cmd
 }
 
-/// Integrates `q` in place under `qd_cmd` for `dt`; writes the actual velocity into `qd`.
-/// A joint held at a position limit has zero actual velocity.
+/// Integrates `q` in place under `qd_cmd` for `dt` with `actuator`. `qd` holds the velocity
+/// read back after the previous step (the servo model's memory) and receives this step's.
+/// Kinematic: a joint held at a position limit reads back the velocity it achieved.
 #[inline(always)]
-pub fn integrate<L: Lane>(chain: &Chain, dt: Real, q: &mut [L], qd_cmd: &[L], qd: &mut [L]) {
-    let dt = L::splat(dt);
+pub fn integrate<L: Lane>(chain: &Chain, dt: Real, actuator: &Actuator, q: &mut [L], qd_cmd: &[L], qd: &mut [L]) {
+    let step = L::splat(dt);
     for (i, j) in chain.joints.iter().enumerate() {
         let v = qd_cmd[i].clamp(L::splat(-j.velocity), L::splat(j.velocity));
+        let (rate, reading) = match actuator {
+            Actuator::Kinematic => (v, v),
+            Actuator::Servo(s) => (
+                v * L::splat(s.displacement) + qd[i] * L::splat(s.displacement_carry),
+                v * L::splat(s.readback) + qd[i] * L::splat(s.readback_carry),
+            ),
+        };
         if j.is_limited() {
-            let next = (q[i] + v * dt).clamp(L::splat(j.lower), L::splat(j.upper));
-            qd[i] = (next - q[i]) / dt;
+            let free = q[i] + rate * step;
+            let next = free.clamp(L::splat(j.lower), L::splat(j.upper));
+            let achieved = (next - q[i]) / step;
+            qd[i] = match actuator {
+                Actuator::Kinematic => achieved,
+                // Stopped at a limit: the rate achieved; else the servo's reading.
+                Actuator::Servo(_) => L::select(!next.lt(free) & !free.lt(next), reading, achieved),
+            };
             q[i] = next;
         } else {
-            q[i] = wrap_angle(q[i] + v * dt);
-            qd[i] = v;
+            q[i] = wrap_angle(q[i] + rate * step);
+            qd[i] = reading;
         }
     }
 }
@@ -44,6 +60,7 @@ pub fn integrate<L: Lane>(chain: &Chain, dt: Real, q: &mut [L], qd_cmd: &[L], qd
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::env::actuator::ServoModel;
     use crate::env::Task;
 
     fn cmd(control: Control, bound: Real, qd_pinv: Real, action: Real) -> Real {
@@ -60,5 +77,32 @@ mod tests {
         assert_eq!(cmd(Control::Pure, 1.0, 0.0, -3.0), -1.0);
         assert_eq!(cmd(Control::Pinv, 1.0, 2.0, 0.0), 1.0);
         assert_eq!(cmd(Control::Hybrid, 0.0, 0.75, 1.5), 2.25, "bound 0 is off");
+    }
+
+    /// Hand-computed servo steps: rate and reading from command and previous reading; at a
+    /// limit the joint stops there and reads back the rate it achieved.
+    #[test]
+    fn the_servo_moves_and_reads_back_by_its_model() {
+        let chain = crate::robot::load_robot(concat!(env!("CARGO_MANIFEST_DIR"), "/robots/planar2")).unwrap().chain;
+        let servo = Actuator::Servo(ServoModel {
+            displacement: 0.5,
+            displacement_carry: 0.25,
+            readback: 0.4,
+            readback_carry: 0.5,
+        });
+        let (mut q, mut qd) = ([0.0 as Real, 0.0], [0.2 as Real, 0.0]);
+        integrate::<Real>(&chain, 0.01, &servo, &mut q, &[1.0, -0.5], &mut qd);
+        // Joint 1: rate 0.5·1 + 0.25·0.2 = 0.55, reading 0.4 + 0.1 = 0.5; joint 2: −0.25, −0.2.
+        assert!((q[0] - 0.0055).abs() < 1e-7 && (qd[0] - 0.5).abs() < 1e-6, "{q:?} {qd:?}");
+        assert!((q[1] + 0.0025).abs() < 1e-7 && (qd[1] + 0.2).abs() < 1e-6, "{q:?} {qd:?}");
+        let j = &chain.joints[0];
+        assert!(j.is_limited());
+        let (mut q, mut qd) = ([j.upper - 0.001, 0.0], [0.0 as Real, 0.0]);
+        integrate::<Real>(&chain, 0.01, &servo, &mut q, &[1.0, 0.0], &mut qd);
+        assert_eq!(q[0], j.upper);
+        assert!((qd[0] - 0.1).abs() < 1e-3, "stopped at the limit after 0.001 rad: {}", qd[0]);
+        let (mut q, mut qd) = ([0.3 as Real, 0.0], [0.7 as Real, 0.0]);
+        integrate::<Real>(&chain, 0.01, &Actuator::Kinematic, &mut q, &[0.5, 0.0], &mut qd);
+        assert_eq!(qd[0], (q[0] - 0.3) / 0.01, "kinematic: the previous reading is not used");
     }
 }

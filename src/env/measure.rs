@@ -3,11 +3,11 @@
 //! with Agent 6's base, DLS with joint-limit handling away from the target), for one
 //! environment per lane of `L`.
 
-use super::params::{Base, EnvParams, Task};
+use super::params::{Base, EnvParams, OrientationError, Task};
 use crate::kinematics::joint_limits::limit_terms;
 use crate::kinematics::{
     dls_pose, dls_position, dls_weighted, forward, jacobian, orientation_difference, rotation_angle, rotation_error,
-    JointFrames,
+    rpy_error, JointFrames,
 };
 use crate::math::{Lane, Quaternion, Real, Transform, Vector3, MAX_DOF};
 use crate::robot::Chain;
@@ -61,7 +61,13 @@ pub fn measure<L: Lane>(
     let gain = L::splat(p.gain);
     let (v, w) = match p.task {
         Task::Reach => (dx * (gain * far_error_scale(p, dx.length())), None),
-        Task::Pose => (dx * gain, Some(rotation_error(ee_quat, target_quat) * gain)),
+        Task::Pose => {
+            let w = match p.orientation_error {
+                OrientationError::RotationVector => rotation_error(ee_quat, target_quat),
+                OrientationError::Rpy => rpy_error(ee_quat, target_quat),
+            };
+            (dx * gain, Some(w * gain))
+        }
     };
     match w {
         None => dls_position(&jac, p.damping, v, &mut qd_pinv),

@@ -1,4 +1,4 @@
-//! The observation vector `s = [q, qd, dx, S, qd_pinv, dq]` and its layout.
+//! The observation vector `s = [q, qd, dx, S, qd_pinv, dq, x_ee, x_target]` and its layout.
 //!
 //! Order and length, for a chain of n joints:
 //! | slice | length | content |
@@ -9,18 +9,20 @@
 //! | S | 1 | 1 if ‖dx‖ < success radius, else 0 |
 //! | qd_pinv | n | DLS velocity (hybrid and pinv control only) |
 //! | dq | 4 | `q_cur ⊗ q_target⁻¹` as (w, x, y, z), w ≥ 0 (pose task only) |
+//! | x_ee | 3 | end-effector position (m, base frame; `observe_positions` only) |
+//! | x_target | 3 | target position (m, base frame; `observe_positions` only) |
 
 use super::measure::Measure;
 use super::params::{Control, EnvParams, Task};
 use crate::math::{Lane, Quaternion, Real, Vector3, MAX_DOF};
 
-/// Longest observation: three joint blocks, dx, S and dq.
-pub const MAX_OBS_DIM: usize = 3 * MAX_DOF + 8;
+/// Longest observation: three joint blocks, dx, S, dq and the two positions.
+pub const MAX_OBS_DIM: usize = 3 * MAX_DOF + 14;
 
 /// One part of the observation: `obs[start..start + len]`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ObsSlice {
-    /// `q`, `qd`, `dx`, `S`, `qd_pinv` or `dq`.
+    /// `q`, `qd`, `dx`, `S`, `qd_pinv`, `dq`, `x_ee` or `x_target`.
     pub name: &'static str,
     /// First index.
     pub start: usize,
@@ -39,17 +41,28 @@ pub struct ObsLayout {
     pub with_pinv: bool,
     /// Whether `dq` is included.
     pub with_orientation: bool,
+    /// Whether `x_ee` and `x_target` are included.
+    pub with_positions: bool,
 }
 
 impl ObsLayout {
     /// The layout for a chain of `dof` joints under `params`.
     pub fn new(dof: usize, params: &EnvParams) -> Self {
-        ObsLayout { dof, with_pinv: params.control != Control::Pure, with_orientation: params.task == Task::Pose }
+        ObsLayout {
+            dof,
+            with_pinv: params.control != Control::Pure,
+            with_orientation: params.task == Task::Pose,
+            with_positions: params.observe_positions,
+        }
     }
 
     /// Observation length.
     pub fn dim(&self) -> usize {
-        2 * self.dof + 4 + if self.with_pinv { self.dof } else { 0 } + if self.with_orientation { 4 } else { 0 }
+        2 * self.dof
+            + 4
+            + if self.with_pinv { self.dof } else { 0 }
+            + if self.with_orientation { 4 } else { 0 }
+            + if self.with_positions { 6 } else { 0 }
     }
 
     /// The parts of the observation in order: name, first index, length, meaning with units
@@ -75,6 +88,10 @@ impl ObsLayout {
                 4,
                 "orientation difference q_ee * q_target^-1 as a unit quaternion (w, x, y, z), w >= 0",
             ));
+        }
+        if self.with_positions {
+            parts.push(("x_ee", 3, "end-effector position (m, base frame)"));
+            parts.push(("x_target", 3, "target position (m, base frame)"));
         }
         let mut start = 0;
         parts
@@ -116,6 +133,16 @@ impl ObsLayout {
             out[o + 1] = m.dq.x();
             out[o + 2] = m.dq.y();
             out[o + 3] = m.dq.z();
+            o += 4;
+        }
+        if self.with_positions {
+            // The target as the end-effector plus the error, as the GPU kernel writes it.
+            let target = m.ee_pos + m.dx;
+            for (k, x) in
+                [m.ee_pos.x(), m.ee_pos.y(), m.ee_pos.z(), target.x(), target.y(), target.z()].into_iter().enumerate()
+            {
+                out[o + k] = x;
+            }
         }
     }
 }
@@ -136,5 +163,14 @@ mod tests {
         assert!(s.iter().all(|s| !s.meaning.contains(';')), "the export joins the parts with '; '");
         let reach_pure = ObsLayout::new(6, &EnvParams::new(Task::Reach, Control::Pure)).slices();
         assert_eq!(reach_pure.last().map(|s| (s.name, s.start + s.len)), Some(("S", 16)));
+        let with_positions = EnvParams { observe_positions: true, ..EnvParams::new(Task::Pose, Control::Hybrid) };
+        let l = ObsLayout::new(7, &with_positions);
+        let s = l.slices();
+        assert_eq!(
+            s[6..].iter().map(|s| (s.name, s.start, s.len)).collect::<Vec<_>>(),
+            [("x_ee", 29, 3), ("x_target", 32, 3)]
+        );
+        assert_eq!(l.dim(), 35);
+        assert!(l.dim() <= MAX_OBS_DIM);
     }
 }

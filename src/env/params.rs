@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::actuator::Actuator;
 pub use crate::kinematics::joint_limits::JointLimitParams;
 use crate::math::Real;
 
@@ -36,6 +37,17 @@ pub enum Base {
     Dls,
     /// DLS with joint-limit handling (Agent 6).
     Nullspace(JointLimitParams),
+}
+
+/// The pose task's orientation error, the angular velocity the base controller tracks.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum OrientationError {
+    /// The rotation vector of `target ⊗ cur⁻¹` (axis × angle).
+    #[default]
+    RotationVector,
+    /// Roll, pitch and yaw of the same rotation (the thesis author's KDL `GetRPY`).
+    Rpy,
 }
 
 /// Reward coefficients of `r = exp(−λ_pos‖dx‖²) − λ_vel‖qd‖/(1+‖dx‖) − λ_coll·c + exp(−λ_ori·β²)`.
@@ -96,6 +108,16 @@ pub struct EnvParams {
     /// See [`EnvParams::far_error_distance`].
     #[serde(default = "one")]
     pub far_error_divisor: Real,
+    /// How commands become motion and velocity readings.
+    #[serde(default)]
+    pub actuator: Actuator,
+    /// Pose task: the orientation error the base controller tracks.
+    #[serde(default)]
+    pub orientation_error: OrientationError,
+    /// Whether the observation also holds the end-effector and target positions (`x_ee`,
+    /// `x_target`; the thesis author's `achieved_goal` and `desired_goal`).
+    #[serde(default)]
+    pub observe_positions: bool,
 }
 
 fn one() -> Real {
@@ -119,6 +141,9 @@ impl EnvParams {
             action_bound: 0.0,
             far_error_distance: 0.0,
             far_error_divisor: 1.0,
+            actuator: Actuator::Kinematic,
+            orientation_error: OrientationError::RotationVector,
+            observe_positions: false,
         }
     }
 }

@@ -82,7 +82,7 @@ fn dls_final_distance(chain: &Chain, p: &EnvParams, mut q: Vec<Real>, target: (V
     let mut qd = vec![0.0; dof];
     for _ in 0..p.episode_len {
         let m = measure(chain, p, &q, target.0, target.1);
-        integrate(chain, p.dt, &mut q, &m.qd_pinv[..dof], &mut qd);
+        integrate(chain, p.dt, &p.actuator, &mut q, &m.qd_pinv[..dof], &mut qd);
     }
     distance(chain, p, &q, target)
 }

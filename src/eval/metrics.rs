@@ -23,6 +23,11 @@ pub struct Metrics {
     pub sr_5cm10: Option<f64>,
     /// Share of episodes that ended in a self-collision (collision-aware runs).
     pub collision_rate: Option<f64>,
+    /// Mean final joint-velocity norm (rad/s) over the episodes that did not collide
+    /// (collision-aware runs; none when every episode collided), so that it means one thing
+    /// however collided episodes are read.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mjv_free: Option<f64>,
 }
 
 impl Metrics {
@@ -85,8 +90,15 @@ impl Metrics {
             sr_10cm30: pose.then(|| share(&|i| d(i) < 0.10 && deg(i) < 30.0)),
             sr_5cm10: pose.then(|| share(&|i| d(i) < 0.05 && deg(i) < 10.0)),
             collision_rate: collisions.then(|| share(&|i| collided[i])),
+            mjv_free: collisions.then(|| mean_where(speed, |i| !collided[i])).flatten(),
         }
     }
+}
+
+/// The mean of `x` over the indices `keep` accepts; none if it accepts none.
+fn mean_where(x: &[f32], keep: impl Fn(usize) -> bool) -> Option<f64> {
+    let kept: Vec<f64> = (0..x.len()).filter(|&i| keep(i)).map(|i| x[i] as f64).collect();
+    (!kept.is_empty()).then(|| kept.iter().sum::<f64>() / kept.len() as f64)
 }
 
 /// The task's name.
@@ -117,5 +129,9 @@ mod tests {
         assert_eq!(m.sr_10cm30, Some(0.5)); // episodes 0 and 1
         assert_eq!(m.sr_5cm10, Some(0.25)); // episode 0
         assert_eq!(m.collision_rate, Some(0.25));
+        assert!((m.mjv_free.unwrap() - 0.8 / 3.0).abs() < 1e-6, "episodes 0, 2 and 3");
+        let all = Metrics::from_finals(&dist[..1], &speed[..1], &angle[..1], &[true], false, true);
+        assert_eq!(all.mjv_free, None, "every episode collided");
+        assert_eq!(Metrics::from_finals(&dist, &speed, &angle, &[false; 4], false, false).mjv_free, None);
     }
 }

@@ -12,4 +12,4 @@ pub mod rotation;
 pub use dls::{dls_pose, dls_position, dls_weighted};
 pub use fk::{forward, link_frames, link_poses, JointFrames};
 pub use jacobian::{jacobian, Jacobian};
-pub use rotation::{orientation_difference, rotation_angle, rotation_error};
+pub use rotation::{orientation_difference, rotation_angle, rotation_error, rpy_error};

@@ -69,6 +69,12 @@ impl Sweep {
     /// Reads (from disk, else the shipped copy of that name: [`crate::config::shipped`]) and
     /// expands the sweep file `--sweep` names, validating every run's config.
     pub fn load(given: &Path) -> Result<Self> {
+        Self::load_as(given, None)
+    }
+
+    /// [`Sweep::load`] with every run under `profile` where given (`--profile`; it replaces a
+    /// `profile` key of the file's `[base]`).
+    pub fn load_as(given: &Path, profile: Option<crate::config::profile::Profile>) -> Result<Self> {
         let (text, shown) = crate::config::shipped::read_config(crate::config::shipped::ConfigKind::Sweep, given)?;
         let path = shown.as_path();
         let file: SweepFile =
@@ -106,6 +112,13 @@ impl Sweep {
                         t.insert("task".into(), task_name.into());
                         t.insert("agent".into(), (agent as i64).into());
                         t.insert("collisions".into(), group.collisions.into());
+                        if let Some(p) = profile {
+                            let value = toml::Value::try_from(p).map_err(|e| Error::Config {
+                                path: path.to_owned(),
+                                message: format!("run '{name}': profile: {e}"),
+                            })?;
+                            t.insert("profile".into(), value);
+                        }
                         let text = toml::to_string(&t).map_err(|e| Error::Config {
                             path: path.to_owned(),
                             message: format!("run '{name}': {e}"),

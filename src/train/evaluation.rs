@@ -75,7 +75,12 @@ impl TrainedPolicy {
     ) -> Result<EpisodeFinals> {
         let n = starts.len();
         let (mut env, _) = world.backend(self, n)?;
-        Ok(evaluate(env.as_mut(), starts, targets, self.params.episode_len, self.controller(n, switching)))
+        let mut finals =
+            evaluate(env.as_mut(), starts, targets, self.params.episode_len, self.controller(n, switching));
+        if self.cfg.eval.stopped_at_contact {
+            finals.stop_at_contacts();
+        }
+        Ok(finals)
     }
 
     /// The final evaluation: the run's test episodes, without and (hybrid agents) with switching.

@@ -80,7 +80,7 @@ impl Trainer {
                 cfg.robot = abs.display().to_string();
             }
         }
-        if let Some(set) = cfg.workspace.point_set.as_mut() {
+        if let Some(set) = cfg.workspace.point_set.as_mut().filter(|s| !s.is_empty()) {
             if let Ok(abs) = std::fs::canonicalize(&*set) {
                 *set = abs.display().to_string();
             }

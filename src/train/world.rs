@@ -32,7 +32,7 @@ impl World {
     /// the default cache directory) or sampled and fitted now.
     pub fn load(cfg: &TrainConfig, robot: &Robot, cache: Option<&PathBuf>) -> Result<Self> {
         let collision = CollisionModel::spheres_if(cfg.collisions, robot, &cache_dir(cache))?;
-        if let Some(dir) = &cfg.workspace.point_set {
+        if let Some(dir) = cfg.workspace.point_set() {
             let (ws, test) = read_point_set(Path::new(dir), &robot.chain)?;
             return Ok(World { workspace: Arc::new(ws), collision, test: Some(test) });
         }

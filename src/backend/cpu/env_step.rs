@@ -131,8 +131,10 @@ impl EnvKernel {
             lanes_io::load_rows(&actions[e0 * dof..(e0 + valid) * dof], &mut action[..dof]);
         }
         let cmd = command(p, &qd_pinv, &action, dof);
-        let mut qd = [L::splat(0.0); MAX_DOF];
-        integrate(&self.chain, p.dt, &mut q[..dof], &cmd[..dof], &mut qd[..dof]);
+        // The servo model reads the previous step's velocity; the kinematic arm does not.
+        let mut qd: [L; MAX_DOF] =
+            if p.actuator.servo().is_some() { self.load_joints(v, &v.qd, e0, valid) } else { [L::splat(0.0); MAX_DOF] };
+        integrate(&self.chain, p.dt, &p.actuator, &mut q[..dof], &cmd[..dof], &mut qd[..dof]);
         let [px, py, pz] = v.rows(&v.target_pos, e0, valid);
         let [qx, qy, qz, qw] = v.rows(&v.target_quat, e0, valid);
         let m = measure(&self.chain, p, &q[..dof], L::Vec3::new(px, py, pz), L::Quat::from_xyzw(qx, qy, qz, qw));

@@ -4,8 +4,8 @@
 
 use bytemuck::{Pod, Zeroable};
 
-use crate::env::params::{Base, JointLimitParams};
-use crate::env::{Control, EnvParams, ObsLayout, Task};
+use crate::env::params::{Base, JointLimitParams, OrientationError};
+use crate::env::{Actuator, Control, EnvParams, ObsLayout, ServoModel, Task};
 use crate::math::MAX_DOF;
 use crate::robot::{Chain, JointKind};
 use crate::workspace::Workspace;
@@ -53,6 +53,14 @@ pub const CONTROL_PINV: u32 = 2;
 pub const BASE_DLS: u32 = 0;
 /// `Params::base` of DLS with joint-limit handling (Agent 6).
 pub const BASE_JOINT_LIMIT: u32 = 1;
+/// `Params::orientation_error` of the rotation vector.
+pub const ORIENTATION_ROTATION_VECTOR: u32 = 0;
+/// `Params::orientation_error` of roll, pitch and yaw.
+pub const ORIENTATION_RPY: u32 = 1;
+/// `Params::actuator` of the kinematic arm.
+pub const ACTUATOR_KINEMATIC: u32 = 0;
+/// `Params::actuator` of the servo model.
+pub const ACTUATOR_SERVO: u32 = 1;
 
 /// The chain table's code of a joint kind.
 pub fn joint_code(kind: JointKind) -> u32 {
@@ -63,7 +71,7 @@ pub fn joint_code(kind: JointKind) -> u32 {
     }
 }
 
-/// Mirror of the WGSL `Params` uniform: 48 four-byte fields, 192 bytes, no implicit padding
+/// Mirror of the WGSL `Params` uniform: 56 four-byte fields, 224 bytes, no implicit padding
 /// (checked against the shader by `super::mirror`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
@@ -119,7 +127,15 @@ pub struct Params {
     pub action_bound: f32,
     pub far_error_distance: f32,
     pub far_error_divisor: f32,
-    pub _pad: u32,
+    pub actuator: u32,
+    pub servo_displacement: f32,
+    pub servo_displacement_carry: f32,
+    pub servo_readback: f32,
+    pub servo_readback_carry: f32,
+    pub with_positions: u32,
+    pub orientation_error: u32,
+    pub _pad1: u32,
+    pub _pad2: u32,
 }
 
 impl Params {
@@ -140,6 +156,12 @@ impl Params {
             Base::Nullspace(l) => l,
             Base::Dls => JointLimitParams { gain: 0.0, weighting: 0.0, handover: 0.0 },
         };
+        let servo = env.actuator.servo().copied().unwrap_or(ServoModel {
+            displacement: 0.0,
+            displacement_carry: 0.0,
+            readback: 0.0,
+            readback_carry: 0.0,
+        });
         let p = Params {
             n_envs: n as u32,
             dof: dof as u32,
@@ -178,7 +200,19 @@ impl Params {
             action_bound: env.action_bound,
             far_error_distance: env.far_error_distance,
             far_error_divisor: env.far_error_divisor,
-            _pad: 0,
+            actuator: match env.actuator {
+                Actuator::Kinematic => ACTUATOR_KINEMATIC,
+                Actuator::Servo(_) => ACTUATOR_SERVO,
+            },
+            servo_displacement: servo.displacement,
+            servo_displacement_carry: servo.displacement_carry,
+            servo_readback: servo.readback,
+            servo_readback_carry: servo.readback_carry,
+            with_positions: layout.with_positions as u32,
+            orientation_error: match env.orientation_error {
+                OrientationError::RotationVector => ORIENTATION_ROTATION_VECTOR,
+                OrientationError::Rpy => ORIENTATION_RPY,
+            },
             o_q: take(dof * n),
             o_qd: take(dof * n),
             o_qd_pinv: take(dof * n),

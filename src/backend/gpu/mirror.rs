@@ -138,7 +138,15 @@ fn env_step_params() {
             action_bound,
             far_error_distance,
             far_error_divisor,
-            _pad,
+            actuator,
+            servo_displacement,
+            servo_displacement_carry,
+            servo_readback,
+            servo_readback_carry,
+            with_positions,
+            orientation_error,
+            _pad1,
+            _pad2,
         }
     );
 }
