@@ -75,7 +75,7 @@ fn agent_5_runs_on_a_point_set() {
 }
 
 /// `eval --profile thesis-code` is the runtime choice of all of the above; on the UR5's reach
-/// row it lands within ±0.03 of the thesis's Agent 5 (measured .775 / .825 against .770 / .824).
+/// row it lands within ±0.03 of the thesis's Agent 5 (measured .774 / .825 against .770 / .824).
 #[test]
 fn the_thesis_code_profile_reproduces_the_ur5_agent_5_reach_row() {
     let dir = tempfile::tempdir().unwrap();
@@ -124,4 +124,36 @@ fn a_run_trains_from_a_point_set() {
     assert!(t.run(None, false).unwrap().finished);
     let e = reachrl::train::finish::finish(&t).unwrap();
     assert_eq!(e.policy.episodes, 3, "the folder's three test episodes");
+}
+
+/// `profile = "thesis-code"` in a training config fills in the author's settings for every key
+/// the file leaves out (the variant, its point sets, the servo, positions in the observation,
+/// γ 0.99), a key the file sets wins, and the run resumes under the same settings.
+#[test]
+fn a_thesis_code_config_trains_and_resumes_under_the_profile() {
+    use reachrl::config::TrainConfig;
+    use reachrl::env::Actuator;
+    use reachrl::train::Trainer;
+    let dir = tempfile::tempdir().unwrap();
+    let text = "profile = \"thesis-code\"\nname = \"tc\"\nrobot = \"panda\"\ntask = \"reach\"\nagent = 2\ntotal_steps = 320\nthreads = 1\n[env]\naction_bound = 0.5\n[ppo]\nn_envs = 8\nn_steps = 20\nbatch_size = 80\nepochs = 1\nhidden = [16, 16]\n[eval]\nepisodes = 8\n";
+    let cfg_path = dir.path().join("tc.toml");
+    std::fs::write(&cfg_path, text).unwrap();
+    let cfg = TrainConfig::load(&cfg_path).unwrap();
+    assert!(cfg.robot.ends_with("robots/thesis-code/panda"), "{}", cfg.robot);
+    assert!(cfg.workspace.point_set().unwrap().ends_with("data/thesis-code/panda"));
+    assert_eq!(
+        (cfg.env.action_bound, cfg.ppo.gamma, cfg.env.observe_positions),
+        (0.5, 0.99, true),
+        "the file's bound wins"
+    );
+    assert!(matches!(cfg.env.actuator, Actuator::Servo(_)) && cfg.eval.stopped_at_contact);
+    let runs = dir.path().join("runs");
+    let mut t = Trainer::create(cfg, &runs, Some(&dir.path().join("cache"))).unwrap();
+    assert_eq!(t.policy.layout.dim(), 2 * 7 + 4 + 6, "q, qd, dx, S and the two positions");
+    assert!(!t.run(Some(1), false).unwrap().finished);
+    let stored = std::fs::read_to_string(runs.join("tc/config.toml")).unwrap();
+    assert!(stored.contains("profile = \"thesis-code\"") && stored.contains("kind = \"servo\""), "{stored}");
+    let mut resumed = Trainer::resume(&runs.join("tc"), Some(&dir.path().join("cache"))).unwrap();
+    assert_eq!(resumed.policy.params.actuator, t.policy.params.actuator);
+    assert!(resumed.run(None, false).unwrap().finished);
 }

@@ -10,8 +10,8 @@ use super::common::{
 };
 use crate::backend::BackendKind;
 use crate::config::profile::Profile;
-use crate::env::params::{Base, JointLimitParams};
-use crate::env::{EnvParams, Task};
+use crate::env::params::{Base, JointLimitParams, OrientationError};
+use crate::env::{Actuator, EnvParams, Task};
 use crate::error::{Error, Result};
 use crate::eval::episodes::N_TEST_EPISODES;
 use crate::eval::pinv::{evaluate_pinv, PinvSetup};
@@ -68,12 +68,12 @@ pub struct Args {
     /// Evaluate the first N of the 1000 test episodes.
     #[arg(long, default_value_t = N_TEST_EPISODES)]
     episodes: usize,
-    /// DLS damping k.
-    #[arg(long, default_value_t = 0.05)]
-    damping: f32,
-    /// Task-space gain K (1/s).
-    #[arg(long, default_value_t = 1.0)]
-    gain: f32,
+    /// DLS damping k (default 0.05; under --profile thesis-code 0.001).
+    #[arg(long)]
+    damping: Option<f32>,
+    /// Task-space gain K (1/s) (default 1).
+    #[arg(long)]
+    gain: Option<f32>,
     /// Agent 6: null-space pull toward mid-range (rad/s at a limit).
     #[arg(long, default_value_t = JointLimitParams::default().gain)]
     ns_gain: f32,
@@ -118,35 +118,44 @@ pub struct Args {
     /// Without --checkpoint: start and target from a fixed point set instead of the sampled
     /// workspace — a folder with `W4.csv` (joint vectors) and `test_episodes.csv`, or a folder
     /// of such folders by robot name, e.g. `data/thesis-code` (the thesis author's points and
-    /// test episodes).
+    /// test episodes); `none`: sample, also under --profile thesis-code.
     #[arg(long, conflicts_with_all = ["checkpoint", "validation"])]
     point_set: Option<PathBuf>,
     /// Without --checkpoint: clip the base controller's velocity to ±this (rad/s) before the
-    /// joints' limits (0: off; the thesis author's Agent 5: 1).
-    #[arg(long, default_value_t = 0.0, conflicts_with = "checkpoint")]
-    action_bound: f32,
+    /// joints' limits (0: off, the default; the thesis author's Agent 5: 1).
+    #[arg(long, conflicts_with = "checkpoint")]
+    action_bound: Option<f32>,
     /// Without --checkpoint, reach: divide the error by --far-error-divisor beyond this
-    /// distance (m) (0: off; the thesis author's Agent 5: 0.5).
-    #[arg(long, default_value_t = 0.0, conflicts_with = "checkpoint")]
-    far_error_distance: f32,
-    /// See --far-error-distance (the thesis author's Agent 5: 3).
-    #[arg(long, default_value_t = 1.0, conflicts_with = "checkpoint")]
-    far_error_divisor: f32,
+    /// distance (m) (0: off, the default; the thesis author's Agent 5: 0.5).
+    #[arg(long, conflicts_with = "checkpoint")]
+    far_error_distance: Option<f32>,
+    /// See --far-error-distance (default 1; the thesis author's Agent 5: 3).
+    #[arg(long, conflicts_with = "checkpoint")]
+    far_error_divisor: Option<f32>,
+    /// Without --checkpoint: how commands become motion: `kinematic` (the default) or `servo`,
+    /// the arm's fitted position servo (thesis-code variants of the shipped arms only).
+    #[arg(long, value_enum, conflicts_with = "checkpoint")]
+    actuator: Option<ActuatorKind>,
+    /// Without --checkpoint, pose: the orientation error DLS tracks (default rotation-vector;
+    /// the thesis author's: rpy).
+    #[arg(long, value_enum, conflicts_with = "checkpoint")]
+    orientation_error: Option<OrientationError>,
     /// `thesis-code` runs Agent 5 as the thesis author's code did — each shipped arm's variant
     /// in robots/thesis-code/, the author's points and test episodes (data/thesis-code/, unless
     /// --point-set names others), velocities bounded at ±1 rad/s, the error divided by 3 beyond
     /// 0.5 m, damping 0.001 for its undamped pseudo-inverse, the fitted position-servo actuator,
-    /// collided episodes read with the arm stopped at the contact. Its values override
-    /// --action-bound, --far-error-distance, --far-error-divisor, --damping and --gain. Run from
-    /// the repository root. With --checkpoint: the policy keeps its robot, workspace and
-    /// observation, and runs under the profile's bound, base controller settings, actuator and
-    /// reading of collided episodes.
+    /// the RPY orientation error, collided episodes read with the arm stopped at the contact.
+    /// Each of these flags given explicitly overrides its profile value (an ablation switches
+    /// one back). Run from the repository root. With --checkpoint: the policy keeps its robot,
+    /// workspace and observation, and runs under the profile's bound, base controller
+    /// settings, actuator and reading of collided episodes.
     #[arg(long, value_enum, default_value = "default")]
     profile: Profile,
     /// Without --checkpoint: read a collided episode's final speed as 0, the arm stopped at the
-    /// contact as the thesis author's physics stops it (part of --profile thesis-code).
-    #[arg(long, conflicts_with = "checkpoint")]
-    stopped_at_contact: bool,
+    /// contact as the thesis author's physics stops it (`true` under --profile thesis-code;
+    /// `--stopped-at-contact false` switches it off there).
+    #[arg(long, conflicts_with = "checkpoint", num_args = 0..=1, default_missing_value = "true")]
+    stopped_at_contact: Option<bool>,
 }
 
 impl Args {
@@ -194,13 +203,13 @@ fn check(a: &Args) -> Result<()> {
     if a.episodes == 0 || a.episodes > N_TEST_EPISODES {
         return bad("--episodes", a.episodes.to_string(), "1 to 1000");
     }
-    check_non_negative("--action-bound", a.action_bound)?;
-    check_non_negative("--far-error-distance", a.far_error_distance)?;
-    if !(a.far_error_divisor.is_finite() && a.far_error_divisor >= 1.0) {
-        return bad("--far-error-divisor", a.far_error_divisor.to_string(), "a finite number >= 1");
+    check_non_negative("--action-bound", a.action_bound.unwrap_or(0.0))?;
+    check_non_negative("--far-error-distance", a.far_error_distance.unwrap_or(0.0))?;
+    if let Some(d) = a.far_error_divisor.filter(|d| !(d.is_finite() && *d >= 1.0)) {
+        return bad("--far-error-divisor", d.to_string(), "a finite number >= 1");
     }
-    check_positive("--damping", a.damping)?;
-    check_positive("--gain", a.gain)?;
+    check_positive("--damping", a.damping.unwrap_or(1.0))?;
+    check_positive("--gain", a.gain.unwrap_or(1.0))?;
     check_count("--threads", a.threads)?;
     for (what, v) in [("--ns-gain", a.ns_gain), ("--ns-weighting", a.ns_weighting), ("--ns-handover", a.ns_handover)] {
         check_non_negative(what, v)?;
@@ -209,6 +218,38 @@ fn check(a: &Args) -> Result<()> {
         return bad("--mcap-episodes", a.mcap_episodes().to_string(), &format!("1 to --episodes = {}", a.episodes));
     }
     check_json(a.json.as_deref())
+}
+
+/// How `--actuator` moves the arm.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum ActuatorKind {
+    /// At the commanded velocity.
+    Kinematic,
+    /// The arm's fitted position servo.
+    Servo,
+}
+
+/// Agent 5's environment on `arm`: the profile's settings, then every flag given explicitly.
+fn environment(a: &Args, base: EnvParams, arm: &str) -> EnvParams {
+    let p = a.profile.runtime(base, arm);
+    let actuator = match a.actuator {
+        None => p.actuator,
+        Some(ActuatorKind::Kinematic) => Actuator::Kinematic,
+        Some(ActuatorKind::Servo) => Profile::ThesisCode.actuator(arm),
+    };
+    if a.actuator == Some(ActuatorKind::Servo) && actuator == Actuator::Kinematic {
+        eprintln!("{arm}: no fitted servo (only the shipped arms have one): kinematic");
+    }
+    EnvParams {
+        damping: a.damping.unwrap_or(p.damping),
+        gain: a.gain.unwrap_or(p.gain),
+        action_bound: a.action_bound.unwrap_or(p.action_bound),
+        far_error_distance: a.far_error_distance.unwrap_or(p.far_error_distance),
+        far_error_divisor: a.far_error_divisor.unwrap_or(p.far_error_divisor),
+        orientation_error: a.orientation_error.unwrap_or(p.orientation_error),
+        actuator,
+        ..p
+    }
 }
 
 /// Runs the evaluation and prints the table.
@@ -223,6 +264,7 @@ pub fn run(a: Args) -> Result<()> {
     let mut breakdowns = Vec::new();
     let robots = robots_as(&a.robot, |name| a.profile.robot(name))?;
     let point_set = match &a.point_set {
+        Some(p) if p.as_os_str() == "none" => None,
         Some(p) => Some(p.clone()),
         None => a.profile.point_set()?,
     };
@@ -232,8 +274,6 @@ pub fn run(a: Args) -> Result<()> {
         task: a.task,
         collisions: a.collisions,
         env: EnvParams {
-            damping: a.damping,
-            gain: a.gain,
             base: match a.agent {
                 Agent::Pinv => Base::Dls,
                 Agent::Nullspace => Base::Nullspace(JointLimitParams {
@@ -242,9 +282,6 @@ pub fn run(a: Args) -> Result<()> {
                     handover: a.ns_handover,
                 }),
             },
-            action_bound: a.action_bound,
-            far_error_distance: a.far_error_distance,
-            far_error_divisor: a.far_error_divisor,
             ..EnvParams::new(a.task, crate::env::Control::Pinv)
         },
         episodes: a.episodes,
@@ -252,11 +289,10 @@ pub fn run(a: Args) -> Result<()> {
         backend: a.backend,
         threads: a.threads,
         point_set,
-        stopped_at_contact: a.stopped_at_contact || a.profile.stops_at_contacts(),
+        stopped_at_contact: a.stopped_at_contact.unwrap_or(a.profile.stops_at_contacts()),
     };
     for robot in &robots {
-        // The profile's settings override the flags.
-        setup.env = a.profile.runtime(setup.env, &robot.chain.name);
+        setup.env = environment(&a, setup.env, &robot.chain.name);
         setup.record = a.mcap.as_ref().map(|m| (mcap_path(m, &robot.chain.name, robots.len()), a.mcap_episodes()));
         let r = evaluate_pinv(robot, &a.ws.spec(robot), &a.ws.cache(), &setup)?;
         if let Some((path, k)) = &setup.record {
@@ -303,6 +339,12 @@ pub fn run(a: Args) -> Result<()> {
         );
     }
     print!("{}", eval_table(&rows, pose));
+    if a.collisions {
+        for r in &rows {
+            let free = r.metrics.mjv_free.map_or("– (every episode collided)".into(), |v| format!("{v:.3} rad/s"));
+            println!("{}: MJV over the episodes without a collision {free}", r.robot);
+        }
+    }
     print!("{}", breakdowns.concat());
     maybe_json(a.json.as_deref(), &out)
 }

@@ -5,6 +5,7 @@
 use std::path::PathBuf;
 
 use crate::backend::BackendKind;
+use crate::config::profile::Profile;
 use crate::env::Task;
 use crate::error::Result;
 use crate::eval::pinv::PinvSetup;
@@ -37,6 +38,15 @@ pub struct Args {
     /// ship` writes them): an extra row under each robot's rows where one exists.
     #[arg(long)]
     best_dir: Option<PathBuf>,
+    /// Read the sweep under this profile (`thesis-code`: every run as `sweep run --profile
+    /// thesis-code` trained it, Agent 5 under the profile's settings); each cell then shows
+    /// default / profile / thesis, the default's values from --default-runs-dir.
+    #[arg(long, value_enum, default_value = "default")]
+    profile: Profile,
+    /// With --profile thesis-code: the default profile's run directories for the cells' first
+    /// values (default: results/sweep, the shipped sweep).
+    #[arg(long)]
+    default_runs_dir: Option<PathBuf>,
 }
 
 /// Builds and writes the report, and prints the tables.
@@ -48,8 +58,16 @@ pub fn run(a: Args) -> Result<()> {
             valid: "a directory of shipped runs named <robot>-<task>[-coll] (e.g. results/best)".into(),
         });
     }
-    let sweep = Sweep::load(&a.sweep)?;
-    let runs_dir = a.runs_dir.unwrap_or_else(|| PathBuf::from("runs").join(&sweep.name));
+    let profiled = a.profile != Profile::Default;
+    let sweep = Sweep::load_as(&a.sweep, profiled.then_some(a.profile))?;
+    let runs_dir = a.runs_dir.unwrap_or_else(|| match profiled {
+        true => PathBuf::from("runs").join(format!("{}-{}", sweep.name, a.profile.name())),
+        false => PathBuf::from("runs").join(&sweep.name),
+    });
+    let defaults = match profiled {
+        true => Some((Sweep::load(&a.sweep)?, a.default_runs_dir.unwrap_or_else(|| PathBuf::from("results/sweep")))),
+        false => None,
+    };
     let out = a.out.unwrap_or_else(|| runs_dir.join("report"));
     let o = ReportOptions {
         runs_dir,
@@ -69,6 +87,8 @@ pub fn run(a: Args) -> Result<()> {
             validation: false,
         },
         best_dir: a.best_dir,
+        profile: a.profile,
+        defaults,
     };
     let (tables, files) = write_report(&sweep, &o)?;
     for t in &tables {

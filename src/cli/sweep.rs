@@ -88,7 +88,7 @@ impl Select {
     /// `runs/<sweep name>`, or `runs/<sweep name>-thesis-code` under that profile.
     fn runs_dir(&self, given: &Option<PathBuf>, sweep: &Sweep) -> PathBuf {
         let name = match self.profile {
-            Some(crate::config::profile::Profile::ThesisCode) => format!("{}-thesis-code", sweep.name),
+            Some(p) if p != crate::config::profile::Profile::Default => format!("{}-{}", sweep.name, p.name()),
             _ => sweep.name.clone(),
         };
         given.clone().unwrap_or_else(|| PathBuf::from("runs").join(name))

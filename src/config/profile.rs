@@ -76,6 +76,14 @@ const VARIANTS: &str = "robots/thesis-code";
 const POINT_SETS: &str = "data/thesis-code";
 
 impl Profile {
+    /// The name the CLI and configs use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Profile::Default => "default",
+            Profile::ThesisCode => "thesis-code",
+        }
+    }
+
     /// The robot `spec` names under this profile: under `thesis-code`, a shipped arm's name
     /// becomes its variant's folder; any other robot stays as given.
     pub fn robot(self, spec: &str) -> Result<String> {
@@ -148,7 +156,9 @@ impl Profile {
         env.insert("damping".into(), toml::Value::Float(AUTHOR_DAMPING.into()));
         env.insert("gain".into(), toml::Value::Float(1.0));
         env.insert("observe_positions".into(), true.into());
-        env.insert("orientation_error".into(), "rpy".into());
+        if table.get("task").and_then(|t| t.as_str()) == Some("pose") {
+            env.insert("orientation_error".into(), "rpy".into());
+        }
         let mut ppo = toml::Table::new();
         ppo.insert("gamma".into(), toml::Value::Float(AUTHOR_GAMMA.into()));
         let mut eval = toml::Table::new();

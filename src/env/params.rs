@@ -40,7 +40,7 @@ pub enum Base {
 }
 
 /// The pose task's orientation error, the angular velocity the base controller tracks.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum OrientationError {
     /// The rotation vector of `target ⊗ cur⁻¹` (axis × angle).

@@ -2,7 +2,7 @@
 //! observation layout, what the action means and the units, as ONNX `metadata_props` (key,
 //! value) entries.
 
-use crate::env::params::Base;
+use crate::env::params::{Base, OrientationError};
 use crate::env::{Control, EnvParams, ObsLayout, Task};
 use crate::robot::Chain;
 
@@ -66,8 +66,40 @@ pub fn actor_metadata(f: &ActorFacts) -> Vec<(String, String)> {
         ("success_radius_m", f.params.success_radius.to_string()),
         ("units", "lengths m, angles rad, joint velocities rad/s (m/s for prismatic joints), quaternions (w, x, y, z), positions in the robot's base frame".to_owned()),
     ];
+    let p = f.params;
+    if p.action_bound > 0.0 {
+        let what = if p.control == Control::Hybrid { "the action, then qd_pinv + action," } else { "the action" };
+        m.push((
+            "command_bound",
+            format!("{what} clipped to ±{} rad/s before the joint velocity limits", p.action_bound),
+        ));
+    }
+    if let Some(s) = p.actuator.servo() {
+        m.push((
+            "actuator",
+            format!(
+                "position servo (first-order model): per joint, with v the command and r the velocity read back after the previous step (0 at reset), (q' - q)/dt = {} v + {} r, and the velocity read back (observation slice qd, reward) r' = {} v + {} r; at a position limit the joint stops there and reads back the rate it achieved",
+                s.displacement, s.displacement_carry, s.readback, s.readback_carry
+            ),
+        ));
+    }
     if f.params.control == Control::Hybrid {
-        let rows = if f.params.task == Task::Pose { " and rotation-vector error (6 rows)" } else { " (3 rows)" };
+        let rows = match (f.params.task, f.params.orientation_error) {
+            (Task::Pose, OrientationError::RotationVector) => " and rotation-vector error (6 rows)",
+            (Task::Pose, OrientationError::Rpy) => {
+                " and roll-pitch-yaw of the orientation error q_target q_ee^-1 (KDL GetRPY; 6 rows)"
+            }
+            (Task::Reach, _) if f.params.far_error_distance > 0.0 => {
+                " (3 rows), divided by far_error_divisor beyond far_error_distance"
+            }
+            (Task::Reach, _) => " (3 rows)",
+        };
+        if f.params.task == Task::Reach && f.params.far_error_distance > 0.0 {
+            m.push((
+                "base_controller_far_error",
+                format!("far_error_distance = {} m, far_error_divisor = {}", p.far_error_distance, p.far_error_divisor),
+            ));
+        }
         let (k, gain) = (f.params.damping, f.params.gain);
         m.push((
             "base_controller",

@@ -7,6 +7,7 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use crate::config::profile::Profile;
 use crate::eval::Metrics;
 use crate::thesis::ThesisRow;
 
@@ -41,11 +42,13 @@ pub enum Column {
     Mjv,
     /// Self-collision rate.
     Collision,
+    /// Mean final joint speed over the episodes without a collision (rad/s); no thesis value.
+    MjvFree,
 }
 
 impl Column {
-    /// The columns of a table.
-    pub fn of(pose: bool, collisions: bool) -> Vec<Column> {
+    /// The columns of a table; `mjv_free` adds [`Column::MjvFree`] to the collision tables.
+    pub fn of(pose: bool, collisions: bool, mjv_free: bool) -> Vec<Column> {
         let mut c = match (pose, collisions) {
             (false, false) => vec![Column::Mae, Column::Sr1, Column::Sr5],
             (false, true) => vec![Column::Sr1, Column::Sr5],
@@ -54,6 +57,9 @@ impl Column {
         c.push(Column::Mjv);
         if collisions {
             c.push(Column::Collision);
+            if mjv_free {
+                c.push(Column::MjvFree);
+            }
         }
         c
     }
@@ -68,6 +74,7 @@ impl Column {
             Column::Sr5cm10 => "SR 5cm10",
             Column::Mjv => "MJV (rad/s)",
             Column::Collision => "collision rate",
+            Column::MjvFree => "MJV no coll. (rad/s)",
         }
     }
 
@@ -81,6 +88,7 @@ impl Column {
             Column::Sr5cm10 => m.sr_5cm10,
             Column::Mjv => Some(m.mjv),
             Column::Collision => m.collision_rate,
+            Column::MjvFree => m.mjv_free,
         }
     }
 
@@ -94,6 +102,7 @@ impl Column {
             Column::Sr5cm10 => t.sr_5cm10,
             Column::Mjv => Some(t.mjv),
             Column::Collision => t.collision_rate,
+            Column::MjvFree => None,
         }
     }
 }
@@ -114,6 +123,10 @@ pub struct Row {
     /// Environment steps the run trained and the steps its sweep config asks for; None for the
     /// Pseudo row and for missing runs.
     pub steps: Option<TrainedSteps>,
+    /// Under a profile other than `default`: the default profile's metrics of the same robot
+    /// and agent, where there are some.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub default: Option<Metrics>,
 }
 
 /// How long a run trained against how long its config says it should.
@@ -170,6 +183,8 @@ pub struct ResultTable {
     pub collisions: bool,
     /// The rows, robot by robot.
     pub rows: Vec<Row>,
+    /// The profile the rows ran under.
+    pub profile: Profile,
 }
 
 fn cell(v: Option<f64>, col: Column) -> String {
@@ -181,16 +196,28 @@ impl ResultTable {
     /// The table's caption.
     pub fn caption(&self) -> String {
         format!(
-            "Table {}: {} targets, self-collisions {} — reachrl / thesis",
+            "Table {}: {} targets, self-collisions {} — {}",
             self.id,
             if self.pose { "full-pose" } else { "position" },
-            if self.collisions { "on" } else { "ignored" }
+            if self.collisions { "on" } else { "ignored" },
+            if self.compared() { "default / thesis-code / thesis" } else { "reachrl / thesis" }
         )
     }
 
-    /// Markdown: each cell `reachrl / thesis`, `missing` where the run is missing.
+    /// Whether the cells compare the default profile with this one.
+    fn compared(&self) -> bool {
+        self.profile != Profile::Default
+    }
+
+    /// The metric columns.
+    pub fn columns(&self) -> Vec<Column> {
+        Column::of(self.pose, self.collisions, self.compared())
+    }
+
+    /// Markdown: each cell `reachrl / thesis` (under a profile `default / profile / thesis`),
+    /// `missing` where the run is missing.
     pub fn markdown(&self) -> String {
-        let cols = Column::of(self.pose, self.collisions);
+        let cols = self.columns();
         let mut t = crate::report::table::Table::new(
             ["robot", "agent"].into_iter().map(String::from).chain(cols.iter().map(|c| c.title().to_owned())),
         );
@@ -203,7 +230,11 @@ impl ResultTable {
                     Some(m) => cell(c.ours(m), c),
                     None => "missing".to_owned(),
                 };
-                format!("{ours} / {}", cell(r.thesis.as_ref().and_then(|t| c.thesis(t)).map(f64::from), c))
+                let thesis = cell(r.thesis.as_ref().and_then(|t| c.thesis(t)).map(f64::from), c);
+                match self.compared() {
+                    true => format!("{} / {ours} / {thesis}", cell(r.default.as_ref().and_then(|m| c.ours(m)), c)),
+                    false => format!("{ours} / {thesis}"),
+                }
             });
             t.row([robot, r.agent_label()].into_iter().chain(cells));
         }
@@ -212,6 +243,12 @@ impl ResultTable {
             let _ = writeln!(
                 s,
                 "\n{AGENT_6}: Agent 6, DLS with joint-limit handling (docs/agent6.md), beyond the thesis (no thesis value)"
+            );
+        }
+        if self.compared() && self.collisions {
+            let _ = writeln!(
+                s,
+                "\nMJV no coll.: MJV over the episodes that did not collide (the MJV column reads a collided episode as the profile does)"
             );
         }
         if self.rows.iter().any(|r| r.agent == BEST) {
@@ -247,7 +284,8 @@ impl ResultTable {
     /// CSV, one line per cell: table, robot, agent, metric, reachrl (`missing` where the run is
     /// missing, empty where the metric does not apply), thesis (as the thesis prints it),
     /// trained and configured environment steps (empty for the Pseudo row and missing runs),
-    /// `short` (`yes` where the run trained fewer steps than its config asks for), source.
+    /// `short` (`yes` where the run trained fewer steps than its config asks for), source, and
+    /// under a profile the default profile's value.
     pub fn csv(&self) -> String {
         let mut w = csv::Writer::from_writer(Vec::new());
         for r in &self.rows {
@@ -255,7 +293,7 @@ impl ResultTable {
                 Some(st) => (Some(st.trained), Some(st.config), if st.short() { "yes" } else { "no" }),
                 None => (None, None, ""),
             };
-            for c in Column::of(self.pose, self.collisions) {
+            for c in self.columns() {
                 let reachrl = match &r.metrics {
                     Some(m) => c.ours(m).map(|v| v.to_string()).unwrap_or_default(),
                     None => "missing".to_owned(),
@@ -272,6 +310,7 @@ impl ResultTable {
                     config_steps,
                     short,
                     source: &r.source,
+                    default: r.default.as_ref().and_then(|m| c.ours(m)).map(|v| v.to_string()),
                 };
                 w.serialize(cell).expect("writing to memory does not fail");
             }
@@ -293,6 +332,8 @@ struct CsvCell<'a> {
     config_steps: Option<u64>,
     short: &'static str,
     source: &'a str,
+    /// Under a profile: the default profile's value.
+    default: Option<String>,
 }
 
 #[cfg(test)]
@@ -309,6 +350,7 @@ mod tests {
             source: "test".into(),
             thesis: thesis_row("panda", false, 5, false),
             steps,
+            default: None,
         };
         ResultTable {
             id: "7.1".into(),
@@ -319,7 +361,27 @@ mod tests {
                 row("3", Some(TrainedSteps { trained: 200_000, config: 18_000_000 })),
                 row("4", Some(TrainedSteps { trained: 18_000_000, config: 18_000_000 })),
             ],
+            profile: Profile::Default,
         }
+    }
+
+    /// Under a profile each cell is default / profile / thesis, `–` where the default has none.
+    #[test]
+    fn profile_cells_hold_the_default_the_profile_and_the_thesis() {
+        let mut t = table();
+        t.profile = Profile::ThesisCode;
+        let other = Metrics::from_finals(&[0.02, 0.03], &[0.0, 0.0], &[0.0, 0.0], &[false, false], false, false);
+        t.rows[0].default = Some(other);
+        let md = t.markdown();
+        assert!(md.contains("default / thesis-code / thesis"), "{md}");
+        let pseudo = md.lines().find(|l| l.contains("Pseudo")).unwrap();
+        assert!(pseudo.contains("2.50 / 1.70 / 3.20"), "MAE: {pseudo}");
+        let three = md.lines().find(|l| l.split('|').nth(2).map(str::trim) == Some("3 †")).unwrap();
+        assert!(three.contains("– / 1.70 / "), "no default run: {three}");
+        let csv = t.csv();
+        let line = csv.lines().find(|l| l.starts_with("7.1,panda,Pseudo,MAE (cm),")).unwrap();
+        let default: f64 = line.rsplit(',').next().unwrap().parse().unwrap();
+        assert!((default - 2.5).abs() < 1e-6, "{line}");
     }
 
     #[test]
@@ -328,9 +390,9 @@ mod tests {
         let pseudo_mae = csv.lines().find(|l| l.starts_with("7.1,panda,Pseudo,MAE (cm),")).unwrap();
         assert_eq!(pseudo_mae.split(',').nth(5), Some("3.2"), "{pseudo_mae}");
         let short = csv.lines().find(|l| l.starts_with("7.1,panda,3,SR@1cm,")).unwrap();
-        assert!(short.ends_with(",200000,18000000,yes,test"), "{short}");
+        assert!(short.ends_with(",200000,18000000,yes,test,"), "no default value: {short}");
         let full = csv.lines().find(|l| l.starts_with("7.1,panda,4,SR@1cm,")).unwrap();
-        assert!(full.ends_with(",18000000,18000000,no,test"), "{full}");
+        assert!(full.ends_with(",18000000,18000000,no,test,"), "{full}");
     }
 
     #[test]

@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use super::spec::{robot_label, Sweep};
+use crate::config::profile::Profile;
 use crate::config::TrainConfig;
 use crate::env::params::{Base, JointLimitParams};
 use crate::env::{EnvParams, Task};
@@ -36,6 +37,12 @@ pub struct ReportOptions {
     /// Shipped best learned agents, `<robot>-<task>[-coll]/` each (`results/best`), shown as an
     /// extra row where one exists.
     pub best_dir: Option<PathBuf>,
+    /// The profile the sweep's runs are read under (the tables' captions and Agent 5's settings
+    /// come from the runs' configs).
+    pub profile: Profile,
+    /// Under a profile: the default profile's sweep and run directories, whose values each cell
+    /// shows first.
+    pub defaults: Option<(Sweep, PathBuf)>,
 }
 
 /// The files written.
@@ -123,7 +130,10 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
             continue;
         }
         let mut rows = Vec::new();
-        for (label, cfg) in &robots {
+        for (label, first) in &robots {
+            // The settings of the robot's runs of this task where it has some (a profile's
+            // task-specific settings), else of its first run.
+            let cfg = names.iter().find(|(k, _)| k.0 == *label && k.1 == pose).map_or(*first, |(_, c)| *c);
             let thesis = |agent: u8, sw: bool| thesis_row_for(label, pose, collisions, agent, sw);
             // Agent 5, evaluated now on the same test episodes.
             let robot = load_robot(&cfg.robot)?;
@@ -135,6 +145,8 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                 episodes: cfg.eval.episodes,
                 env: cfg.env_params(),
                 record: None,
+                point_set: cfg.workspace.point_set().map(PathBuf::from),
+                stopped_at_contact: cfg.eval.stopped_at_contact,
                 ..o.pinv.clone()
             };
             eprintln!("table {id}, {label}: Agent 5 on {} test episodes", setup.episodes);
@@ -146,6 +158,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                 source: format!("evaluated now ({})", pinv.device),
                 thesis: thesis(5, false),
                 steps: None,
+                default: None,
             });
             for (agent_label, agent, sw) in agent_rows(collisions).into_iter().skip(1) {
                 let Some(run) = names.get(&(label.clone(), pose, agent, collisions)) else {
@@ -156,6 +169,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                         source: "not in the sweep".into(),
                         thesis: thesis(agent, sw),
                         steps: None,
+                        default: None,
                     });
                     continue;
                 };
@@ -174,6 +188,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                     source,
                     thesis: thesis(agent, sw),
                     steps: e.ok().map(|e| TrainedSteps { trained: e.env_steps, config: run.total_steps() }),
+                    default: None,
                 });
             }
             // Beyond the thesis: Agent 6 on the same test episodes.
@@ -192,6 +207,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                 source: format!("evaluated now ({})", a6.device),
                 thesis: None,
                 steps: None,
+                default: None,
             });
             if let Some(best) = &o.best_dir {
                 let dir = best.join(best_name(label, pose, collisions));
@@ -215,13 +231,24 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                         source: format!("{} ({:.1} M steps, {})", e.run, e.env_steps as f64 / 1e6, dir.display()),
                         thesis: None,
                         steps: None,
+                        default: None,
                     });
                 }
             }
         }
-        tables.push(ResultTable { id: id.into(), pose, collisions, rows });
+        tables.push(ResultTable { id: id.into(), pose, collisions, rows, profile: o.profile });
     }
     Ok(tables)
+}
+
+/// Sets each row's default-profile metrics from the same table, robot and agent of `defaults`.
+fn merge_defaults(tables: &mut [ResultTable], defaults: &[ResultTable]) {
+    for t in tables {
+        let Some(d) = defaults.iter().find(|d| d.id == t.id) else { continue };
+        for r in &mut t.rows {
+            r.default = d.rows.iter().find(|x| x.robot == r.robot && x.agent == r.agent).and_then(|x| x.metrics);
+        }
+    }
 }
 
 /// Learning curves: per table, one panel per robot, one curve (episode return) per agent.
@@ -290,10 +317,28 @@ pub fn write_report(sweep: &Sweep, o: &ReportOptions) -> Result<(Vec<ResultTable
     // temporaries a killed one left go first.
     let _lock = crate::io::lock::DirLock::acquire(&o.out, REPORT_LOCK, "report")?;
     crate::io::atomic::remove_stale_temps(&o.out);
-    let tables = build_tables(sweep, o)?;
+    let mut tables = build_tables(sweep, o)?;
+    if let Some((default_sweep, default_runs)) = &o.defaults {
+        eprintln!("the default profile's values: {}", default_runs.display());
+        let d = ReportOptions {
+            runs_dir: default_runs.clone(),
+            profile: Profile::Default,
+            defaults: None,
+            best_dir: None,
+            ..o.clone()
+        };
+        merge_defaults(&mut tables, &build_tables(default_sweep, &d)?);
+    }
     let mut files = ReportFiles { markdown: o.out.join("tables.md"), others: Vec::new() };
-    let mut md =
-        format!("# Results of sweep '{}' ({})\n\nEach cell: reachrl / thesis.\n\n", sweep.name, o.runs_dir.display());
+    let cells = match o.profile {
+        Profile::Default => "reachrl / thesis".to_owned(),
+        p => format!(
+            "default / {} / thesis (the default's runs: {})",
+            p.name(),
+            o.defaults.as_ref().map_or("none".into(), |d| d.1.display().to_string())
+        ),
+    };
+    let mut md = format!("# Results of sweep '{}' ({})\n\nEach cell: {cells}.\n\n", sweep.name, o.runs_dir.display());
     for t in &tables {
         md += &t.markdown();
         md += "\n";

@@ -7,6 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::trained::TrainedPolicy;
+use crate::env::{Control, EnvParams, Task};
 use crate::robot::Chain;
 
 /// The training-relevant settings of a run.
@@ -47,8 +48,10 @@ impl TrainedWith {
         }
         if let (Some(a), Some(b)) = (self.env.as_object(), now.env.as_object()) {
             let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
+            // A setting newer than one side's record reads there as its default.
+            let defaults = serde_json::to_value(EnvParams::new(Task::Reach, Control::Pure)).unwrap_or_default();
             for k in keys {
-                let (x, y) = (a.get(k), b.get(k));
+                let (x, y) = (a.get(k).or(defaults.get(k)), b.get(k).or(defaults.get(k)));
                 if x != y {
                     let show = |v: Option<&serde_json::Value>| v.map_or("none".to_owned(), |v| v.to_string());
                     d.push(format!("env.{k}: {} → {}", show(x), show(y)));
@@ -69,4 +72,36 @@ fn chain_hash(c: &Chain) -> String {
     }
     let h = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3));
     format!("{h:016x}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::{Actuator, ServoModel};
+
+    fn record(env: &EnvParams, drop: &[&str]) -> TrainedWith {
+        let mut env = serde_json::to_value(env).unwrap();
+        for k in drop {
+            env.as_object_mut().unwrap().remove(*k);
+        }
+        TrainedWith { robot: "arm".into(), chain: "0".into(), agent: 3, env }
+    }
+
+    /// A record written before a setting existed matches a run that leaves it at its default,
+    /// and differs from one that sets it.
+    #[test]
+    fn a_setting_missing_from_an_older_record_reads_as_its_default() {
+        let plain = EnvParams::new(Task::Reach, Control::Hybrid);
+        let old = record(&plain, &["actuator", "observe_positions", "orientation_error"]);
+        assert_eq!(old.differences(&record(&plain, &[])), Vec::<String>::new());
+        let servo = Actuator::Servo(ServoModel {
+            displacement: 0.7,
+            displacement_carry: 0.3,
+            readback: 0.4,
+            readback_carry: 0.1,
+        });
+        let d = old.differences(&record(&EnvParams { actuator: servo, ..plain }, &[]));
+        assert_eq!(d.len(), 1, "{d:?}");
+        assert!(d[0].starts_with("env.actuator: {\"kind\":\"kinematic\"} → "), "{d:?}");
+    }
 }

@@ -8,7 +8,9 @@
      thesis-code variant: joints 2 and 3 re-zeroed as the thesis author's URDF has them (an extra
      rotation of 3.1415 rad, written so, in each origin; limits [-2.618, 2.613]) and its end
      effector's orientation, so that its fixed point sets (data/thesis-code/jaco6) mean the same
-     configurations. The author's cylinder collision geometry is not modelled yet. -->
+     configurations. Collision geometry: the author's cylinders (radius 0.025 m on the arm, 0.01 m
+     on the fingers; jaco6DOF.urdf of the thesis author's repository, MIT), which replace the
+     enclosing primitives above. -->
 <robot name="j2n6s300">
   <link name="world"/>
   <link name="root"/>
@@ -19,8 +21,8 @@
   </joint>
   <link name="j2n6s300_link_base">
     <collision>
-      <origin xyz="0 0.005 0.0784" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0465" length="0.157"/></geometry>
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.025" length="0.075"/></geometry>
     </collision>
   </link>
   <joint name="j2n6s300_joint_base" type="fixed">
@@ -30,8 +32,8 @@
   </joint>
   <link name="j2n6s300_link_1">
     <collision>
-      <origin xyz="0 -0.0061 -0.0799" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0475" length="0.16"/></geometry>
+      <origin xyz="0 0 -0.06" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.025" length="0.06"/></geometry>
     </collision>
   </link>
   <joint name="j2n6s300_joint_1" type="continuous">
@@ -43,8 +45,8 @@
   </joint>
   <link name="j2n6s300_link_2">
     <collision>
-      <origin xyz="0 -0.205 -0.0215" rpy="0 0 0"/>
-      <geometry><box size="0.083 0.493 0.044"/></geometry>
+      <origin xyz="0 -0.21 0" rpy="1.57079632679 0 0"/>
+      <geometry><cylinder radius="0.025" length="0.3"/></geometry>
     </collision>
   </link>
   <joint name="j2n6s300_joint_2" type="revolute">
@@ -56,8 +58,8 @@
   </joint>
   <link name="j2n6s300_link_3">
     <collision>
-      <origin xyz="0 0.083 -0.0153" rpy="1.5707963267948966 0 0"/>
-      <geometry><cylinder radius="0.044" length="0.249"/></geometry>
+      <origin xyz="0 0.12 0" rpy="1.57079632679 0 0"/>
+      <geometry><cylinder radius="0.025" length="0.17"/></geometry>
     </collision>
   </link>
   <joint name="j2n6s300_joint_3" type="revolute">
@@ -69,8 +71,8 @@
   </joint>
   <link name="j2n6s300_link_4">
     <collision>
-      <origin xyz="0 -0.0138 -0.0348" rpy="-0.5214 0 0"/>
-      <geometry><cylinder radius="0.0335" length="0.106"/></geometry>
+      <origin xyz="0 -0.01 -0.02" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.025" length="0.01"/></geometry>
     </collision>
   </link>
   <joint name="j2n6s300_joint_4" type="continuous">
@@ -82,8 +84,8 @@
   </joint>
   <link name="j2n6s300_link_5">
     <collision>
-      <origin xyz="0 -0.0138 -0.0348" rpy="-0.5214 0 0"/>
-      <geometry><cylinder radius="0.0335" length="0.106"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.025" length="0.01"/></geometry>
     </collision>
   </link>
   <joint name="j2n6s300_joint_5" type="continuous">
@@ -95,8 +97,8 @@
   </joint>
   <link name="j2n6s300_link_6">
     <collision>
-      <origin xyz="0 -0.0022 -0.0605" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.057" length="0.122"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.025" length="0.01"/></geometry>
     </collision>
   </link>
   <joint name="j2n6s300_joint_6" type="continuous">
@@ -114,8 +116,8 @@
   </joint>
   <link name="j2n6s300_link_finger_1">
     <collision>
-      <origin xyz="0.0216 -0.008 0" rpy="0 0 0"/>
-      <geometry><box size="0.059 0.027 0.023"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.01" length="0.01"/></geometry>
     </collision>
   </link>
   <joint name="j2n6s300_joint_finger_1" type="revolute">
@@ -127,8 +129,8 @@
   </joint>
   <link name="j2n6s300_link_finger_tip_1">
     <collision>
-      <origin xyz="0.0171 -0.0045 0" rpy="0 0 0"/>
-      <geometry><box size="0.054 0.021 0.023"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.01" length="0.01"/></geometry>
     </collision>
   </link>
   <joint name="j2n6s300_joint_finger_tip_1" type="revolute">
@@ -140,8 +142,8 @@
   </joint>
   <link name="j2n6s300_link_finger_2">
     <collision>
-      <origin xyz="0.0216 -0.008 0" rpy="0 0 0"/>
-      <geometry><box size="0.059 0.027 0.023"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.01" length="0.01"/></geometry>
     </collision>
   </link>
   <joint name="j2n6s300_joint_finger_2" type="revolute">
@@ -153,8 +155,8 @@
   </joint>
   <link name="j2n6s300_link_finger_tip_2">
     <collision>
-      <origin xyz="0.0171 -0.0045 0" rpy="0 0 0"/>
-      <geometry><box size="0.054 0.021 0.023"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.01" length="0.01"/></geometry>
     </collision>
   </link>
   <joint name="j2n6s300_joint_finger_tip_2" type="revolute">
@@ -166,8 +168,8 @@
   </joint>
   <link name="j2n6s300_link_finger_3">
     <collision>
-      <origin xyz="0.0216 -0.008 0" rpy="0 0 0"/>
-      <geometry><box size="0.059 0.027 0.023"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.01" length="0.01"/></geometry>
     </collision>
   </link>
   <joint name="j2n6s300_joint_finger_3" type="revolute">
@@ -179,8 +181,8 @@
   </joint>
   <link name="j2n6s300_link_finger_tip_3">
     <collision>
-      <origin xyz="0.0171 -0.0045 0" rpy="0 0 0"/>
-      <geometry><box size="0.054 0.021 0.023"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.01" length="0.01"/></geometry>
     </collision>
   </link>
   <joint name="j2n6s300_joint_finger_tip_3" type="revolute">

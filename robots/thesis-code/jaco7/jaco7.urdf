@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- Kinova Jaco2 j2s7s300 (7-DoF, spherical wrist) with 3-finger hand, for reachrl.
+<!-- Kinova Jaco2 j2s7s300 (7-DoF, spherical wrist) with a Robotiq-85 gripper, for reachrl.
      Kinematics (link/joint names, origins, axes, limits) after kinova_description
      (github.com/Kinovarobotics/kinova-ros, urdf/j2s7s300_standalone.xacro).
      Derived from work licensed under BSD-3-Clause, Copyright (c) 2017, Kinova Robotics inc.
@@ -7,7 +7,7 @@
      No meshes, visuals or inertials. 
      thesis-code variant: the thesis author's joint 2 and 6 limits ([0.5236, 5.7596], as joint 4),
      its link 6 → link 7 transform and its end effector (the Robotiq-85 gripper's ee_link). The
-     gripper's collision geometry is not modelled yet: the Kinova fingers stay. -->
+     Kinova 3-finger hand is replaced by the author's Robotiq-85 gripper (below). -->
 <robot name="j2s7s300">
   <link name="world"/>
   <link name="root"/>
@@ -138,82 +138,122 @@
     <child link="j2s7s300_end_effector"/>
     <origin xyz="0 0 -0.16" rpy="3.141592653589793 0 1.5707963267948966"/>
   </joint>
-  <link name="j2s7s300_link_finger_1">
+  <!-- The thesis author's Robotiq-85 gripper (jaco7DOF.urdf of the author's repository, MIT):
+       its links and joints as the author has them (the revolute joints held at 0 by the robot.toml,
+       as the author's blocked gripper holds them). Each link's box encloses the author's collision
+       mesh of it; the robot's collision model (collision.toml) is fitted to those meshes
+       themselves, so these boxes serve only a fit without them. -->
+  <joint name="robotiq_85_base_joint" type="fixed">
+    <parent link="j2s7s300_ee_base" />
+    <child link="robotiq_85_base_link" />
+    <origin rpy="0 0 0" xyz="0 0 0" />
+  </joint>
+  <link name="robotiq_85_base_link">
     <collision>
-      <origin xyz="0.0216 -0.008 0" rpy="0 0 0"/>
-      <geometry><box size="0.059 0.027 0.023"/></geometry>
+      <origin xyz="0.0430 0.0000 0.0000" rpy="0 0 0"/>
+      <geometry><box size="0.0940 0.0849 0.0750"/></geometry>
     </collision>
   </link>
-  <joint name="j2s7s300_joint_finger_1" type="revolute">
-    <parent link="j2s7s300_link_7"/>
-    <child link="j2s7s300_link_finger_1"/>
-    <origin xyz="0.00279 0.03126 -0.11467" rpy="-1.7047873384941834 0.6476144647144773 1.67317415161155"/>
-    <axis xyz="0 0 1"/>
-    <limit lower="0" upper="1.51" effort="2" velocity="1"/>
+  <joint name="robotiq_85_left_knuckle_joint" type="revolute">
+    <parent link="robotiq_85_base_link" />
+    <child link="robotiq_85_left_knuckle_link" />
+    <axis xyz="0 0 1" />
+    <origin rpy="3.14159 0.0 0.0" xyz="0.05490451627 0.03060114443 0.0" />
+    <limit effort="50" lower="-0.7" upper="0.9" velocity="100.0" />
   </joint>
-  <link name="j2s7s300_link_finger_tip_1">
+  <joint name="robotiq_85_right_knuckle_joint" type="revolute">
+    <parent link="robotiq_85_base_link" />
+    <child link="robotiq_85_right_knuckle_link" />
+    <axis xyz="0 0 1" />
+    <origin rpy="0.0 0.0 0.0" xyz="0.05490451627 -0.03060114443 0.0" />
+    <limit effort="50" lower="-0.7" upper="0.9" velocity="100.0" />
+  </joint>
+  <link name="robotiq_85_left_knuckle_link">
     <collision>
-      <origin xyz="0.0171 -0.0045 0" rpy="0 0 0"/>
-      <geometry><box size="0.054 0.021 0.023"/></geometry>
+      <origin xyz="0.0014 -0.0156 0.0000" rpy="0 0 0"/>
+      <geometry><box size="0.0229 0.0462 0.0240"/></geometry>
     </collision>
   </link>
-  <joint name="j2s7s300_joint_finger_tip_1" type="revolute">
-    <parent link="j2s7s300_link_finger_1"/>
-    <child link="j2s7s300_link_finger_tip_1"/>
-    <origin xyz="0.044 -0.003 0" rpy="0 0 0"/>
-    <axis xyz="0 0 1"/>
-    <limit lower="0" upper="2" effort="2" velocity="1"/>
-  </joint>
-  <link name="j2s7s300_link_finger_2">
+  <link name="robotiq_85_right_knuckle_link">
     <collision>
-      <origin xyz="0.0216 -0.008 0" rpy="0 0 0"/>
-      <geometry><box size="0.059 0.027 0.023"/></geometry>
+      <origin xyz="0.0014 -0.0156 0.0000" rpy="0 0 0"/>
+      <geometry><box size="0.0229 0.0462 0.0240"/></geometry>
     </collision>
   </link>
-  <joint name="j2s7s300_joint_finger_2" type="revolute">
-    <parent link="j2s7s300_link_7"/>
-    <child link="j2s7s300_link_finger_2"/>
-    <origin xyz="0.02226 -0.02707 -0.11482" rpy="-1.570796327 0.649262481663582 -1.38614049188413"/>
-    <axis xyz="0 0 1"/>
-    <limit lower="0" upper="1.51" effort="2" velocity="1"/>
+  <joint name="robotiq_85_left_finger_joint" type="fixed">
+    <parent link="robotiq_85_left_knuckle_link" />
+    <child link="robotiq_85_left_finger_link" />
+    <origin rpy="0 0 0" xyz="-0.00408552455 -0.03148604435 0.0" />
+    <limit effort="50" lower="-3.14" upper="3.14" velocity="100.0" />
   </joint>
-  <link name="j2s7s300_link_finger_tip_2">
+  <joint name="robotiq_85_right_finger_joint" type="fixed">
+    <parent link="robotiq_85_right_knuckle_link" />
+    <child link="robotiq_85_right_finger_link" />
+    <origin rpy="0 0 0" xyz="-0.00408552455 -0.03148604435 0.0" />
+    <limit effort="50" lower="-3.14" upper="3.14" velocity="100.0" />
+  </joint>
+  <link name="robotiq_85_left_finger_link">
     <collision>
-      <origin xyz="0.0171 -0.0045 0" rpy="0 0 0"/>
-      <geometry><box size="0.054 0.021 0.023"/></geometry>
+      <origin xyz="0.0236 -0.0031 0.0000" rpy="0 0 0"/>
+      <geometry><box size="0.0591 0.0181 0.0270"/></geometry>
     </collision>
   </link>
-  <joint name="j2s7s300_joint_finger_tip_2" type="revolute">
-    <parent link="j2s7s300_link_finger_2"/>
-    <child link="j2s7s300_link_finger_tip_2"/>
-    <origin xyz="0.044 -0.003 0" rpy="0 0 0"/>
-    <axis xyz="0 0 1"/>
-    <limit lower="0" upper="2" effort="2" velocity="1"/>
-  </joint>
-  <link name="j2s7s300_link_finger_3">
+  <link name="robotiq_85_right_finger_link">
     <collision>
-      <origin xyz="0.0216 -0.008 0" rpy="0 0 0"/>
-      <geometry><box size="0.059 0.027 0.023"/></geometry>
+      <origin xyz="0.0236 -0.0031 0.0000" rpy="0 0 0"/>
+      <geometry><box size="0.0591 0.0181 0.0270"/></geometry>
     </collision>
   </link>
-  <joint name="j2s7s300_joint_finger_3" type="revolute">
-    <parent link="j2s7s300_link_7"/>
-    <child link="j2s7s300_link_finger_3"/>
-    <origin xyz="-0.02226 -0.02707 -0.11482" rpy="-1.570796327 0.649262481663582 -1.75545216211587"/>
-    <axis xyz="0 0 1"/>
-    <limit lower="0" upper="1.51" effort="2" velocity="1"/>
+  <joint name="robotiq_85_left_inner_knuckle_joint" type="revolute">
+    <parent link="robotiq_85_base_link" />
+    <child link="robotiq_85_left_inner_knuckle_link" />
+    <axis xyz="0 0 1" />
+    <origin rpy="3.14159 0.0 0.0" xyz="0.06142 0.0127 0" />
+    <limit effort="50" lower="-3.14" upper="3.14" velocity="100.0" />
   </joint>
-  <link name="j2s7s300_link_finger_tip_3">
+  <joint name="robotiq_85_right_inner_knuckle_joint" type="revolute">
+    <parent link="robotiq_85_base_link" />
+    <child link="robotiq_85_right_inner_knuckle_link" />
+    <axis xyz="0 0 1" />
+    <origin rpy="0 0 0" xyz="0.06142 -0.0127 0" />
+    <limit effort="50" lower="-3.14" upper="3.14" velocity="100.0" />
+  </joint>
+  <link name="robotiq_85_left_inner_knuckle_link">
     <collision>
-      <origin xyz="0.0171 -0.0045 0" rpy="0 0 0"/>
-      <geometry><box size="0.054 0.021 0.023"/></geometry>
+      <origin xyz="0.0215 -0.0188 0.0000" rpy="0 0 0"/>
+      <geometry><box size="0.0550 0.0496 0.0390"/></geometry>
     </collision>
   </link>
-  <joint name="j2s7s300_joint_finger_tip_3" type="revolute">
-    <parent link="j2s7s300_link_finger_3"/>
-    <child link="j2s7s300_link_finger_tip_3"/>
-    <origin xyz="0.044 -0.003 0" rpy="0 0 0"/>
-    <axis xyz="0 0 1"/>
-    <limit lower="0" upper="2" effort="2" velocity="1"/>
+  <link name="robotiq_85_right_inner_knuckle_link">
+    <collision>
+      <origin xyz="0.0215 -0.0188 0.0000" rpy="0 0 0"/>
+      <geometry><box size="0.0550 0.0496 0.0390"/></geometry>
+    </collision>
+  </link>
+  <joint name="robotiq_85_left_finger_tip_joint" type="revolute">
+    <parent link="robotiq_85_left_inner_knuckle_link" />
+    <child link="robotiq_85_left_finger_tip_link" />
+    <axis xyz="0 0 1" />
+    <origin rpy="0.0 0.0 0.0" xyz="0.04303959807 -0.03759940821 0.0" />
+    <limit effort="50" lower="-0.8" upper="0.1" velocity="100.0" />
   </joint>
+  <joint name="robotiq_85_right_finger_tip_joint" type="revolute">
+    <parent link="robotiq_85_right_inner_knuckle_link" />
+    <child link="robotiq_85_right_finger_tip_link" />
+    <axis xyz="0 0 1" />
+    <origin rpy="0.0 0.0 0.0" xyz="0.04303959807 -0.03759940821  0.0" />
+    <limit effort="50" lower="-0.8" upper="0.1" velocity="100.0" />
+  </joint>
+  <link name="robotiq_85_left_finger_tip_link">
+    <collision>
+      <origin xyz="0.0160 -0.0080 0.0000" rpy="0 0 0"/>
+      <geometry><box size="0.0570 0.0317 0.0220"/></geometry>
+    </collision>
+  </link>
+  <link name="robotiq_85_right_finger_tip_link">
+    <collision>
+      <origin xyz="0.0160 -0.0080 0.0000" rpy="0 0 0"/>
+      <geometry><box size="0.0570 0.0317 0.0220"/></geometry>
+    </collision>
+  </link>
 </robot>
