@@ -56,6 +56,8 @@ pub enum Stream {
     Workspace = 64,
     /// The fixed test episodes.
     TestEpisodes = 96,
+    /// The points a region keeps under `[workspace] points_per_region`.
+    FixedPoints = 97,
     /// Minibatch permutations of the PPO update (one stream per epoch from here).
     Minibatch = 128,
     /// Curriculum evaluation episodes (one stream per evaluation from here).

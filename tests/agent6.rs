@@ -21,6 +21,7 @@ fn setup(base: Base) -> PinvSetup {
         survey_escapes: false,
         point_set: None,
         stopped_at_contact: false,
+        points_per_region: 0,
     }
 }
 

@@ -290,6 +290,7 @@ pub fn run(a: Args) -> Result<()> {
         threads: a.threads,
         point_set,
         stopped_at_contact: a.stopped_at_contact.unwrap_or(a.profile.stops_at_contacts()),
+        points_per_region: 0,
     };
     for robot in &robots {
         setup.env = environment(&a, setup.env, &robot.chain.name);
@@ -367,8 +368,9 @@ fn baseline_rows(a: &Args, t: &TrainedPolicy) -> Result<Vec<EvalRow>> {
             threads: a.threads,
             record: None,
             survey_escapes: false,
-            point_set: None,
-            stopped_at_contact: false,
+            point_set: cfg.workspace.point_set().map(PathBuf::from),
+            stopped_at_contact: cfg.eval.stopped_at_contact,
+            points_per_region: cfg.workspace.points_per_region,
         };
         let r = evaluate_pinv(&t.robot, &spec, &a.ws.cache(), &setup)?;
         let (name, pose) = (&t.robot.chain.name, cfg.task == Task::Pose);

@@ -84,6 +84,7 @@ pub fn run(a: Args) -> Result<()> {
             survey_escapes: false,
             point_set: None,
             stopped_at_contact: false,
+            points_per_region: 0,
             validation: false,
         },
         best_dir: a.best_dir,

@@ -38,9 +38,10 @@ struct ShipArgs {
     /// Where the run directories are (default: runs/<sweep name>).
     #[arg(long)]
     runs_dir: Option<PathBuf>,
-    /// Where the shipped runs go, one folder per run.
-    #[arg(long, default_value = "results/sweep")]
-    to: PathBuf,
+    /// Where the shipped runs go, one folder per run (default: results/sweep, or
+    /// results/<profile> under --profile, e.g. results/thesis-code).
+    #[arg(long)]
+    to: Option<PathBuf>,
     /// Ship these finished run directories instead of the sweep's (any training run, e.g. a
     /// seed of a measurement), each into `--to/<directory name>`.
     #[arg(long, num_args = 1..)]
@@ -372,6 +373,10 @@ fn slurm(a: SlurmArgs) -> Result<()> {
 
 /// Ships every selected run that has finished; says which ones have not.
 fn ship(a: ShipArgs) -> Result<()> {
+    let to_dir = a.to.clone().unwrap_or_else(|| match a.select.profile {
+        Some(p) if p != crate::config::profile::Profile::Default => PathBuf::from("results").join(p.name()),
+        _ => PathBuf::from("results/sweep"),
+    });
     for dir in &a.run {
         let name = dir.file_name().ok_or_else(|| Error::InvalidValue {
             what: "--run".into(),
@@ -385,7 +390,7 @@ fn ship(a: ShipArgs) -> Result<()> {
                 valid: "a finished run (one with eval.json)".into(),
             });
         }
-        let to = a.to.join(name);
+        let to = to_dir.join(name);
         crate::sweep::ship::ship_run(dir, &to)?;
         println!("{}: shipped to {}", dir.display(), to.display());
     }
@@ -401,12 +406,12 @@ fn ship(a: ShipArgs) -> Result<()> {
             waiting.push(run.config.name.as_str());
             continue;
         }
-        let to = a.to.join(&run.config.name);
+        let to = to_dir.join(&run.config.name);
         crate::sweep::ship::ship_run(&dir, &to)?;
         println!("{}: shipped to {}", run.config.name, to.display());
         shipped += 1;
     }
-    println!("{shipped} of {} runs shipped to {}", runs.len(), a.to.display());
+    println!("{shipped} of {} runs shipped to {}", runs.len(), to_dir.display());
     if !waiting.is_empty() {
         println!("not finished in {}: {}", runs_dir.display(), waiting.join(", "));
     }

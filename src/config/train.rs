@@ -237,6 +237,10 @@ pub struct WorkspaceSection {
     /// sample, also under a profile that has point sets.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub point_set: Option<String>,
+    /// Sampled workspace only: each curriculum region keeps this many of its points, drawn once
+    /// with `seed`, and the test episodes pair points of the last region's (the shape of the
+    /// thesis author's point sets: 36 for the UR5); 0: every point.
+    pub points_per_region: usize,
 }
 
 impl WorkspaceSection {
@@ -248,7 +252,7 @@ impl WorkspaceSection {
 
 impl Default for WorkspaceSection {
     fn default() -> Self {
-        WorkspaceSection { samples: 200_000, seed: 0, point_set: None }
+        WorkspaceSection { samples: 200_000, seed: 0, point_set: None, points_per_region: 0 }
     }
 }
 

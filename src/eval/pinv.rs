@@ -15,6 +15,7 @@ use crate::env::{Control, EnvParams, Task};
 use crate::error::Result;
 use crate::robot::Robot;
 use crate::workspace::cache::load_or_sample;
+use crate::workspace::fixed_points::keep_fixed_points;
 use crate::workspace::point_set::{read_point_set, LAST_REGION_FILE};
 use crate::workspace::{Rejections, WorkspaceSpec};
 
@@ -47,6 +48,9 @@ pub struct PinvSetup {
     /// Read a collided episode's final speed as 0: the arm stopped at the contact
     /// ([`crate::eval::runner::EpisodeFinals::stop_at_contacts`]).
     pub stopped_at_contact: bool,
+    /// Sampled workspace: each region keeps this many points and the test episodes pair the
+    /// last region's ([`crate::workspace::fixed_points`]); 0: every point.
+    pub points_per_region: usize,
 }
 
 /// The result: the metrics, why episodes failed, the params used, the workspace's rejection
@@ -76,9 +80,17 @@ pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &Pinv
             (ws, (starts, targets))
         }
         None => {
-            let (ws, _, _) = load_or_sample(&robot.chain, spec, collision.as_deref(), cache)?;
-            let episodes =
-                if s.validation { validation_episodes(&ws, s.episodes) } else { test_episodes(&ws, s.episodes) };
+            let (mut ws, _, _) = load_or_sample(&robot.chain, spec, collision.as_deref(), cache)?;
+            let episodes = if s.points_per_region > 0 {
+                let (mut starts, mut targets) = keep_fixed_points(&mut ws, s.points_per_region, spec.seed)?;
+                starts.truncate(s.episodes);
+                targets.truncate(s.episodes);
+                (starts, targets)
+            } else if s.validation {
+                validation_episodes(&ws, s.episodes)
+            } else {
+                test_episodes(&ws, s.episodes)
+            };
             (ws, episodes)
         }
     };

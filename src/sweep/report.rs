@@ -147,6 +147,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                 record: None,
                 point_set: cfg.workspace.point_set().map(PathBuf::from),
                 stopped_at_contact: cfg.eval.stopped_at_contact,
+                points_per_region: cfg.workspace.points_per_region,
                 ..o.pinv.clone()
             };
             eprintln!("table {id}, {label}: Agent 5 on {} test episodes", setup.episodes);

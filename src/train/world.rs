@@ -37,8 +37,12 @@ impl World {
             return Ok(World { workspace: Arc::new(ws), collision, test: Some(test) });
         }
         let spec = WorkspaceSpec::for_robot(&robot.config, cfg.workspace.samples, cfg.workspace.seed);
-        let (ws, _, _) = load_or_sample(&robot.chain, &spec, collision.as_deref(), &cache_dir(cache))?;
-        Ok(World { workspace: Arc::new(ws), collision, test: None })
+        let (mut ws, _, _) = load_or_sample(&robot.chain, &spec, collision.as_deref(), &cache_dir(cache))?;
+        let test = match cfg.workspace.points_per_region {
+            0 => None,
+            n => Some(crate::workspace::fixed_points::keep_fixed_points(&mut ws, n, cfg.workspace.seed)?),
+        };
+        Ok(World { workspace: Arc::new(ws), collision, test })
     }
 
     /// The first `count` test episodes: the point set's, else drawn from the workspace.

@@ -3,6 +3,7 @@
 //! of the robot; split into four nested curriculum regions; cached on disk; drawn as figures.
 
 pub mod cache;
+pub mod fixed_points;
 pub mod plot;
 pub mod point_set;
 pub mod regions;
