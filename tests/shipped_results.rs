@@ -39,28 +39,43 @@ fn the_readme_main_command_evaluates_the_shipped_panda_agent_beside_agents_5_and
     }
 }
 
-/// `reachrl report --runs-dir results/sweep --best-dir results/best` rebuilds, from the shipped
-/// files alone, the tables committed beside them (`results/sweep/tables.md`; after shipping runs,
-/// rebuild it with the same command and copy the report's `tables.md` there).
-#[test]
-fn the_shipped_runs_rebuild_the_committed_tables() {
-    let shipped = format!("{}/results/sweep", env!("CARGO_MANIFEST_DIR"));
-    let best = format!("{}/results/best", env!("CARGO_MANIFEST_DIR"));
+/// `report` with `args` (run from the repository root, writing to a temporary folder) rebuilds
+/// the committed `tables`: every line after the first (which names the runs directory as given).
+fn report_rebuilds(args: &[&str], tables: &str) {
+    let root = env!("CARGO_MANIFEST_DIR");
     let dir = tempfile::tempdir().unwrap();
     let out = Command::new(EXE)
-        .args(["report", "--runs-dir", &shipped, "--best-dir", &best, "--out"])
+        .current_dir(root)
+        .arg("report")
+        .args(args)
+        .arg("--out")
         .arg(dir.path().join("report"))
         .arg("--cache-dir")
         .arg(dir.path().join("cache"))
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    // The first line names the runs directory as given; the rest must match.
     let body = |text: String| text.lines().skip(1).map(str::to_owned).collect::<Vec<_>>();
     let rebuilt = body(std::fs::read_to_string(dir.path().join("report/tables.md")).unwrap());
-    let committed = body(std::fs::read_to_string(format!("{shipped}/tables.md")).unwrap());
+    let committed = body(std::fs::read_to_string(format!("{root}/{tables}")).unwrap());
     for (i, (a, b)) in committed.iter().zip(&rebuilt).enumerate() {
-        assert_eq!(a, b, "tables.md line {}: committed vs rebuilt", i + 2);
+        assert_eq!(a, b, "{tables} line {}: committed vs rebuilt", i + 2);
     }
-    assert_eq!(committed.len(), rebuilt.len(), "line count");
+    assert_eq!(committed.len(), rebuilt.len(), "{tables}: line count");
+}
+
+/// `reachrl report --runs-dir results/sweep --best-dir results/best` rebuilds, from the shipped
+/// files alone, the tables committed beside them (`results/sweep/tables.md`; after shipping runs,
+/// rebuild it with the same command and copy the report's `tables.md` there).
+#[test]
+fn the_shipped_runs_rebuild_the_committed_tables() {
+    report_rebuilds(&["--runs-dir", "results/sweep", "--best-dir", "results/best"], "results/sweep/tables.md");
+}
+
+/// `reachrl report --profile thesis-code --runs-dir results/thesis-code` rebuilds the tables of
+/// the runs trained under the thesis-code profile (`results/thesis-code/tables.md`), each cell
+/// default (`results/sweep`) / thesis-code / thesis.
+#[test]
+fn the_thesis_code_runs_rebuild_their_committed_tables() {
+    report_rebuilds(&["--profile", "thesis-code", "--runs-dir", "results/thesis-code"], "results/thesis-code/tables.md");
 }

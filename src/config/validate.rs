@@ -139,6 +139,14 @@ impl TrainConfig {
         if self.workspace.samples < 1000 {
             return fail("workspace.samples", self.workspace.samples.to_string(), "1000 or more");
         }
+        let fixed = self.workspace.points_per_region;
+        if fixed == 1 || (fixed > 0 && self.workspace.point_set().is_some()) {
+            return fail(
+                "workspace.points_per_region",
+                fixed.to_string(),
+                "0 (every point), or 2 or more with the sampled workspace (not with point_set, whose files fix the points)",
+            );
+        }
         if self.checkpoint.every == 0 || self.checkpoint.keep == 0 {
             return fail("checkpoint.every / checkpoint.keep", "0".into(), "1 or more");
         }
