@@ -453,8 +453,22 @@ impl TrainConfig {
     }
 
     /// The config as TOML, with every default written out (stored in the run directory).
+    /// Under a profile, a shipped arm's variant and its point set are written as the arm's name
+    /// and left out, as the profile fills them in again wherever the checkout lies.
     pub fn to_toml(&self) -> String {
-        toml::to_string_pretty(self).unwrap_or_default()
+        let mut c = self.clone();
+        for arm in crate::robot::shipped::SHIPPED.iter().map(|r| r.name) {
+            if self.profile == super::profile::Profile::Default || self.profile.robot(arm).ok() != Some(self.robot.clone())
+            {
+                continue;
+            }
+            c.robot = arm.to_owned();
+            let filled = self.profile.point_set().ok().flatten().map(|set| set.join(arm).display().to_string());
+            if c.workspace.point_set.is_some() && c.workspace.point_set == filled {
+                c.workspace.point_set = None;
+            }
+        }
+        toml::to_string_pretty(&c).unwrap_or_default()
     }
 }
 
