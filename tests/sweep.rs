@@ -237,7 +237,7 @@ fn slurm_script_takes_site_lines_and_warns_about_node_local_runs() {
     let runs = Path::new("/tmp").join(format!("reachrl-slurm-test-{}", std::process::id()));
     let out = Command::new(EXE)
         .current_dir(dir.path())
-        .args(["sweep", "slurm", "--only", "panda-reach-a3", "--exe", EXE])
+        .args(["sweep", "slurm", "--only", "panda-reach-a3", "--profile", "thesis-code", "--exe", EXE])
         .args(["--sbatch-extra", "--account=proj", "--sbatch-extra", "--qos=normal", "--setup", "module load gcc"])
         .arg("--cache-dir")
         .arg(dir.path().join("cache"))
@@ -255,6 +255,7 @@ fn slurm_script_takes_site_lines_and_warns_about_node_local_runs() {
     assert!(text.contains("#SBATCH --array=0-0\n"), "one run: {text}");
     assert!(text.contains("#SBATCH --account=proj\n#SBATCH --qos=normal\n"), "{text}");
     assert!(text.contains("\nmodule load gcc\nexec "), "{text}");
+    assert!(text.contains(" '--profile' 'thesis-code'"), "the tasks train under the profile: {text}");
     let cache = format!("'--cache-dir' '{}'", dir.path().join("cache").display());
     assert!(
         text.contains(&cache)

@@ -351,6 +351,9 @@ fn slurm(a: SlurmArgs) -> Result<()> {
     if let Some(p) = &a.select.only {
         extra.extend(["--only".to_owned(), p.clone()]);
     }
+    if let Some(p) = a.select.profile {
+        extra.extend(["--profile".to_owned(), p.name().to_owned()]);
+    }
     if let Some(s) = a.steps {
         extra.extend(["--steps".to_owned(), s.to_string()]);
     }
