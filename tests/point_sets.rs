@@ -153,7 +153,10 @@ fn a_thesis_code_config_trains_and_resumes_under_the_profile() {
     assert!(!t.run(Some(1), false).unwrap().finished);
     let stored = std::fs::read_to_string(runs.join("tc/config.toml")).unwrap();
     assert!(stored.contains("profile = \"thesis-code\"") && stored.contains("kind = \"servo\""), "{stored}");
-    assert!(stored.contains("robot = \"panda\"") && !stored.contains("point_set"), "the profile's paths are not stored: {stored}");
+    assert!(
+        stored.contains("robot = \"panda\"") && !stored.contains("point_set"),
+        "the profile's paths are not stored: {stored}"
+    );
     let mut resumed = Trainer::resume(&runs.join("tc"), Some(&dir.path().join("cache"))).unwrap();
     assert_eq!(resumed.policy.params.actuator, t.policy.params.actuator);
     assert!(resumed.run(None, false).unwrap().finished);

@@ -77,5 +77,8 @@ fn the_shipped_runs_rebuild_the_committed_tables() {
 /// default (`results/sweep`) / thesis-code / thesis.
 #[test]
 fn the_thesis_code_runs_rebuild_their_committed_tables() {
-    report_rebuilds(&["--profile", "thesis-code", "--runs-dir", "results/thesis-code"], "results/thesis-code/tables.md");
+    report_rebuilds(
+        &["--profile", "thesis-code", "--runs-dir", "results/thesis-code"],
+        "results/thesis-code/tables.md",
+    );
 }

@@ -458,7 +458,8 @@ impl TrainConfig {
     pub fn to_toml(&self) -> String {
         let mut c = self.clone();
         for arm in crate::robot::shipped::SHIPPED.iter().map(|r| r.name) {
-            if self.profile == super::profile::Profile::Default || self.profile.robot(arm).ok() != Some(self.robot.clone())
+            if self.profile == super::profile::Profile::Default
+                || self.profile.robot(arm).ok() != Some(self.robot.clone())
             {
                 continue;
             }
