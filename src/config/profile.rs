@@ -156,6 +156,8 @@ impl Profile {
         env.insert("damping".into(), toml::Value::Float(AUTHOR_DAMPING.into()));
         env.insert("gain".into(), toml::Value::Float(1.0));
         env.insert("observe_positions".into(), true.into());
+        // Only the pose task tracks an orientation error; reach runs keep the key's default, as
+        // runs recorded before it.
         if table.get("task").and_then(|t| t.as_str()) == Some("pose") {
             env.insert("orientation_error".into(), "rpy".into());
         }
@@ -175,7 +177,13 @@ impl Profile {
                 toml::Value::Integer(author_check_period(arm) as i64),
             )]);
             defaults.insert("curriculum".into(), curriculum.into());
-            if let Some(set) = self.point_set()? {
+            // A config that keeps its own fixed points draws them from the sampled workspace.
+            let own_points = table
+                .get("workspace")
+                .and_then(|w| w.get("points_per_region"))
+                .and_then(|n| n.as_integer())
+                .is_some_and(|n| n > 0);
+            if let Some(set) = self.point_set()?.filter(|_| !own_points) {
                 let workspace =
                     toml::Table::from_iter([("point_set".to_owned(), set.join(arm).display().to_string().into())]);
                 defaults.insert("workspace".into(), workspace.into());
@@ -257,5 +265,8 @@ mod tests {
         let mut plain = t.clone();
         Profile::Default.fill(&mut plain).unwrap();
         assert_eq!(plain, t, "the default profile fills nothing");
+        let mut own: toml::Table = toml::from_str("robot = \"ur5\"\n[workspace]\npoints_per_region = 36\n").unwrap();
+        Profile::ThesisCode.fill(&mut own).unwrap();
+        assert!(own["workspace"].get("point_set").is_none(), "its own fixed points, not the author's: {own}");
     }
 }
