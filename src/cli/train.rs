@@ -59,8 +59,8 @@ pub struct Args {
     /// Train under this profile (overrides the config's `profile`). `thesis-code` fills in
     /// every key the config leaves out with the thesis author's setting: the arm's variant in
     /// robots/thesis-code/, its point sets (data/thesis-code/), actions and commands bounded at
-    /// ±1 rad/s, the base controller's error divided by 3 beyond 0.5 m with damping 0.001, the
-    /// fitted position-servo actuator, end-effector and target positions in the observation,
+    /// ±1 rad/s, the base controller's error divided by 3 beyond 0.5 m with damping 0.001 (pose:
+    /// on the RPY orientation error), the fitted position-servo actuator, end-effector and target positions in the observation,
     /// γ 0.99, curriculum checks every 3 M steps (Panda) or 2 M (other arms), collided episodes
     /// read as stopped. Set a key in the config to switch that setting back alone.
     #[arg(long, value_enum, conflicts_with = "resume")]
