@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::env::params::OrientationError;
-use crate::env::{Actuator, EnvParams, ServoModel};
+use crate::env::{Actuator, Control, EnvParams, ServoModel, Task};
 use crate::error::{Error, Result};
 
 /// A named way to run.
@@ -149,29 +149,40 @@ impl Profile {
         let arm = crate::robot::shipped::find(&robot).map(|r| r.name);
         table.insert("robot".into(), self.robot(&robot)?.into());
         let mut defaults = toml::Table::new();
+        // The runtime settings, written as the config's keys.
+        let author = self.runtime(EnvParams::new(Task::Reach, Control::Hybrid), arm.unwrap_or(""));
+        let as_toml = |what: &str, v: std::result::Result<toml::Value, toml::ser::Error>| {
+            v.map_err(|e| Error::InvalidValue {
+                what: format!("profile {what}"),
+                value: robot.clone(),
+                valid: e.to_string(),
+            })
+        };
         let mut env = toml::Table::new();
-        env.insert("action_bound".into(), toml::Value::Float(AUTHOR_ACTION_BOUND.into()));
-        env.insert("far_error_distance".into(), toml::Value::Float(AUTHOR_FAR_ERROR.0.into()));
-        env.insert("far_error_divisor".into(), toml::Value::Float(AUTHOR_FAR_ERROR.1.into()));
-        env.insert("damping".into(), toml::Value::Float(AUTHOR_DAMPING.into()));
-        env.insert("gain".into(), toml::Value::Float(1.0));
+        for (key, v) in [
+            ("action_bound", author.action_bound),
+            ("far_error_distance", author.far_error_distance),
+            ("far_error_divisor", author.far_error_divisor),
+            ("damping", author.damping),
+            ("gain", author.gain),
+        ] {
+            env.insert(key.into(), toml::Value::Float(v.into()));
+        }
         env.insert("observe_positions".into(), true.into());
         // Only the pose task tracks an orientation error; reach runs keep the key's default, as
         // runs recorded before it.
         if table.get("task").and_then(|t| t.as_str()) == Some("pose") {
-            env.insert("orientation_error".into(), "rpy".into());
+            env.insert(
+                "orientation_error".into(),
+                as_toml("orientation error", toml::Value::try_from(author.orientation_error))?,
+            );
         }
         let mut ppo = toml::Table::new();
         ppo.insert("gamma".into(), toml::Value::Float(AUTHOR_GAMMA.into()));
         let mut eval = toml::Table::new();
         eval.insert("stopped_at_contact".into(), true.into());
         if let Some(arm) = arm {
-            let actuator = toml::Value::try_from(self.actuator(arm)).map_err(|e| Error::InvalidValue {
-                what: "profile actuator".into(),
-                value: arm.into(),
-                valid: e.to_string(),
-            })?;
-            env.insert("actuator".into(), actuator);
+            env.insert("actuator".into(), as_toml("actuator", toml::Value::try_from(author.actuator))?);
             let curriculum = toml::Table::from_iter([(
                 "eval_every".to_owned(),
                 toml::Value::Integer(author_check_period(arm) as i64),
