@@ -1,7 +1,8 @@
 // The sphere self-collision test shared by env_step.wgsl and collision.wgsl, the twin of
 // src/collision/spheres.rs: link frames at the joint values `sq`, then the smallest signed
 // sphere-pair distance over the tested link pairs, skipping a pair (or a sphere) whose bounding
-// sphere shows it cannot go below the best so far. The collision table follows the chain table
+// sphere shows it cannot go below the best so far, and per tested pair its closest sphere pair
+// (src/collision/distance.rs). The collision table follows the chain table
 // in `chain`: per link LINK_FLOATS floats (the joint it follows, −1 for the base, then its
 // offset), per sphere SPHERE_FLOATS (centre, radius), per group GROUP_FLOATS (link, first sphere,
 // count, 0, bounding centre, radius), per tested pair PAIR_FLOATS group indices
@@ -54,35 +55,69 @@ fn dist2(a: vec3<f32>, b: vec3<f32>) -> f32 {
     return dot(d, d);
 }
 
-// The smallest signed distance below `below` (or `below`); with `first_only`, -3e38 as soon as
-// one pair is below `below`.
-fn sphere_scan(st: SphereTable, below: f32, first_only: bool) -> f32 {
+// The closest sphere pair the last pair_scan found below its `below`: centres (world frame,
+// closest_a on the pair's first link) and radii (as src/collision/spheres.rs `ClosestSpheres`).
+var<private> closest_a: vec3<f32>;
+var<private> closest_b: vec3<f32>;
+var<private> closest_r: vec2<f32>;
+
+// Tested pair `pair`'s smallest signed distance below `below` (or `below`), its sphere pair in
+// closest_*; with `first_only`, -3e38 as soon as one sphere pair is below `below`.
+fn pair_scan(st: SphereTable, pair: u32, below: f32, first_only: bool) -> f32 {
     var best = below;
-    for (var p = 0u; p < st.n_pairs; p++) {
-        let ga = st.groups + u32(chain[st.pairs + PAIR_FLOATS * p]) * GROUP_FLOATS;
-        let gb = st.groups + u32(chain[st.pairs + PAIR_FLOATS * p + 1u]) * GROUP_FLOATS;
-        let la = u32(chain[ga]);
-        let lb = u32(chain[gb]);
-        let ba = to_world(la, vec3<f32>(chain[ga + 4u], chain[ga + 5u], chain[ga + 6u]));
-        let bb = to_world(lb, vec3<f32>(chain[gb + 4u], chain[gb + 5u], chain[gb + 6u]));
-        let rb = chain[gb + 7u];
-        if (!closer_than(dist2(ba, bb), chain[ga + 7u] + rb, best)) { continue; }
-        let fa = u32(chain[ga + 1u]);
-        let fb = u32(chain[gb + 1u]);
-        for (var i = fa; i < fa + u32(chain[ga + 2u]); i++) {
-            let ca = to_world(la, sphere_centre(st, i));
-            let ra = chain[st.spheres + i * SPHERE_FLOATS + 3u];
-            if (!closer_than(dist2(ca, bb), ra + rb, best)) { continue; }
-            for (var j = fb; j < fb + u32(chain[gb + 2u]); j++) {
-                let d2 = dist2(ca, to_world(lb, sphere_centre(st, j)));
-                let r = ra + chain[st.spheres + j * SPHERE_FLOATS + 3u];
-                if (closer_than(d2, r, best)) {
-                    // The overlap is decided; its size may round to 0 in sqrt(d2) - r.
-                    if (first_only) { return -3.0e38; }
-                    best = sqrt(d2) - r;
-                }
+    let ga = st.groups + u32(chain[st.pairs + PAIR_FLOATS * pair]) * GROUP_FLOATS;
+    let gb = st.groups + u32(chain[st.pairs + PAIR_FLOATS * pair + 1u]) * GROUP_FLOATS;
+    let la = u32(chain[ga]);
+    let lb = u32(chain[gb]);
+    let ba = to_world(la, vec3<f32>(chain[ga + 4u], chain[ga + 5u], chain[ga + 6u]));
+    let bb = to_world(lb, vec3<f32>(chain[gb + 4u], chain[gb + 5u], chain[gb + 6u]));
+    let rb = chain[gb + 7u];
+    if (!closer_than(dist2(ba, bb), chain[ga + 7u] + rb, best)) { return best; }
+    let fa = u32(chain[ga + 1u]);
+    let fb = u32(chain[gb + 1u]);
+    for (var i = fa; i < fa + u32(chain[ga + 2u]); i++) {
+        let ca = to_world(la, sphere_centre(st, i));
+        let ra = chain[st.spheres + i * SPHERE_FLOATS + 3u];
+        if (!closer_than(dist2(ca, bb), ra + rb, best)) { continue; }
+        for (var j = fb; j < fb + u32(chain[gb + 2u]); j++) {
+            let cb = to_world(lb, sphere_centre(st, j));
+            let d2 = dist2(ca, cb);
+            let rj = chain[st.spheres + j * SPHERE_FLOATS + 3u];
+            if (closer_than(d2, ra + rj, best)) {
+                // The overlap is decided; its size may round to 0 in sqrt(d2) - r.
+                if (first_only) { return -3.0e38; }
+                best = sqrt(d2) - (ra + rj);
+                closest_a = ca;
+                closest_b = cb;
+                closest_r = vec2<f32>(ra, rj);
             }
         }
     }
     return best;
+}
+
+// The smallest signed distance over the tested pairs below `below` (or `below`); with
+// `first_only`, -3e38 as soon as one pair is below `below`.
+fn sphere_scan(st: SphereTable, below: f32, first_only: bool) -> f32 {
+    var best = below;
+    for (var k = 0u; k < st.n_pairs; k++) {
+        best = pair_scan(st, k, best, first_only);
+        if (first_only && best < below) { return best; }
+    }
+    return best;
+}
+
+// The unit vector from the closest pair's first centre toward its second (zero where they
+// coincide), and the two surfaces' closest points (ClosestSpheres normal and witnesses).
+fn closest_normal() -> vec3<f32> {
+    let d = closest_b - closest_a;
+    let len = length(d);
+    if (len > 0.0) { return d / len; }
+    return vec3<f32>(0.0);
+}
+
+fn closest_witness(k: u32) -> vec3<f32> {
+    let n = closest_normal();
+    if (k == 0u) { return closest_a + n * closest_r.x; }
+    return closest_b - n * closest_r.y;
 }

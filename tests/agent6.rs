@@ -1,7 +1,6 @@
 //! Agent 6 — DLS with joint-limit handling — against Agent 5 on validation episodes (its GPU
 //! twin is checked in `tests/gpu_parity.rs`).
 
-use reachrl::backend::BackendKind;
 use reachrl::env::params::{Base, JointLimitParams};
 use reachrl::env::{Control, EnvParams, Task};
 use reachrl::eval::pinv::{evaluate_pinv, PinvSetup};
@@ -9,20 +8,7 @@ use reachrl::robot::load_robot;
 use reachrl::workspace::WorkspaceSpec;
 
 fn setup(base: Base) -> PinvSetup {
-    PinvSetup {
-        task: Task::Reach,
-        collisions: false,
-        env: EnvParams { base, ..EnvParams::new(Task::Reach, Control::Pinv) },
-        episodes: 300,
-        validation: true,
-        backend: BackendKind::Cpu,
-        threads: 2,
-        record: None,
-        survey_escapes: false,
-        point_set: None,
-        stopped_at_contact: false,
-        points_per_region: 0,
-    }
+    PinvSetup::validation(EnvParams { base, ..EnvParams::new(Task::Reach, Control::Pinv) }, false, 300)
 }
 
 /// Agent 5's failures end with a joint at a limit (docs/results.md); holding joints back from

@@ -236,3 +236,38 @@ fn gpu_collision_test_matches_cpu() {
         assert!(worst < 1e-4, "{name}: distances differ by {worst}");
     }
 }
+
+#[test]
+fn gpu_pair_distances_match_cpu() {
+    use reachrl::backend::gpu::collision::pair_distances;
+    use reachrl::collision::distance::{batch_pair_distances, PAIR_DISTANCE_FLOATS};
+    use reachrl::collision::CollisionModel;
+    let Some(ctx) = context() else { return };
+    for name in ["panda", "jaco6", "ur5"] {
+        let robot = load_robot(name).unwrap();
+        let chain = &robot.chain;
+        let model = CollisionModel::for_robot(&robot, std::path::Path::new("/nonexistent")).unwrap().spheres;
+        let rng = KeyedRng { seed: 6 };
+        let qs: Vec<f32> =
+            (0..500u32).flat_map(|i| reachrl::robot::draw_joints(chain, &rng, i)[..chain.dof()].to_vec()).collect();
+        let (gpu, cpu) = (pair_distances(&ctx, chain, &model, &qs), batch_pair_distances(chain, &model, &qs));
+        assert_eq!(gpu.len(), cpu.len());
+        let (mut worst_d, mut worst_w, mut ties) = (0.0f32, 0.0f32, 0);
+        for (g, c) in gpu.chunks(PAIR_DISTANCE_FLOATS).zip(cpu.chunks(PAIR_DISTANCE_FLOATS)) {
+            worst_d = worst_d.max((g[0] - c[0]).abs());
+            let w = max_abs(&g[1..], &c[1..]);
+            // Two sphere pairs at the same distance within rounding: either witness is right.
+            if w > 1e-4 {
+                ties += 1;
+            } else {
+                worst_w = worst_w.max(w);
+            }
+        }
+        let pairs = cpu.len() / PAIR_DISTANCE_FLOATS;
+        eprintln!(
+            "{name}: {pairs} pair distances, max |Δd| {worst_d:.1e} m, max |Δwitness| {worst_w:.1e} m, {ties} ties"
+        );
+        assert!(worst_d < 1e-4, "{name}: distances differ by {worst_d}");
+        assert!(ties * 1000 <= pairs, "{name}: {ties} of {pairs} witnesses differ");
+    }
+}

@@ -57,7 +57,7 @@ pub struct BackendSpec<'a> {
     pub params: EnvParams,
     /// The points starts and targets are drawn from.
     pub workspace: Arc<Workspace>,
-    /// The robot's sphere model; required when `params.collisions`.
+    /// The robot's sphere model; required for collision-aware tasks and the damper.
     pub collision: Option<Arc<SphereModel>>,
     /// Environments.
     pub n_envs: usize,
@@ -71,14 +71,22 @@ pub struct BackendSpec<'a> {
 pub fn make_backend(spec: BackendSpec<'_>) -> Result<(Box<dyn EnvBackend>, String)> {
     let BackendSpec { kind, chain, params, workspace: ws, collision, n_envs: n, seed, threads } = spec;
     let threads = super::threads::capped(threads);
-    if params.collisions && collision.is_none() {
+    if params.needs_spheres() && collision.is_none() {
+        let what = if params.collisions { "collisions" } else { "the damper" };
         return Err(Error::InvalidValue {
-            what: "collisions".into(),
-            value: "true".into(),
+            what: what.into(),
+            value: "on".into(),
             valid: "a robot with a collision model".into(),
         });
     }
     let gpu = |choice| -> Result<(Box<dyn EnvBackend>, String)> {
+        if params.damper.on() {
+            return Err(Error::InvalidValue {
+                what: "the damper (Agent 7)".into(),
+                value: format!("--backend {}", kind.name()),
+                valid: "the CPU backend (--backend cpu): the WGSL environment step has no damper".into(),
+            });
+        }
         let ctx = context(choice)?;
         let name = format!("gpu: {}", ctx.adapter);
         Ok((Box::new(GpuBackend::new(ctx, chain, params, &ws, collision.as_deref(), n, seed)), name))
@@ -98,6 +106,8 @@ pub fn make_backend(spec: BackendSpec<'_>) -> Result<(Box<dyn EnvBackend>, Strin
         BackendKind::Cpu => Ok(cpu()),
         BackendKind::Gpu => gpu(AdapterChoice::Hardware),
         BackendKind::GpuSoftware => gpu(AdapterChoice::Software),
+        // The damper runs on the CPU only.
+        BackendKind::Auto if params.damper.on() => Ok(cpu()),
         BackendKind::Auto => gpu(AdapterChoice::Hardware).or_else(|_| Ok(cpu())),
     }
 }

@@ -11,7 +11,7 @@ use super::common::{
 use crate::backend::BackendKind;
 use crate::config::profile::Profile;
 use crate::env::params::{Base, JointLimitParams, OrientationError};
-use crate::env::{Actuator, EnvParams, Task};
+use crate::env::{Actuator, DamperParams, EnvParams, Task};
 use crate::error::{Error, Result};
 use crate::eval::episodes::N_TEST_EPISODES;
 use crate::eval::pinv::{evaluate_pinv, PinvSetup};
@@ -28,6 +28,9 @@ enum Agent {
     /// Agent 6: DLS with joint-limit handling (weighted least norm, a null-space pull toward
     /// mid-range, plain DLS within the hand-over distance).
     Nullspace,
+    /// Agent 7: Agent 6 with the self-collision velocity damper on the nearest link pairs'
+    /// sphere distances (`docs/agent7.md`).
+    Damper,
 }
 
 impl Agent {
@@ -35,6 +38,7 @@ impl Agent {
         match self {
             Agent::Pinv => "pinv",
             Agent::Nullspace => "nullspace",
+            Agent::Damper => "damper",
         }
     }
 }
@@ -83,6 +87,15 @@ pub struct Args {
     /// Agent 6: plain DLS within this distance to the target (m).
     #[arg(long, default_value_t = JointLimitParams::default().handover)]
     ns_handover: f32,
+    /// Agent 7: pairs nearer than this (m) are held to the damper's bound.
+    #[arg(long, default_value_t = DamperParams::AGENT7.influence)]
+    damper_influence: f32,
+    /// Agent 7: the distance (m) where the damper stops an approach.
+    #[arg(long, default_value_t = DamperParams::AGENT7.safety)]
+    damper_safety: f32,
+    /// Agent 7: the approach speed (m/s) allowed at the influence distance.
+    #[arg(long, default_value_t = DamperParams::AGENT7.gain)]
+    damper_gain: f32,
     /// Run the validation episodes (drawn apart from the test episodes, for tuning) instead of
     /// the test episodes.
     #[arg(long, conflicts_with = "checkpoint")]
@@ -211,8 +224,21 @@ fn check(a: &Args) -> Result<()> {
     check_positive("--damping", a.damping.unwrap_or(1.0))?;
     check_positive("--gain", a.gain.unwrap_or(1.0))?;
     check_count("--threads", a.threads)?;
-    for (what, v) in [("--ns-gain", a.ns_gain), ("--ns-weighting", a.ns_weighting), ("--ns-handover", a.ns_handover)] {
+    for (what, v) in [
+        ("--ns-gain", a.ns_gain),
+        ("--ns-weighting", a.ns_weighting),
+        ("--ns-handover", a.ns_handover),
+        ("--damper-safety", a.damper_safety),
+    ] {
         check_non_negative(what, v)?;
+    }
+    check_positive("--damper-gain", a.damper_gain)?;
+    if !(a.damper_influence.is_finite() && a.damper_influence > a.damper_safety) {
+        return bad(
+            "--damper-influence",
+            a.damper_influence.to_string(),
+            &format!("a distance (m) above --damper-safety = {}", a.damper_safety),
+        );
     }
     if !(1..=a.episodes).contains(&a.mcap_episodes()) {
         return bad("--mcap-episodes", a.mcap_episodes().to_string(), &format!("1 to --episodes = {}", a.episodes));
@@ -276,11 +302,17 @@ pub fn run(a: Args) -> Result<()> {
         env: EnvParams {
             base: match a.agent {
                 Agent::Pinv => Base::Dls,
-                Agent::Nullspace => Base::Nullspace(JointLimitParams {
+                Agent::Nullspace | Agent::Damper => Base::Nullspace(JointLimitParams {
                     gain: a.ns_gain,
                     weighting: a.ns_weighting,
                     handover: a.ns_handover,
                 }),
+            },
+            damper: match a.agent {
+                Agent::Damper => {
+                    DamperParams { influence: a.damper_influence, safety: a.damper_safety, gain: a.damper_gain }
+                }
+                _ => DamperParams::OFF,
             },
             ..EnvParams::new(a.task, crate::env::Control::Pinv)
         },
@@ -337,6 +369,13 @@ pub fn run(a: Args) -> Result<()> {
         println!(
             "agent 6: null-space gain {} rad/s, weighting {}, plain DLS within {} m (thesis rows: Pseudo)",
             l.gain, l.weighting, l.handover
+        );
+    }
+    let d = setup.env.damper;
+    if d.on() {
+        println!(
+            "agent 7: agent 6 with pairs nearer than {} m closing at most {} m/s, slowing to a stop at {} m",
+            d.influence, d.gain, d.safety
         );
     }
     print!("{}", eval_table(&rows, pose));

@@ -1,9 +1,10 @@
 //! Self-collision: exact per-link shapes from the URDF ([`geometry`], parry3d), the
 //! allowed-collision matrix ([`matrix`]), links approximated by fitted spheres ([`fit`],
 //! [`spheres`]) — the batched test of both backends — and the file that stores a robot's model
-//! ([`model_file`]).
+//! ([`model_file`]); per-pair distances with witnesses and joint-space gradients ([`distance`]).
 
 pub mod agreement;
+pub mod distance;
 pub mod exact;
 pub mod fit;
 pub mod geometry;
@@ -18,4 +19,4 @@ pub mod triangle;
 
 pub use geometry::RobotGeometry;
 pub use model::CollisionModel;
-pub use spheres::{Sphere, SphereModel};
+pub use spheres::{ClosestSpheres, Sphere, SphereModel};

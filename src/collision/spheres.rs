@@ -74,6 +74,32 @@ impl SphereChunk {
     }
 }
 
+/// The closest sphere pair of a tested link pair, in the world (base) frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClosestSpheres {
+    /// The two links (indices into `chain.links`), the pair's first group's link first.
+    pub links: [u32; 2],
+    /// The spheres' centres.
+    pub centres: [Vec3; 2],
+    /// Their radii.
+    pub radii: [Real; 2],
+    /// Signed distance between the two surfaces (negative: overlap), as the scan computed it.
+    pub distance: Real,
+}
+
+impl ClosestSpheres {
+    /// The unit vector from the first centre toward the second (zero where they coincide).
+    pub fn normal(&self) -> Vec3 {
+        (self.centres[1] - self.centres[0]).normalize_or_zero()
+    }
+
+    /// The closest points of the two surfaces: each centre moved by its radius toward the other.
+    pub fn witnesses(&self) -> [Vec3; 2] {
+        let n = self.normal();
+        [self.centres[0] + n * self.radii[0], self.centres[1] - n * self.radii[1]]
+    }
+}
+
 /// Spheres per chunk at most.
 pub const CHUNK: usize = 8;
 
@@ -171,9 +197,16 @@ impl SphereModel {
 
     /// Smallest signed surface distance (m) over the sphere pairs of the link pairs `pairs`,
     /// with the link frames `frames`, skipping what the bounding spheres show cannot go below
-    /// the best so far (which starts at `below`); returns `below` when nothing is below it. With
-    /// `first_only`, returns −∞ as soon as one pair is below `below`.
-    fn scan(&self, pairs: &[[u32; 2]], frames: &[Iso], below: Real, first_only: bool) -> Real {
+    /// the best so far (which starts at `below`), and the sphere pair that has it; returns
+    /// `below` and no pair when nothing is below it. With `first_only`, returns −∞ (and no
+    /// pair) as soon as one pair is below `below`.
+    fn scan(
+        &self,
+        pairs: &[[u32; 2]],
+        frames: &[Iso],
+        below: Real,
+        first_only: bool,
+    ) -> (Real, Option<ClosestSpheres>) {
         // World-frame bounds and chunks, placed when a test first needs them.
         let mut bounds = [std::mem::MaybeUninit::<Vec3>::uninit(); MAX_LINKS];
         let mut chunk_bounds = [std::mem::MaybeUninit::<Vec3>::uninit(); MAX_CHUNKS];
@@ -188,6 +221,7 @@ impl SphereModel {
             new
         };
         let mut best = below;
+        let mut closest = None;
         for &[a, b] in pairs {
             let (ga, gb) = (&self.groups[a as usize], &self.groups[b as usize]);
             for (g, i) in [(ga, a), (gb, b)] {
@@ -259,20 +293,26 @@ impl SphereModel {
                         }
                         if first_only {
                             // The overlap is decided; its size may round to 0 in √d2 − r.
-                            return Real::NEG_INFINITY;
+                            return (Real::NEG_INFINITY, None);
                         }
                         for j in (0..CHUNK).filter(|&j| near[j]) {
                             let (dx, dy, dz) = (x - wb[0][j], y - wb[1][j], z - wb[2][j]);
                             let (d2, r) = (dx * dx + dy * dy + dz * dz, ra + wb[3][j]);
                             if closer_than(d2, r, best) {
                                 best = d2.sqrt() - r;
+                                closest = Some(ClosestSpheres {
+                                    links: [ga.link, gb.link],
+                                    centres: [Vec3::new(x, y, z), Vec3::new(wb[0][j], wb[1][j], wb[2][j])],
+                                    radii: [ra, wb[3][j]],
+                                    distance: best,
+                                });
                             }
                         }
                     }
                 }
             }
         }
-        best
+        (best, closest)
     }
 
     /// A hash of every sphere, group and pair: keys caches of data filtered with the model.
@@ -292,18 +332,24 @@ impl SphereModel {
     /// `chain.links`).
     #[inline]
     pub fn collides_at(&self, frames: &[Iso]) -> bool {
-        self.scan(&self.pairs, frames, 0.0, true) < 0.0
+        self.scan(&self.pairs, frames, 0.0, true).0 < 0.0
     }
 
     /// Smallest signed distance (m) between the surfaces of the tested sphere pairs at `frames`
     /// (negative: overlap), or +∞ for a model with no pairs.
     pub fn min_distance_at(&self, frames: &[Iso]) -> Real {
-        self.scan(&self.pairs, frames, Real::INFINITY, false)
+        self.scan(&self.pairs, frames, Real::INFINITY, false).0
     }
 
     /// Smallest signed distance of tested link pair `p` (an index into `pairs`) at `frames`.
     pub fn pair_distance_at(&self, p: usize, frames: &[Iso]) -> Real {
-        self.scan(&self.pairs[p..p + 1], frames, Real::INFINITY, false)
+        self.scan(&self.pairs[p..p + 1], frames, Real::INFINITY, false).0
+    }
+
+    /// The closest sphere pair of tested link pair `p` at `frames` if its signed distance is
+    /// below `below` (+∞: always, for a pair with spheres on both links).
+    pub fn closest_spheres_at(&self, p: usize, frames: &[Iso], below: Real) -> Option<ClosestSpheres> {
+        self.scan(&self.pairs[p..p + 1], frames, below, false).1
     }
 }
 
@@ -329,20 +375,27 @@ pub fn min_distance(chain: &Chain, model: &SphereModel, q: &[Real]) -> Real {
     model.min_distance_at(&frames)
 }
 
+/// planar2 (link1 0.4 m, then link2 0.3 m) with a 5 cm sphere at the tool end and one on link 1
+/// at x = 0.05, and the pair tested: the robot, the model and the two links (link 1, tool).
+#[cfg(test)]
+pub(crate) fn planar_pair() -> (crate::robot::Robot, SphereModel, [u32; 2]) {
+    let r = crate::robot::load_robot(&format!("{}/robots/planar2", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let idx = |name: &str| r.chain.links.iter().position(|l| l.name == name).unwrap() as u32;
+    let (l1, tool) = (idx("link1"), idx("tool"));
+    let ball = |x: f32| vec![Sphere { center: [x, 0.0, 0.0], radius: 0.05 }];
+    let model = SphereModel::new(vec![(tool, ball(0.0)), (l1, ball(0.05))], &[[tool, l1]]);
+    (r, model, [l1, tool])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robot::load_robot;
 
     #[test]
     fn folded_planar_arm_collides_and_stretched_does_not() {
         // planar2: link1 (0.4 m) then link2 (0.3 m); a sphere at the tool end and one at the base.
-        let r = load_robot(&format!("{}/robots/planar2", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        let (r, model, [l1, tool]) = planar_pair();
         let c = &r.chain;
-        let idx = |name: &str| c.links.iter().position(|l| l.name == name).unwrap() as u32;
-        let (l1, tool) = (idx("link1"), idx("tool"));
-        let ball = |x: f32| vec![Sphere { center: [x, 0.0, 0.0], radius: 0.05 }];
-        let model = SphereModel::new(vec![(tool, ball(0.0)), (l1, ball(0.05))], &[[tool, l1]]);
         assert_eq!(model.pairs, vec![[0, 1]]);
         assert_eq!(model.groups[0].link, l1, "groups follow chain order");
         // Stretched: tool at x = 0.7, sphere 0 at x = 0.05: gap 0.65 − 0.1 = 0.55.
@@ -358,6 +411,7 @@ mod tests {
         link_frames(c, &[0.0, 2.6], &mut frames);
         assert!(!model.collides_at(&frames));
         // Without the pair there is nothing to test.
+        let ball = |x: f32| vec![Sphere { center: [x, 0.0, 0.0], radius: 0.05 }];
         let none = SphereModel::new(vec![(tool, ball(0.0)), (l1, ball(0.05))], &[]);
         assert!(none.pairs.is_empty() && min_distance(c, &none, &[0.0, 3.1]).is_infinite());
     }

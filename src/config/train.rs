@@ -102,6 +102,10 @@ pub struct EnvSection {
     /// Pose task: the orientation error the base controller tracks, `"rotation-vector"` or
     /// `"rpy"` (the thesis author's KDL roll, pitch, yaw).
     pub orientation_error: crate::env::params::OrientationError,
+    /// The self-collision velocity damper on the base controller's velocity, `{ influence,
+    /// safety, gain }` (m, m, m/s; Agent 7's are 0.03, 0.01, 1 with `base = "nullspace"`;
+    /// `docs/agent7.md`); off by default. CPU backend only.
+    pub damper: crate::env::DamperParams,
 }
 
 /// Which base controller (`[env] base`).
@@ -132,6 +136,7 @@ impl Default for EnvSection {
             actuator: p.actuator,
             observe_positions: p.observe_positions,
             orientation_error: p.orientation_error,
+            damper: p.damper,
         }
     }
 }
@@ -435,6 +440,7 @@ impl TrainConfig {
         p.actuator = self.env.actuator;
         p.observe_positions = self.env.observe_positions;
         p.orientation_error = self.env.orientation_error;
+        p.damper = self.env.damper;
         p.base = match self.env.base {
             BaseKind::Dls => Base::Dls,
             BaseKind::Nullspace => Base::Nullspace(self.env.joint_limits),
@@ -513,5 +519,13 @@ mod tests {
         assert!(e.contains("ppo.batch_size") && e.contains("= 20"), "{e}");
         let e = parse("robot = \"panda\"\ntask = \"walk\"\nagent = 3\n").unwrap_err().to_string();
         assert!(e.contains("walk"), "{e}");
+        let damper = |d: &str| parse(&format!("robot = \"panda\"\ntask = \"reach\"\nagent = 3\n[env]\ndamper = {d}\n"));
+        let e = damper("{ influence = 0.01, safety = 0.02, gain = 1.0 }").unwrap_err().to_string();
+        assert!(e.contains("env.damper.influence") && e.contains("above env.damper.safety = 0.02"), "{e}");
+        let e = damper("{ influence = 0.03, safety = 0.01 }").unwrap_err().to_string();
+        assert!(e.contains("env.damper.gain"), "{e}");
+        let on = damper("{ influence = 0.03, safety = 0.01, gain = 1.0 }").unwrap().env_params();
+        assert_eq!(on.damper, crate::env::DamperParams::AGENT7);
+        assert!(on.needs_spheres() && !on.collisions);
     }
 }

@@ -2,6 +2,7 @@
 //! integration, reset), shared by every backend. Batching lives in [`crate::backend`].
 
 pub mod actuator;
+pub mod damper;
 pub mod integrate;
 pub mod measure;
 pub mod observation;
@@ -9,6 +10,7 @@ pub mod params;
 pub mod reward;
 
 pub use actuator::{Actuator, ServoModel};
+pub use damper::DamperParams;
 pub use measure::{measure, Measure};
 pub use observation::ObsLayout;
 pub use params::{Control, EnvParams, RewardWeights, Task};

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::actuator::Actuator;
+use super::damper::DamperParams;
 pub use crate::kinematics::joint_limits::JointLimitParams;
 use crate::math::Real;
 
@@ -118,10 +119,22 @@ pub struct EnvParams {
     /// `x_target`; the thesis author's `achieved_goal` and `desired_goal`).
     #[serde(default)]
     pub observe_positions: bool,
+    /// The self-collision velocity damper on the base controller's velocity (Agent 7; off by
+    /// default). It reads the sphere model, which every backend then loads.
+    #[serde(default)]
+    pub damper: DamperParams,
 }
 
 fn one() -> Real {
     1.0
+}
+
+impl EnvParams {
+    /// Whether the environments need the robot's sphere model: collision-aware tasks, and the
+    /// damper.
+    pub fn needs_spheres(&self) -> bool {
+        self.collisions || self.damper.on()
+    }
 }
 
 impl EnvParams {
@@ -144,6 +157,7 @@ impl EnvParams {
             actuator: Actuator::Kinematic,
             orientation_error: OrientationError::RotationVector,
             observe_positions: false,
+            damper: DamperParams::OFF,
         }
     }
 }

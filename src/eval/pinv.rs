@@ -53,6 +53,27 @@ pub struct PinvSetup {
     pub points_per_region: usize,
 }
 
+impl PinvSetup {
+    /// `episodes` validation episodes of `env`'s task on the sampled workspace, on the CPU
+    /// (2 threads), nothing recorded: the tuning runs of Agents 6 and 7.
+    pub fn validation(env: EnvParams, collisions: bool, episodes: usize) -> Self {
+        PinvSetup {
+            task: env.task,
+            collisions,
+            env,
+            episodes,
+            validation: true,
+            backend: BackendKind::Cpu,
+            threads: 2,
+            record: None,
+            survey_escapes: false,
+            point_set: None,
+            stopped_at_contact: false,
+            points_per_region: 0,
+        }
+    }
+}
+
 /// The result: the metrics, why episodes failed, the params used, the workspace's rejection
 /// counts and the device.
 pub struct PinvResult {
@@ -70,7 +91,10 @@ pub struct PinvResult {
 
 /// Runs Agent 5 (or 6) for `robot` on the workspace `spec` (cached under `cache`).
 pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &PinvSetup) -> Result<PinvResult> {
-    let collision = CollisionModel::spheres_if(s.collisions, robot, cache)?;
+    let params = EnvParams { task: s.task, control: Control::Pinv, collisions: s.collisions, ..s.env };
+    let collision = CollisionModel::spheres_if(params.needs_spheres(), robot, cache)?;
+    // Only a collision-aware task's workspace leaves out self-colliding samples.
+    let rejecting = collision.as_deref().filter(|_| s.collisions);
     let (ws, (starts, targets)) = match &s.point_set {
         Some(dir) => {
             let dir = if dir.join(LAST_REGION_FILE).is_file() { dir.clone() } else { dir.join(&robot.chain.name) };
@@ -80,7 +104,7 @@ pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &Pinv
             (ws, (starts, targets))
         }
         None => {
-            let (mut ws, _, _) = load_or_sample(&robot.chain, spec, collision.as_deref(), cache)?;
+            let (mut ws, _, _) = load_or_sample(&robot.chain, spec, rejecting, cache)?;
             let episodes = if s.points_per_region > 0 {
                 let (mut starts, mut targets) = keep_fixed_points(&mut ws, s.points_per_region, spec.seed)?;
                 starts.truncate(s.episodes);
@@ -96,7 +120,6 @@ pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &Pinv
     };
     let rejected = ws.rejected;
     let ws = Arc::new(ws);
-    let params = EnvParams { task: s.task, control: Control::Pinv, collisions: s.collisions, ..s.env };
     let s = &PinvSetup { episodes: starts.len(), ..s.clone() };
     let make = |n_envs| {
         make_backend(BackendSpec {

@@ -113,6 +113,22 @@ pub fn actor_metadata(f: &ActorFacts) -> Vec<(String, String)> {
                 ),
             },
         ));
+        let d = f.params.damper;
+        if d.on() {
+            m.push((
+                "base_controller_damper",
+                format!(
+                    "self-collision velocity damper (Agent 7) after the solve: every tested link pair of the sphere model nearer than {} m is held to d' >= -{} m/s (d - {} m) / ({} m - {} m) by the least-norm change of qd_pinv, cycling {} times over at most {} pairs (docs/agent7.md)",
+                    d.influence,
+                    d.gain,
+                    d.safety,
+                    d.influence,
+                    d.safety,
+                    crate::env::damper::SWEEPS,
+                    crate::env::damper::MAX_CONSTRAINED
+                ),
+            ));
+        }
     }
     m.into_iter().map(|(k, v)| (k.to_owned(), v)).collect()
 }

@@ -31,13 +31,15 @@ impl World {
     /// The workspace and collision model `cfg` asks for on `robot`, from the cache (`cache`, or
     /// the default cache directory) or sampled and fitted now.
     pub fn load(cfg: &TrainConfig, robot: &Robot, cache: Option<&PathBuf>) -> Result<Self> {
-        let collision = CollisionModel::spheres_if(cfg.collisions, robot, &cache_dir(cache))?;
+        let collision = CollisionModel::spheres_if(cfg.env_params().needs_spheres(), robot, &cache_dir(cache))?;
+        // Only a collision-aware task's workspace leaves out self-colliding samples.
+        let rejecting = collision.as_deref().filter(|_| cfg.collisions);
         if let Some(dir) = cfg.workspace.point_set() {
             let (ws, test) = read_point_set(Path::new(dir), &robot.chain)?;
             return Ok(World { workspace: Arc::new(ws), collision, test: Some(test) });
         }
         let spec = WorkspaceSpec::for_robot(&robot.config, cfg.workspace.samples, cfg.workspace.seed);
-        let (mut ws, _, _) = load_or_sample(&robot.chain, &spec, collision.as_deref(), &cache_dir(cache))?;
+        let (mut ws, _, _) = load_or_sample(&robot.chain, &spec, rejecting, &cache_dir(cache))?;
         let test = match cfg.workspace.points_per_region {
             0 => None,
             n => Some(crate::workspace::fixed_points::keep_fixed_points(&mut ws, n, cfg.workspace.seed)?),

@@ -1,7 +1,7 @@
 //! The environment step on the CPU for a block of `L::WIDTH` environments (one for `f32` lanes):
 //! gather their state from the struct-of-arrays buffers, run the per-environment functions of
 //! [`crate::env`] on all lanes at once, scatter the results back. Episode bookkeeping, the
-//! self-collision test and resets run per environment.
+//! self-collision test, the damper and resets run per environment.
 
 use std::sync::Arc;
 
@@ -9,6 +9,7 @@ use super::lanes_io;
 use super::par_slice::ParSlice;
 use super::views::Views;
 use crate::collision::spheres::{collides, SphereModel};
+use crate::env::damper::damp;
 use crate::env::integrate::{command, integrate};
 use crate::env::observation::MAX_OBS_DIM;
 use crate::env::reward::reward;
@@ -82,7 +83,9 @@ impl EnvKernel {
         }
         v.t.set(e, 0);
         v.ep_return.set(e, 0.0);
-        let m = measure(&self.chain, &self.params, &q[..self.chain.dof()], Vec3::from_array(tp), Quat::from_array(tq));
+        let dof = self.chain.dof();
+        let mut m = measure(&self.chain, &self.params, &q[..dof], Vec3::from_array(tp), Quat::from_array(tq));
+        self.sphere_pass(1, &q[..dof], &mut m.qd_pinv[..dof]);
         self.publish(v, e, 1, &q, &[0.0; MAX_DOF], &m);
     }
 
@@ -97,22 +100,38 @@ impl EnvKernel {
         self.start_episode(v, e, start, target);
     }
 
-    /// Whether each lane's configuration self-collides (all false where the task ignores
-    /// collisions). The sphere test runs per environment: its link loop does not vectorise.
+    /// Per lane: the damper's correction of the base velocity `qd_pinv` at `q`, and whether the
+    /// configuration self-collides (all false where the task ignores collisions). Runs per
+    /// environment: the sphere test's link loop does not vectorise.
     #[inline(always)]
-    fn collided<L: Lane>(&self, valid: usize, q: &[L]) -> [bool; MAX_LANES] {
+    fn sphere_pass<L: Lane>(&self, valid: usize, q: &[L], qd_pinv: &mut [L]) -> [bool; MAX_LANES] {
         let mut out = [false; MAX_LANES];
-        if let Some(model) = self.collision.as_ref().filter(|_| self.params.collisions) {
-            let mut joints = [[0.0; MAX_LANES]; MAX_DOF];
-            for (column, &x) in joints.iter_mut().zip(q) {
-                *column = lanes_io::to_array(x);
+        let (test, damps) = (self.params.collisions, self.params.damper.on());
+        let Some(model) = self.collision.as_ref().filter(|_| test || damps) else {
+            return out;
+        };
+        let dof = q.len();
+        let (mut joints, mut velocity) = ([[0.0; MAX_LANES]; MAX_DOF], [[0.0; MAX_LANES]; MAX_DOF]);
+        for k in 0..dof {
+            joints[k] = lanes_io::to_array(q[k]);
+            velocity[k] = lanes_io::to_array(qd_pinv[k]);
+        }
+        for (l, c) in out.iter_mut().enumerate().take(valid) {
+            let (mut ql, mut vl) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
+            for k in 0..dof {
+                (ql[k], vl[k]) = (joints[k][l], velocity[k][l]);
             }
-            for (l, c) in out.iter_mut().enumerate().take(valid) {
-                let mut ql = [0.0; MAX_DOF];
-                for (x, column) in ql.iter_mut().zip(&joints) {
-                    *x = column[l];
+            *c = test && collides(&self.chain, model, &ql[..dof]);
+            if damps {
+                damp(&self.chain, model, &self.params.damper, &ql[..dof], &mut vl[..dof]);
+                for k in 0..dof {
+                    velocity[k][l] = vl[k];
                 }
-                *c = collides(&self.chain, model, &ql[..q.len()]);
+            }
+        }
+        if damps {
+            for k in 0..dof {
+                qd_pinv[k] = lanes_io::load(&velocity[k][..valid]);
             }
         }
         out
@@ -137,10 +156,10 @@ impl EnvKernel {
         integrate(&self.chain, p.dt, &p.actuator, &mut q[..dof], &cmd[..dof], &mut qd[..dof]);
         let [px, py, pz] = v.rows(&v.target_pos, e0, valid);
         let [qx, qy, qz, qw] = v.rows(&v.target_quat, e0, valid);
-        let m = measure(&self.chain, p, &q[..dof], L::Vec3::new(px, py, pz), L::Quat::from_xyzw(qx, qy, qz, qw));
+        let mut m = measure(&self.chain, p, &q[..dof], L::Vec3::new(px, py, pz), L::Quat::from_xyzw(qx, qy, qz, qw));
         let dist = m.dx.length();
         let speed = norm(&qd[..dof]);
-        let collided = self.collided(valid, &q[..dof]);
+        let collided = self.sphere_pass(valid, &q[..dof], &mut m.qd_pinv[..dof]);
         let r = reward(p, dist, speed, m.beta, L::mask_from(&collided)).total();
         self.publish(v, e0, valid, &q, &qd, &m);
         let (r, dist, speed, beta) =

@@ -135,7 +135,7 @@ impl EnvBackend for CpuBackend {
 
     fn step(&mut self, actions: &[Real]) {
         let k = &self.kernel;
-        assert!(!k.params.collisions || k.collision.is_some(), "a collision-aware task needs a collision model");
+        assert!(!k.params.needs_spheres() || k.collision.is_some(), "collisions and the damper need a collision model");
         let dof = self.kernel.chain.dof();
         let uses_actions = self.kernel.params.control != crate::env::Control::Pinv;
         assert!(!uses_actions || actions.len() == self.n * dof, "actions must be (n_envs, dof)");

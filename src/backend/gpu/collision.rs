@@ -1,5 +1,6 @@
 //! Rust twin of `shaders/collision.wgsl` and `shaders/spheres.wgsl`: the collision table the
-//! sphere test reads (shared with the env step) and the batch test of many configurations.
+//! sphere test reads (shared with the env step), the batch test of many configurations and
+//! their per-pair distances.
 
 use std::sync::Arc;
 
@@ -8,6 +9,7 @@ use wgpu::util::DeviceExt;
 
 use super::device::GpuContext;
 use super::env_step::chain_table;
+use crate::collision::distance::PAIR_DISTANCE_FLOATS;
 use crate::collision::SphereModel;
 use crate::robot::Chain;
 
@@ -113,6 +115,27 @@ impl CollisionParams {
 /// Smallest signed sphere-pair distance of each configuration of `qs` `(n, dof)` (negative:
 /// collision), computed on the GPU.
 pub fn min_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, qs: &[f32]) -> Vec<f32> {
+    run(ctx, chain, model, qs, "check", [1, 1])
+}
+
+/// Every tested pair's distance and witness points for each configuration of `qs` `(n, dof)`,
+/// laid out as [`crate::collision::distance::batch_pair_distances`], computed on the GPU.
+pub fn pair_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, qs: &[f32]) -> Vec<f32> {
+    run(ctx, chain, model, qs, "distances", [model.pairs.len(), PAIR_DISTANCE_FLOATS])
+}
+
+/// Runs the kernel's entry point `entry`: one invocation for each of `items` items of every
+/// configuration, each writing `floats`.
+fn run(
+    ctx: &Arc<GpuContext>,
+    chain: &Chain,
+    model: &SphereModel,
+    qs: &[f32],
+    entry: &str,
+    shape: [usize; 2],
+) -> Vec<f32> {
+    let [items, floats] = shape;
+    let per = items * floats;
     assert!(chain.links.len() <= MAX_LINKS, "the collision kernel holds {MAX_LINKS} link frames");
     let d = &ctx.device;
     let n = qs.len() / chain.dof();
@@ -127,9 +150,9 @@ pub fn min_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, 
         init("collision params", bytemuck::bytes_of(&params), wgpu::BufferUsages::UNIFORM),
         init("chain and spheres", bytemuck::cast_slice(&table), ro),
         init("qs", bytemuck::cast_slice(qs), ro),
-        init("distances", &vec![0u8; 4 * n], ro | wgpu::BufferUsages::COPY_SRC),
+        init("distances", &vec![0u8; 4 * n * per], ro | wgpu::BufferUsages::COPY_SRC),
     ];
-    let [pipeline] = super::compute_pipelines(d, "collision.wgsl", &shader(), None, ["check"]);
+    let [pipeline] = super::compute_pipelines(d, "collision.wgsl", &shader(), None, [entry]);
     let layout = pipeline.get_bind_group_layout(0);
     let entries: Vec<wgpu::BindGroupEntry> = buffers
         .iter()
@@ -143,7 +166,7 @@ pub fn min_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, 
     });
     let readback = d.create_buffer(&wgpu::BufferDescriptor {
         label: Some("distances readback"),
-        size: (4 * n.max(1)) as u64,
+        size: (4 * (n * per).max(1)) as u64,
         usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     });
@@ -153,9 +176,9 @@ pub fn min_distances(ctx: &Arc<GpuContext>, chain: &Chain, model: &SphereModel, 
             enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("collision"), timestamp_writes: None });
         pass.set_pipeline(&pipeline);
         pass.set_bind_group(0, &bind, &[]);
-        pass.dispatch_workgroups((n as u32).div_ceil(super::WORKGROUP), 1, 1);
+        pass.dispatch_workgroups(((n * items) as u32).div_ceil(super::WORKGROUP), 1, 1);
     }
-    enc.copy_buffer_to_buffer(&buffers[3], 0, &readback, 0, Some((4 * n) as u64));
+    enc.copy_buffer_to_buffer(&buffers[3], 0, &readback, 0, Some((4 * n * per) as u64));
     ctx.queue.submit([enc.finish()]);
     super::read_buffer(ctx, &readback)
 }

@@ -67,7 +67,7 @@ fn storage(device: &wgpu::Device, label: &str, bytes: &[u8], extra: wgpu::Buffer
 
 impl GpuBackend {
     /// `n_envs` environments of `chain` under `params`, resetting from all points of `ws`;
-    /// collision-aware tasks test self-collisions with `collision`.
+    /// collision-aware tasks test self-collisions with `collision`, and the damper reads it.
     pub fn new(
         ctx: Arc<GpuContext>,
         chain: &Chain,
@@ -77,7 +77,7 @@ impl GpuBackend {
         n_envs: usize,
         seed: u32,
     ) -> Self {
-        assert!(!params.collisions || collision.is_some(), "a collision-aware task needs a collision model");
+        assert!(!params.needs_spheres() || collision.is_some(), "collisions and the damper need a collision model");
         let d = &ctx.device;
         let (mut p, fs_len, us_len) = Params::new(chain, &params, n_envs, seed, ws.len());
         let table = match collision {

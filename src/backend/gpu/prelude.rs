@@ -13,6 +13,7 @@ use super::env_step::{
     JOINT_VELOCITY, ORIENTATION_ROTATION_VECTOR, ORIENTATION_RPY, TASK_POSE, TASK_REACH,
 };
 use super::policy::{MAX_LAYERS, MAX_WIDTH};
+use crate::collision::distance::PAIR_DISTANCE_FLOATS;
 use crate::math::{MAX_DOF, PI};
 use crate::policy::activation::{TANH_CLAMP, TANH_DENOMINATOR, TANH_NUMERATOR};
 use crate::policy::gaussian::HALF_LN_2PI;
@@ -42,6 +43,7 @@ pub fn prelude() -> String {
         ("SPHERE_FLOATS", SPHERE_FLOATS),
         ("GROUP_FLOATS", GROUP_FLOATS),
         ("PAIR_FLOATS", PAIR_FLOATS),
+        ("PAIR_DISTANCE_FLOATS", PAIR_DISTANCE_FLOATS),
     ];
     let codes = [
         ("STREAM_RESET", Stream::Reset as u32),

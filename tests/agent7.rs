@@ -1,0 +1,76 @@
+//! Agent 7 — Agent 6 with the self-collision velocity damper — against Agents 5 and 6 on
+//! collision-aware validation episodes (its GPU twin is checked in `tests/gpu_parity.rs`).
+
+use reachrl::env::params::{Base, JointLimitParams};
+use reachrl::env::{Control, DamperParams, EnvParams, Task};
+use reachrl::eval::pinv::{evaluate_pinv, PinvSetup};
+use reachrl::robot::load_robot;
+use reachrl::workspace::WorkspaceSpec;
+
+fn setup(base: Base, damper: DamperParams, collisions: bool) -> PinvSetup {
+    PinvSetup::validation(EnvParams { base, damper, ..EnvParams::new(Task::Reach, Control::Pinv) }, collisions, 300)
+}
+
+/// On the Panda a fifth of Agent 5's collision-aware episodes end in a self-collision
+/// (docs/results.md); holding the nearest link pairs apart by their distance gradients avoids
+/// nearly all of them, and the episodes they would have ended go on to the target.
+#[test]
+fn agent_7_avoids_the_collisions_of_agents_5_and_6_on_the_panda() {
+    let robot = load_robot("panda").unwrap();
+    let cache = tempfile::tempdir().unwrap();
+    let spec = WorkspaceSpec::for_robot(&robot.config, 40_000, 0);
+    let run = |base, damper, collisions| {
+        evaluate_pinv(&robot, &spec, cache.path(), &setup(base, damper, collisions)).unwrap().metrics
+    };
+    let limits = Base::Nullspace(JointLimitParams::default());
+    let a5 = run(Base::Dls, DamperParams::OFF, true);
+    let a6 = run(limits, DamperParams::OFF, true);
+    let a7 = run(limits, DamperParams::AGENT7, true);
+    let rate = |m: &reachrl::eval::Metrics| m.collision_rate.unwrap();
+    eprintln!(
+        "collision rate: agent 5 {:.3}, agent 6 {:.3}, agent 7 {:.3}; SR@5cm {:.3} / {:.3} / {:.3}",
+        rate(&a5),
+        rate(&a6),
+        rate(&a7),
+        a5.sr_5cm,
+        a6.sr_5cm,
+        a7.sr_5cm
+    );
+    assert!(rate(&a5) > 0.1, "agent 5 collides in {}", rate(&a5));
+    assert!(rate(&a7) < 0.25 * rate(&a5) && rate(&a7) < 0.25 * rate(&a6), "agent 7 collides in {}", rate(&a7));
+    assert!(a7.sr_5cm > a6.sr_5cm + 0.03, "agent 7 SR@5cm {} vs agent 6 {}", a7.sr_5cm, a6.sr_5cm);
+    // The damper reads the sphere model with collisions off too; switched off it is Agent 6.
+    let free6 = run(limits, DamperParams::OFF, false);
+    let off = run(limits, DamperParams { influence: 0.0, ..DamperParams::AGENT7 }, false);
+    assert!((off.sr_1cm - free6.sr_1cm).abs() < 1e-6 && (off.mae_cm - free6.mae_cm).abs() < 1e-4);
+    let free7 = run(limits, DamperParams::AGENT7, false);
+    assert!(free7.sr_5cm > free6.sr_5cm - 0.02, "collisions off: agent 7 {} vs agent 6 {}", free7.sr_5cm, free6.sr_5cm);
+}
+
+/// The WGSL environment step has no damper: asking a GPU backend for it is an error naming the
+/// CPU backend, and `auto` runs it on the CPU.
+#[test]
+fn the_damper_runs_on_the_cpu_backend_only() {
+    use reachrl::backend::{make_backend, BackendKind, BackendSpec};
+    use std::sync::Arc;
+    let robot = load_robot(concat!(env!("CARGO_MANIFEST_DIR"), "/robots/planar2")).unwrap();
+    let ws = Arc::new(reachrl::workspace::Workspace::sample(&robot.chain, &WorkspaceSpec::new([-1.0, 1.0]), None));
+    let model = Arc::new(reachrl::collision::SphereModel::default());
+    let params = EnvParams { damper: DamperParams::AGENT7, ..EnvParams::new(Task::Reach, Control::Pinv) };
+    let spec = |kind, collision: Option<Arc<reachrl::collision::SphereModel>>| BackendSpec {
+        kind,
+        chain: &robot.chain,
+        params,
+        workspace: ws.clone(),
+        collision,
+        n_envs: 4,
+        seed: 0,
+        threads: 1,
+    };
+    let err = make_backend(spec(BackendKind::GpuSoftware, Some(model.clone()))).err().unwrap().to_string();
+    assert!(err.contains("--backend cpu") && err.contains("damper"), "{err}");
+    let (_, device) = make_backend(spec(BackendKind::Auto, Some(model.clone()))).unwrap();
+    assert!(device.starts_with("cpu"), "{device}");
+    let err = make_backend(spec(BackendKind::Cpu, None)).err().unwrap().to_string();
+    assert!(err.contains("collision model"), "{err}");
+}
