@@ -23,6 +23,7 @@ pub mod io;
 pub mod kinematics;
 pub mod math;
 pub mod memory;
+pub mod plan;
 pub mod policy;
 pub mod ppo;
 pub mod report;

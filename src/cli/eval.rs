@@ -14,8 +14,9 @@ use crate::env::params::{Base, JointLimitParams, OrientationError};
 use crate::env::{Actuator, DamperParams, EnvParams, Task};
 use crate::error::{Error, Result};
 use crate::eval::episodes::N_TEST_EPISODES;
-use crate::eval::pinv::{evaluate_pinv, PinvSetup};
+use crate::eval::pinv::{evaluate_pinv, evaluate_planner, PinvSetup};
 use crate::eval::{FailureBreakdown, Metrics};
+use crate::plan::agent8::PlannerParams;
 use crate::report::eval_table::{eval_table, EvalRow};
 use crate::thesis::thesis_row_for;
 use crate::train::{TrainedPolicy, World};
@@ -31,6 +32,10 @@ enum Agent {
     /// Agent 7: Agent 6 with the self-collision velocity damper on the nearest link pairs'
     /// sphere distances (`docs/agent7.md`).
     Damper,
+    /// Agent 8: a collision-free joint goal from batched IK with restarts, a joint path to it
+    /// checked on the sphere model (straight, else RRT-Connect), tracked, then Agent 6's DLS
+    /// (with --collisions Agent 7's) from the goal (`docs/agent8.md`).
+    Planner,
 }
 
 impl Agent {
@@ -39,6 +44,7 @@ impl Agent {
             Agent::Pinv => "pinv",
             Agent::Nullspace => "nullspace",
             Agent::Damper => "damper",
+            Agent::Planner => "planner",
         }
     }
 }
@@ -96,6 +102,12 @@ pub struct Args {
     /// Agent 7: the approach speed (m/s) allowed at the influence distance.
     #[arg(long, default_value_t = DamperParams::AGENT7.gain)]
     damper_gain: f32,
+    /// Agent 8: IK starts per episode (the episode's start, then workspace configurations).
+    #[arg(long, default_value_t = PlannerParams::default().restarts)]
+    plan_restarts: usize,
+    /// Agent 8: the share of each joint's speed limit its path is tracked at.
+    #[arg(long, default_value_t = PlannerParams::default().speed)]
+    plan_speed: f32,
     /// Run the validation episodes (drawn apart from the test episodes, for tuning) instead of
     /// the test episodes.
     #[arg(long, conflicts_with = "checkpoint")]
@@ -233,6 +245,10 @@ fn check(a: &Args) -> Result<()> {
         check_non_negative(what, v)?;
     }
     check_positive("--damper-gain", a.damper_gain)?;
+    check_count("--plan-restarts", a.plan_restarts)?;
+    if !(a.plan_speed > 0.0 && a.plan_speed <= 1.0) {
+        return bad("--plan-speed", a.plan_speed.to_string(), "a share of the joint speed limits in (0, 1]");
+    }
     if !(a.damper_influence.is_finite() && a.damper_influence > a.damper_safety) {
         return bad(
             "--damper-influence",
@@ -302,17 +318,17 @@ pub fn run(a: Args) -> Result<()> {
         env: EnvParams {
             base: match a.agent {
                 Agent::Pinv => Base::Dls,
-                Agent::Nullspace | Agent::Damper => Base::Nullspace(JointLimitParams {
+                Agent::Nullspace | Agent::Damper | Agent::Planner => Base::Nullspace(JointLimitParams {
                     gain: a.ns_gain,
                     weighting: a.ns_weighting,
                     handover: a.ns_handover,
                 }),
             },
-            damper: match a.agent {
-                Agent::Damper => {
-                    DamperParams { influence: a.damper_influence, safety: a.damper_safety, gain: a.damper_gain }
-                }
-                _ => DamperParams::OFF,
+            // Agent 8 falls back on Agent 7 where collisions count.
+            damper: if a.agent == Agent::Damper || (a.agent == Agent::Planner && a.collisions) {
+                DamperParams { influence: a.damper_influence, safety: a.damper_safety, gain: a.damper_gain }
+            } else {
+                DamperParams::OFF
             },
             ..EnvParams::new(a.task, crate::env::Control::Pinv)
         },
@@ -327,7 +343,24 @@ pub fn run(a: Args) -> Result<()> {
     for robot in &robots {
         setup.env = environment(&a, setup.env, &robot.chain.name);
         setup.record = a.mcap.as_ref().map(|m| (mcap_path(m, &robot.chain.name, robots.len()), a.mcap_episodes()));
-        let r = evaluate_pinv(robot, &a.ws.spec(robot), &a.ws.cache(), &setup)?;
+        let r = match a.agent {
+            Agent::Planner => {
+                let p = PlannerParams { restarts: a.plan_restarts, speed: a.plan_speed, ..Default::default() };
+                let (r, plans) = evaluate_planner(robot, &a.ws.spec(robot), &a.ws.cache(), &setup, &p)?;
+                let [no_goal, no_free, no_path] = plans.failures;
+                eprintln!(
+                    "{}: agent 8 planned {} episodes, {:.2} ms each on average (longest path search {:.1} ms); {} by RRT-Connect; no plan: {no_goal} without an IK solution, {no_free} with none collision-free, {no_path} without a path ({:.1}%)",
+                    robot.chain.name,
+                    plans.episodes,
+                    1e3 * plans.mean_seconds,
+                    1e3 * plans.max_path_seconds,
+                    plans.rrt,
+                    100.0 * (no_goal + no_free + no_path) as f64 / plans.episodes.max(1) as f64
+                );
+                r
+            }
+            _ => evaluate_pinv(robot, &a.ws.spec(robot), &a.ws.cache(), &setup)?,
+        };
         if let Some((path, k)) = &setup.record {
             eprintln!("{}: recorded {k} episodes to {}", robot.chain.name, path.display());
         }

@@ -13,6 +13,8 @@ use crate::backend::{make_backend, BackendKind, BackendSpec};
 use crate::collision::CollisionModel;
 use crate::env::{Control, EnvParams, Task};
 use crate::error::Result;
+use crate::math::Real;
+use crate::plan::agent8::{plan, PlannerParams, Tracker};
 use crate::robot::Robot;
 use crate::workspace::cache::load_or_sample;
 use crate::workspace::fixed_points::keep_fixed_points;
@@ -89,9 +91,50 @@ pub struct PinvResult {
     pub device: String,
 }
 
-/// Runs Agent 5 (or 6) for `robot` on the workspace `spec` (cached under `cache`).
+/// Runs Agent 5 (or 6, or 7: the base controller `s.env` names) for `robot` on the workspace
+/// `spec` (cached under `cache`).
 pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &PinvSetup) -> Result<PinvResult> {
-    let params = EnvParams { task: s.task, control: Control::Pinv, collisions: s.collisions, ..s.env };
+    Ok(evaluate_controller(robot, spec, cache, s, None)?.0)
+}
+
+/// Runs Agent 8 — planned joint paths on the base controller of `s.env`, which takes over at
+/// each plan's goal and runs the episodes without a plan — and says what the planning cost.
+pub fn evaluate_planner(
+    robot: &Robot,
+    spec: &WorkspaceSpec,
+    cache: &Path,
+    s: &PinvSetup,
+    planner: &PlannerParams,
+) -> Result<(PinvResult, PlanSummary)> {
+    let (r, summary) = evaluate_controller(robot, spec, cache, s, Some(planner))?;
+    Ok((r, summary.expect("a planner's evaluation has a plan summary")))
+}
+
+/// What Agent 8's planning cost on an evaluation's episodes.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct PlanSummary {
+    /// Episodes planned.
+    pub episodes: usize,
+    /// Episodes without a plan: no IK solution, none collision-free, no path found.
+    pub failures: [usize; 3],
+    /// Episodes whose straight joint segment to the goal was blocked (RRT-Connect ran).
+    pub rrt: usize,
+    /// Mean planning time per episode (s): the batched IK's share plus its path search.
+    pub mean_seconds: f64,
+    /// The longest path search of one episode (s).
+    pub max_path_seconds: f64,
+}
+
+fn evaluate_controller(
+    robot: &Robot,
+    spec: &WorkspaceSpec,
+    cache: &Path,
+    s: &PinvSetup,
+    planner: Option<&PlannerParams>,
+) -> Result<(PinvResult, Option<PlanSummary>)> {
+    // Agent 8 commands its path velocity as the hybrid action's correction of the base.
+    let control = if planner.is_some() { Control::Hybrid } else { Control::Pinv };
+    let params = EnvParams { task: s.task, control, collisions: s.collisions, ..s.env };
     let collision = CollisionModel::spheres_if(params.needs_spheres(), robot, cache)?;
     // Only a collision-aware task's workspace leaves out self-colliding samples.
     let rejecting = collision.as_deref().filter(|_| s.collisions);
@@ -121,10 +164,42 @@ pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &Pinv
     let rejected = ws.rejected;
     let ws = Arc::new(ws);
     let s = &PinvSetup { episodes: starts.len(), ..s.clone() };
+    let chain = &robot.chain;
+    let pose = s.task == Task::Pose;
+    let plans = match planner {
+        Some(p) => Some((plan(chain, &ws, rejecting, pose, (&starts, &targets), p, s.threads)?, p.speed)),
+        None => None,
+    };
+    // Each episode's tracker turns its plan into the action `v − qd_pinv` (the command `v`);
+    // without a planner, or once handed over, the action is 0 and the base controller drives.
+    let layout = crate::env::ObsLayout::new(chain.dof(), &params);
+    let tracking = |k: usize| {
+        let mut trackers: Vec<Tracker> = match &plans {
+            Some((p, _)) => p.plans[..k].iter().map(Tracker::new).collect(),
+            None => Vec::new(),
+        };
+        let speed = plans.as_ref().map_or(0.0, |(_, v)| *v);
+        move |obs: &[Real], actions: &mut Vec<Real>| {
+            if trackers.is_empty() {
+                return;
+            }
+            let (dof, dim) = (layout.dof, layout.dim());
+            actions.resize(trackers.len() * dof, 0.0);
+            let pinv = layout.slices().into_iter().find(|x| x.name == "qd_pinv").map_or(0, |x| x.start);
+            for (e, t) in trackers.iter_mut().enumerate() {
+                let row = &obs[e * dim..(e + 1) * dim];
+                let a = &mut actions[e * dof..(e + 1) * dof];
+                match t.velocity(chain, &row[..dof], params.dt, speed, params.action_bound) {
+                    Some(v) => (0..dof).for_each(|j| a[j] = v[j] - row[pinv + j]),
+                    None => a.fill(0.0),
+                }
+            }
+        }
+    };
     let make = |n_envs| {
         make_backend(BackendSpec {
             kind: s.backend,
-            chain: &robot.chain,
+            chain,
             params,
             workspace: ws.clone(),
             collision: collision.clone(),
@@ -134,7 +209,7 @@ pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &Pinv
         })
     };
     let (mut env, device) = make(s.episodes)?;
-    let mut f = evaluate(env.as_mut(), &starts, &targets, params.episode_len, |_, _| {});
+    let mut f = evaluate(env.as_mut(), &starts, &targets, params.episode_len, tracking(s.episodes));
     if s.stopped_at_contact {
         f.stop_at_contacts();
     }
@@ -142,11 +217,20 @@ pub fn evaluate_pinv(robot: &Robot, spec: &WorkspaceSpec, cache: &Path, s: &Pinv
         let k = (*k).min(s.episodes);
         let (mut env, _) = make(k)?;
         let (starts, targets) = (&starts[..k], &targets[..k]);
-        record_episodes(env.as_mut(), &robot.chain, starts, targets, &params, path, |_, _| {})?;
+        record_episodes(env.as_mut(), chain, starts, targets, &params, path, tracking(k))?;
     }
-    let metrics =
-        Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, s.task == Task::Pose, s.collisions);
+    let metrics = Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, pose, s.collisions);
     let survey = s.survey_escapes.then_some((&params, &*ws, &targets[..]));
-    let failures = FailureBreakdown::explain(&robot.chain, &f, survey);
-    Ok(PinvResult { metrics, failures, params, rejected, device })
+    let failures = FailureBreakdown::explain(chain, &f, survey);
+    let summary = plans.map(|(p, _)| {
+        let n = p.plans.len().max(1);
+        PlanSummary {
+            episodes: p.plans.len(),
+            failures: p.failures(),
+            rrt: p.plans.iter().filter(|x| x.as_ref().is_ok_and(|w| w.len() > 2)).count(),
+            mean_seconds: (p.ik_seconds + p.path_seconds.iter().sum::<f64>()) / n as f64,
+            max_path_seconds: p.path_seconds.iter().copied().fold(0.0, f64::max),
+        }
+    });
+    Ok((PinvResult { metrics, failures, params, rejected, device }, summary))
 }

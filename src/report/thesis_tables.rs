@@ -169,6 +169,12 @@ impl Row {
 /// The agent label of Agent 6's rows (beyond the thesis's agents 1–5).
 pub const AGENT_6: &str = "6";
 
+/// The agent label of Agent 7's rows (Agent 6 with the self-collision damper).
+pub const AGENT_7: &str = "7";
+
+/// The agent label of Agent 8's rows (planned joint paths, then DLS).
+pub const AGENT_8: &str = "8";
+
 /// The agent label of the best learned agent's rows (`report --best-dir`).
 pub const BEST: &str = "best";
 
@@ -243,6 +249,18 @@ impl ResultTable {
             let _ = writeln!(
                 s,
                 "\n{AGENT_6}: Agent 6, DLS with joint-limit handling (docs/agent6.md), beyond the thesis (no thesis value)"
+            );
+        }
+        if self.rows.iter().any(|r| r.agent == AGENT_7) {
+            let _ = writeln!(
+                s,
+                "{AGENT_7}: Agent 7, Agent 6 with a self-collision velocity damper on the sphere distances (docs/agent7.md)"
+            );
+        }
+        if self.rows.iter().any(|r| r.agent == AGENT_8) {
+            let _ = writeln!(
+                s,
+                "{AGENT_8}: Agent 8, a planned joint path to a collision-free IK goal, then DLS (docs/agent8.md)"
             );
         }
         if self.compared() && self.collisions {

@@ -5,15 +5,19 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use super::spec::{robot_label, Sweep};
+use crate::backend::BackendKind;
 use crate::config::profile::Profile;
 use crate::config::TrainConfig;
 use crate::env::params::{Base, JointLimitParams};
-use crate::env::{EnvParams, Task};
+use crate::env::{DamperParams, EnvParams, Task};
 use crate::error::{Error, Result};
-use crate::eval::pinv::{evaluate_pinv, PinvSetup};
+use crate::eval::pinv::{evaluate_pinv, evaluate_planner, PinvSetup};
 use crate::eval::Metrics;
+use crate::plan::agent8::PlannerParams;
 use crate::report::curve::{plot_panels, Panel};
-use crate::report::thesis_tables::{agent_rows, ResultTable, Row, TrainedSteps, AGENT_6, BEST, TABLES};
+use crate::report::thesis_tables::{
+    agent_rows, ResultTable, Row, TrainedSteps, AGENT_6, AGENT_7, AGENT_8, BEST, TABLES,
+};
 use crate::robot::load_robot;
 use crate::thesis::thesis_row_for;
 use crate::train::finish::{curve_points, EVAL_FILE};
@@ -152,6 +156,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
             };
             eprintln!("table {id}, {label}: Agent 5 on {} test episodes", setup.episodes);
             let pinv = evaluate_pinv(&robot, &spec, &o.cache, &setup)?;
+            let beyond = PinvSetup { backend: BackendKind::Cpu, ..setup.clone() };
             rows.push(Row {
                 robot: label.clone(),
                 agent: "Pseudo".into(),
@@ -201,15 +206,36 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                 &o.cache,
                 &PinvSetup { env: EnvParams { base: limits, ..setup.env }, ..setup },
             )?;
-            rows.push(Row {
+            let evaluated = |agent: &str, m: Metrics, source: String| Row {
                 robot: label.clone(),
-                agent: AGENT_6.into(),
-                metrics: Some(a6.metrics),
-                source: format!("evaluated now ({})", a6.device),
+                agent: agent.into(),
+                metrics: Some(m),
+                source,
                 thesis: None,
                 steps: None,
                 default: None,
-            });
+            };
+            rows.push(evaluated(AGENT_6, a6.metrics, format!("evaluated now ({})", a6.device)));
+            // Agent 7 where collisions count (it serves nowhere else), Agent 8 in every table;
+            // their controllers run on the CPU backend.
+            let damper = if collisions { DamperParams::AGENT7 } else { DamperParams::OFF };
+            let env = EnvParams { base: limits, damper, ..beyond.env };
+            if collisions {
+                eprintln!("table {id}, {label}: Agent 7 on {} test episodes", beyond.episodes);
+                let a7 = evaluate_pinv(&robot, &spec, &o.cache, &PinvSetup { env, ..beyond.clone() })?;
+                rows.push(evaluated(AGENT_7, a7.metrics, format!("evaluated now ({})", a7.device)));
+            }
+            eprintln!("table {id}, {label}: Agent 8 on {} test episodes", beyond.episodes);
+            let planner = PlannerParams::default();
+            let (a8, plans) = evaluate_planner(&robot, &spec, &o.cache, &PinvSetup { env, ..beyond }, &planner)?;
+            let source = format!(
+                "evaluated now ({}; {:.2} ms planning per episode, {} of {} without a plan)",
+                a8.device,
+                1e3 * plans.mean_seconds,
+                plans.failures.iter().sum::<usize>(),
+                plans.episodes
+            );
+            rows.push(evaluated(AGENT_8, a8.metrics, source));
             if let Some(best) = &o.best_dir {
                 let dir = best.join(best_name(label, pose, collisions));
                 if let Ok(e) = read_eval(&dir) {
