@@ -11,7 +11,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::collision::distance::{frames_at, pair_distances_at, PairDistance};
 use crate::collision::SphereModel;
-use crate::math::{Real, Vec3, MAX_DOF};
+use crate::kinematics::JointFrames;
+use crate::math::{Iso, Real, Vec3, MAX_DOF};
 use crate::robot::Chain;
 
 /// Passes over the constrained pairs.
@@ -63,17 +64,32 @@ impl Default for DamperParams {
 /// Corrects `qd` (first `chain.dof()` entries) at configuration `q` so that no pair within
 /// the influence distance closes faster than the damper allows.
 pub fn damp(chain: &Chain, model: &SphereModel, p: &DamperParams, q: &[Real], qd: &mut [Real]) {
+    if p.on() {
+        let (frames, joints) = frames_at(chain, q);
+        damp_at(chain, model, p, &frames[..chain.links.len()], &joints, qd);
+    }
+}
+
+/// [`damp`] with the link frames `frames` and joint frames `joints` of the configuration
+/// already computed.
+pub fn damp_at(
+    chain: &Chain,
+    model: &SphereModel,
+    p: &DamperParams,
+    frames: &[Iso],
+    joints: &JointFrames,
+    qd: &mut [Real],
+) {
     if !p.on() {
         return;
     }
     let dof = chain.dof();
-    let (frames, joints) = frames_at(chain, q);
     let empty = PairDistance { pair: 0, links: [0; 2], distance: 0.0, witnesses: [Vec3::ZERO; 2], normal: Vec3::ZERO };
     let mut near = [empty; MAX_CONSTRAINED];
-    let n = pair_distances_at(model, &frames[..chain.links.len()], p.influence, &mut near);
+    let n = pair_distances_at(model, frames, p.influence, &mut near);
     let mut bounds = [([0.0; MAX_DOF], 0.0, 0.0); MAX_CONSTRAINED];
     for (d, b) in near[..n].iter().zip(&mut bounds) {
-        let g = d.gradient(chain, &joints);
+        let g = d.gradient(chain, joints);
         let g2 = g[..dof].iter().map(|x| x * x).sum::<Real>();
         *b = (g, -p.slope() * (d.distance - p.safety), g2);
     }

@@ -8,14 +8,15 @@ use std::sync::Arc;
 use super::lanes_io;
 use super::par_slice::ParSlice;
 use super::views::Views;
-use crate::collision::spheres::{collides, SphereModel};
-use crate::env::damper::damp;
+use crate::collision::spheres::{SphereModel, MAX_LINKS};
+use crate::env::damper::damp_at;
 use crate::env::integrate::{command, integrate};
 use crate::env::observation::MAX_OBS_DIM;
 use crate::env::reward::reward;
 use crate::env::{measure, Control, EnvParams, Measure, ObsLayout};
+use crate::kinematics::{forward, link_frames, JointFrames};
 use crate::math::lane::MAX_LANES;
-use crate::math::{Lane, Quat, Quaternion, Real, Vec3, Vector3, MAX_DOF};
+use crate::math::{Iso, Lane, Quat, Quaternion, Real, Vec3, Vector3, MAX_DOF};
 use crate::rng::{index, KeyedRng, Stream};
 use crate::robot::Chain;
 use crate::workspace::Workspace;
@@ -121,9 +122,15 @@ impl EnvKernel {
             for k in 0..dof {
                 (ql[k], vl[k]) = (joints[k][l], velocity[k][l]);
             }
-            *c = test && collides(&self.chain, model, &ql[..dof]);
+            // Link frames once for both.
+            let links = self.chain.links.len();
+            let mut frames = [Iso::IDENTITY; MAX_LINKS];
+            link_frames(&self.chain, &ql[..dof], &mut frames[..links]);
+            *c = test && model.collides_at(&frames[..links]);
             if damps {
-                damp(&self.chain, model, &self.params.damper, &ql[..dof], &mut vl[..dof]);
+                let mut joints = JointFrames::default();
+                forward(&self.chain, &ql[..dof], &mut joints);
+                damp_at(&self.chain, model, &self.params.damper, &frames[..links], &joints, &mut vl[..dof]);
                 for k in 0..dof {
                     velocity[k][l] = vl[k];
                 }
