@@ -18,7 +18,7 @@ use crate::robot::Chain;
 /// Passes over the constrained pairs.
 pub const SWEEPS: usize = 3;
 
-/// Pairs constrained at once at most (the nearest, in pair order beyond that).
+/// Pairs constrained at once at most: the first, in pair order, within the influence distance.
 pub const MAX_CONSTRAINED: usize = 16;
 
 /// A gradient shorter than this (m/rad, squared) leaves its pair unconstrained: no joint moves

@@ -173,6 +173,8 @@ fn evaluate_controller(
     // Each episode's tracker turns its plan into the action `v − qd_pinv` (the command `v`);
     // without a planner, or once handed over, the action is 0 and the base controller drives.
     let layout = crate::env::ObsLayout::new(chain.dof(), &params);
+    let (dof, dim) = (layout.dof, layout.dim());
+    let pinv = layout.slices().into_iter().find(|x| x.name == "qd_pinv").map_or(0, |x| x.start);
     let tracking = |k: usize| {
         let mut trackers: Vec<Tracker> = match &plans {
             Some((p, _)) => p.plans[..k].iter().map(Tracker::new).collect(),
@@ -183,9 +185,7 @@ fn evaluate_controller(
             if trackers.is_empty() {
                 return;
             }
-            let (dof, dim) = (layout.dof, layout.dim());
             actions.resize(trackers.len() * dof, 0.0);
-            let pinv = layout.slices().into_iter().find(|x| x.name == "qd_pinv").map_or(0, |x| x.start);
             for (e, t) in trackers.iter_mut().enumerate() {
                 let row = &obs[e * dim..(e + 1) * dim];
                 let a = &mut actions[e * dof..(e + 1) * dof];
