@@ -3,6 +3,7 @@
 //! that follows the path at a fraction of the joint speed limits and hands over to the base
 //! controller at the goal.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -84,7 +85,7 @@ impl Plans {
 /// on `threads` CPU threads.
 pub fn plan(
     chain: &Chain,
-    ws: &Workspace,
+    ws: &Arc<Workspace>,
     model: Option<&SphereModel>,
     pose: bool,
     episodes: (&[u32], &[u32]),
@@ -113,7 +114,7 @@ pub fn plan(
         kind: BackendKind::Cpu,
         chain,
         params: ik_params(pose, &opts),
-        workspace: std::sync::Arc::new(ws.clone()),
+        workspace: ws.clone(),
         collision: None,
         n_envs: ik_targets.len(),
         seed: 0,
