@@ -184,6 +184,11 @@ pub struct Args {
 }
 
 impl Args {
+    /// Agent 7's damper as the `--damper-*` flags set it.
+    fn damper(&self) -> DamperParams {
+        DamperParams { influence: self.damper_influence, safety: self.damper_safety, gain: self.damper_gain }
+    }
+
     /// The episodes `--mcap` records.
     fn mcap_episodes(&self) -> usize {
         self.mcap_episodes.unwrap_or(self.episodes.min(5))
@@ -236,25 +241,15 @@ fn check(a: &Args) -> Result<()> {
     check_positive("--damping", a.damping.unwrap_or(1.0))?;
     check_positive("--gain", a.gain.unwrap_or(1.0))?;
     check_count("--threads", a.threads)?;
-    for (what, v) in [
-        ("--ns-gain", a.ns_gain),
-        ("--ns-weighting", a.ns_weighting),
-        ("--ns-handover", a.ns_handover),
-        ("--damper-safety", a.damper_safety),
-    ] {
+    for (what, v) in [("--ns-gain", a.ns_gain), ("--ns-weighting", a.ns_weighting), ("--ns-handover", a.ns_handover)] {
         check_non_negative(what, v)?;
     }
-    check_positive("--damper-gain", a.damper_gain)?;
+    if let Some((flag, value, valid)) = a.damper().invalid(|f| format!("--damper-{f}")) {
+        return bad(&flag, value, &valid);
+    }
     check_count("--plan-restarts", a.plan_restarts)?;
     if !(a.plan_speed > 0.0 && a.plan_speed <= 1.0) {
         return bad("--plan-speed", a.plan_speed.to_string(), "a share of the joint speed limits in (0, 1]");
-    }
-    if !(a.damper_influence.is_finite() && a.damper_influence > a.damper_safety) {
-        return bad(
-            "--damper-influence",
-            a.damper_influence.to_string(),
-            &format!("a distance (m) above --damper-safety = {}", a.damper_safety),
-        );
     }
     if !(1..=a.episodes).contains(&a.mcap_episodes()) {
         return bad("--mcap-episodes", a.mcap_episodes().to_string(), &format!("1 to --episodes = {}", a.episodes));
@@ -326,7 +321,7 @@ pub fn run(a: Args) -> Result<()> {
             },
             // Agent 8 falls back on Agent 7 where collisions count.
             damper: if a.agent == Agent::Damper || (a.agent == Agent::Planner && a.collisions) {
-                DamperParams { influence: a.damper_influence, safety: a.damper_safety, gain: a.damper_gain }
+                a.damper()
             } else {
                 DamperParams::OFF
             },

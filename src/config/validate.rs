@@ -104,18 +104,8 @@ impl TrainConfig {
         }
         let d = &e.damper;
         if d.on() || d.safety != 0.0 || d.gain != 0.0 {
-            if !(d.safety.is_finite() && d.safety >= 0.0) {
-                return fail("env.damper.safety", d.safety.to_string(), "a finite distance ≥ 0 (m)");
-            }
-            if !(d.influence.is_finite() && d.influence > d.safety) {
-                return fail(
-                    "env.damper.influence",
-                    d.influence.to_string(),
-                    &format!("a distance (m) above env.damper.safety = {}", d.safety),
-                );
-            }
-            if !(d.gain.is_finite() && d.gain > 0.0) {
-                return fail("env.damper.gain", d.gain.to_string(), "a finite speed > 0 (m/s)");
+            if let Some((key, value, valid)) = d.invalid(|f| format!("env.damper.{f}")) {
+                return fail(&key, value, &valid);
             }
         }
         let l = &e.joint_limits;

@@ -49,6 +49,22 @@ impl DamperParams {
         self.influence > 0.0
     }
 
+    /// The first invalid parameter as (its key, its value, what would be valid), `key` naming
+    /// each field (`influence`, `safety`, `gain`) as the caller spells it; `None` when valid.
+    pub fn invalid(&self, key: impl Fn(&str) -> String) -> Option<(String, String, String)> {
+        if !(self.safety.is_finite() && self.safety >= 0.0) {
+            return Some((key("safety"), self.safety.to_string(), "a finite distance ≥ 0 (m)".into()));
+        }
+        if !(self.influence.is_finite() && self.influence > self.safety) {
+            let valid = format!("a distance (m) above {} = {}", key("safety"), self.safety);
+            return Some((key("influence"), self.influence.to_string(), valid));
+        }
+        if !(self.gain.is_finite() && self.gain > 0.0) {
+            return Some((key("gain"), self.gain.to_string(), "a finite speed > 0 (m/s)".into()));
+        }
+        None
+    }
+
     /// `ξ/(d_i − d_s)`, the bound's slope (1/s).
     pub fn slope(&self) -> Real {
         self.gain / (self.influence - self.safety).max(1e-6)
