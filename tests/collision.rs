@@ -397,3 +397,48 @@ fn collision_ends_the_episode_with_the_penalty() {
         assert_eq!(env.outputs().terminated[0], 0);
     }
 }
+
+/// The clearance each environment carries lets a step skip the tests of pairs that cannot touch
+/// yet; it must never change a result. A backend restored from a snapshot before every step
+/// forgets its clearances and tests every pair, so the two must agree step for step: the same
+/// terminations, configurations and (with the damper, which reads the near pairs) velocities.
+#[test]
+fn the_carried_clearance_skips_tests_without_changing_a_result() {
+    use reachrl::env::damper::DamperParams;
+    use reachrl::rng::KeyedRng;
+    for (robot, damper) in [("panda", false), ("ur5", false), ("jaco7", true), ("jaco6", true), ("panda", true)] {
+        let r = load_robot(robot).unwrap();
+        let model = Arc::new(CollisionModel::for_robot(&r, Path::new("/nonexistent")).unwrap().spheres);
+        let mut spec = WorkspaceSpec::new([-0.1, 0.9]);
+        spec.samples = 5_000;
+        let ws = Arc::new(Workspace::sample(&r.chain, &spec, Some(&model)));
+        let mut p = EnvParams::new(Task::Reach, Control::Hybrid);
+        p.collisions = true;
+        if damper {
+            p.damper = DamperParams::AGENT7;
+        }
+        let n = 48;
+        let new = || CpuBackend::new(r.chain.clone(), p, ws.clone(), n, 5, 2).with_collisions(model.clone());
+        let (mut carried, mut tested) = (new(), new());
+        carried.reset();
+        let rng = KeyedRng { seed: 11 };
+        let (dof, mut terminations) = (r.chain.dof(), 0);
+        for t in 0..300 {
+            let (state, obs) = carried.snapshot();
+            tested.restore(state, obs);
+            // A random direction per environment held for 40 steps, slow and fast: arms drift
+            // toward themselves, so the clearances shrink and the skipped tests matter.
+            let scale = if t % 80 < 40 { 0.3 } else { 1.5 };
+            let a: Vec<f32> = (0..n * dof).map(|i| scale * rng.normals(i as u32, t / 40, 0)[0]).collect();
+            carried.step(&a);
+            tested.step(&a);
+            let what = format!("{robot} (damper {damper}), step {t}");
+            assert_eq!(carried.outputs().terminated, tested.outputs().terminated, "{what}: terminations");
+            assert_eq!(carried.state().q, tested.state().q, "{what}: configurations");
+            assert_eq!(carried.state().qd_pinv, tested.state().qd_pinv, "{what}: base velocities");
+            terminations += carried.outputs().terminated.iter().filter(|&&x| x != 0).count();
+        }
+        eprintln!("{robot} (damper {damper}): {terminations} collision terminations in 300 steps of {n} envs");
+        assert!(damper || terminations > 5, "{robot}: the motion should end episodes in collisions");
+    }
+}

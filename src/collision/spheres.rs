@@ -106,6 +106,24 @@ pub const CHUNK: usize = 8;
 /// Chunks a model may hold (median cuts leave at most a few partly filled chunks per group).
 pub const MAX_CHUNKS: usize = 512;
 
+/// A scan's working memory, valid where the scan's bit sets say so: chunk bounds and chunks
+/// placed in the world frame, and the chunks of a pair's second group near the first group's
+/// bound. Kept per thread, off the stack: a scan runs once per environment step, and a frame
+/// this size would cost more to set up than the scan of a stretched arm.
+struct ScanBuffers {
+    chunk_bounds: [Vec3; MAX_CHUNKS],
+    placed: [[[Real; CHUNK]; 4]; MAX_CHUNKS],
+    near_b: [u32; MAX_CHUNKS],
+}
+
+thread_local! {
+    static SCAN_BUFFERS: std::cell::RefCell<Box<ScanBuffers>> = std::cell::RefCell::new(Box::new(ScanBuffers {
+        chunk_bounds: [Vec3::ZERO; MAX_CHUNKS],
+        placed: [[[0.0; CHUNK]; 4]; MAX_CHUNKS],
+        near_b: [0; MAX_CHUNKS],
+    }));
+}
+
 /// Spheres by link and the link pairs to test.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SphereModel {
@@ -207,10 +225,21 @@ impl SphereModel {
         below: Real,
         first_only: bool,
     ) -> (Real, Option<ClosestSpheres>) {
+        SCAN_BUFFERS.with_borrow_mut(|buffers| self.scan_into(buffers, pairs, frames, below, first_only))
+    }
+
+    /// [`SphereModel::scan`] with the thread's buffers.
+    fn scan_into(
+        &self,
+        buffers: &mut ScanBuffers,
+        pairs: &[[u32; 2]],
+        frames: &[Iso],
+        below: Real,
+        first_only: bool,
+    ) -> (Real, Option<ClosestSpheres>) {
+        let ScanBuffers { chunk_bounds, placed, near_b } = buffers;
         // World-frame bounds and chunks, placed when a test first needs them.
-        let mut bounds = [std::mem::MaybeUninit::<Vec3>::uninit(); MAX_LINKS];
-        let mut chunk_bounds = [std::mem::MaybeUninit::<Vec3>::uninit(); MAX_CHUNKS];
-        let mut placed = [std::mem::MaybeUninit::<[[Real; CHUNK]; 4]>::uninit(); MAX_CHUNKS];
+        let mut bounds = [Vec3::ZERO; MAX_LINKS];
         let mut have_bound = 0u64;
         let mut have_chunk_bound = [0u64; MAX_CHUNKS / 64];
         let mut have_placed = [0u64; MAX_CHUNKS / 64];
@@ -227,12 +256,10 @@ impl SphereModel {
             for (g, i) in [(ga, a), (gb, b)] {
                 if have_bound & (1 << i) == 0 {
                     have_bound |= 1 << i;
-                    bounds[i as usize]
-                        .write(frames[g.link as usize].transform_point3a(Vec3::from_array(g.bound.center)));
+                    bounds[i as usize] = frames[g.link as usize].transform_point3a(Vec3::from_array(g.bound.center));
                 }
             }
-            // SAFETY: both bounds were written above.
-            let (ba, bb) = unsafe { (bounds[a as usize].assume_init(), bounds[b as usize].assume_init()) };
+            let (ba, bb) = (bounds[a as usize], bounds[b as usize]);
             if !closer_than(ba.distance_squared(bb), ga.bound.radius + gb.bound.radius, best) {
                 continue;
             }
@@ -242,16 +269,14 @@ impl SphereModel {
                 for k in range[0]..range[1] {
                     if fresh(&mut have_chunk_bound, k) {
                         let c = Vec3::from_array(self.chunks[k as usize].bound.center);
-                        chunk_bounds[k as usize].write(f.transform_point3a(c));
+                        chunk_bounds[k as usize] = f.transform_point3a(c);
                     }
                 }
             }
             // The chunks of b within reach of a's bound.
-            let mut near_b = [0u32; MAX_CHUNKS];
             let mut n_near = 0;
             for kb in cb[0]..cb[1] {
-                // SAFETY: every chunk bound of both groups was written above.
-                let pb = unsafe { chunk_bounds[kb as usize].assume_init() };
+                let pb = chunk_bounds[kb as usize];
                 if closer_than(pb.distance_squared(ba), self.chunks[kb as usize].bound.radius + ga.bound.radius, best) {
                     near_b[n_near] = kb;
                     n_near += 1;
@@ -259,24 +284,22 @@ impl SphereModel {
             }
             for ka in ca[0]..ca[1] {
                 let chunk_a = &self.chunks[ka as usize];
-                let pa = unsafe { chunk_bounds[ka as usize].assume_init() };
+                let pa = chunk_bounds[ka as usize];
                 if !closer_than(pa.distance_squared(bb), chunk_a.bound.radius + gb.bound.radius, best) {
                     continue;
                 }
                 for &kb in &near_b[..n_near] {
                     let chunk_b = &self.chunks[kb as usize];
-                    let pb = unsafe { chunk_bounds[kb as usize].assume_init() };
+                    let pb = chunk_bounds[kb as usize];
                     if !closer_than(pa.distance_squared(pb), chunk_a.bound.radius + chunk_b.bound.radius, best) {
                         continue;
                     }
                     for (k, chunk, f) in [(ka, chunk_a, fa), (kb, chunk_b, fb)] {
                         if fresh(&mut have_placed, k) {
-                            placed[k as usize].write(chunk.placed(f));
+                            placed[k as usize] = chunk.placed(f);
                         }
                     }
-                    // SAFETY: both chunks were placed above.
-                    let (wa, wb) =
-                        unsafe { (placed[ka as usize].assume_init_ref(), placed[kb as usize].assume_init_ref()) };
+                    let (wa, wb) = (&placed[ka as usize], &placed[kb as usize]);
                     for i in 0..chunk_a.count as usize {
                         let (x, y, z, ra) = (wa[0][i], wa[1][i], wa[2][i], wa[3][i]);
                         if !closer_than(Vec3::new(x, y, z).distance_squared(pb), ra + chunk_b.bound.radius, best) {
@@ -341,6 +364,25 @@ impl SphereModel {
         self.scan(&self.pairs, frames, Real::INFINITY, false).0
     }
 
+    /// A lower bound of tested link pair `p`'s smallest signed sphere distance (m) at `frames`:
+    /// the distance itself where it is below `cap`, else at least `cap` (the distance of the
+    /// pair's bounding spheres where they are that far apart, which a far pair then carries for
+    /// many steps).
+    pub fn pair_clearance_at(&self, p: usize, frames: &[Iso], cap: Real) -> Real {
+        let [a, b] = self.pairs[p].map(|g| &self.groups[g as usize]);
+        let centre = |g: &SphereGroup| frames[g.link as usize].transform_point3a(Vec3::from_array(g.bound.center));
+        let bounds = centre(a).distance(centre(b)) - a.bound.radius - b.bound.radius;
+        if bounds >= cap {
+            return bounds;
+        }
+        self.scan(&self.pairs[p..p + 1], frames, cap, false).0
+    }
+
+    /// Whether tested link pair `p`'s spheres overlap at `frames`.
+    pub fn pair_collides_at(&self, p: usize, frames: &[Iso]) -> bool {
+        self.scan(&self.pairs[p..p + 1], frames, 0.0, true).0 < 0.0
+    }
+
     /// Smallest signed distance of tested link pair `p` (an index into `pairs`) at `frames`.
     pub fn pair_distance_at(&self, p: usize, frames: &[Iso]) -> Real {
         self.scan(&self.pairs[p..p + 1], frames, Real::INFINITY, false).0
@@ -356,6 +398,9 @@ impl SphereModel {
 /// Link frames (and so sphere groups) the fixed-size buffers of the batched tests hold (CPU
 /// and GPU).
 pub const MAX_LINKS: usize = 32;
+
+/// Link pairs a model may test (every pair of [`MAX_LINKS`] groups).
+pub const MAX_PAIRS: usize = MAX_LINKS * (MAX_LINKS - 1) / 2;
 
 /// Spheres a model may hold.
 pub const MAX_SPHERES: usize = 1024;

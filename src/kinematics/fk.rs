@@ -49,18 +49,19 @@ pub fn forward<L: Lane>(chain: &Chain, q: &[L], frames: &mut JointFrames<L>) -> 
 }
 
 /// Frames of every link of the chain (and links rigidly attached to it) at `q`, in
-/// `chain.links` order, written into `out[..chain.links.len()]` without allocating.
-#[inline]
-pub fn link_frames(chain: &Chain, q: &[Real], out: &mut [Iso]) {
-    let mut moving = [Iso::IDENTITY; MAX_DOF];
-    let mut t = Iso::IDENTITY;
+/// `chain.links` order, written into `out[..chain.links.len()]` without allocating (one value
+/// per lane of `L`).
+#[inline(always)]
+pub fn link_frames<L: Lane>(chain: &Chain, q: &[L], out: &mut [L::Iso]) {
+    let mut moving = [L::Iso::identity(); MAX_DOF];
+    let mut t = L::Iso::identity();
     for (i, (origin, joint)) in chain.origins.iter().zip(&chain.joints).enumerate() {
-        t *= *origin;
+        t = t.then(origin);
         move_along_z(&mut t, joint.kind, q[i]);
         moving[i] = t;
     }
     for (l, o) in chain.links.iter().zip(out.iter_mut()) {
-        *o = l.after_joint.map_or(Iso::IDENTITY, |i| moving[i]) * l.offset;
+        *o = l.after_joint.map_or(L::Iso::identity(), |i| moving[i]).then(&l.offset);
     }
 }
 

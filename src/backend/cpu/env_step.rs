@@ -1,14 +1,18 @@
 //! The environment step on the CPU for a block of `L::WIDTH` environments (one for `f32` lanes):
 //! gather their state from the struct-of-arrays buffers, run the per-environment functions of
 //! [`crate::env`] on all lanes at once, scatter the results back. Episode bookkeeping, the
-//! self-collision test, the damper and resets run per environment.
+//! self-collision test, the damper and resets run per environment; the test runs only where the
+//! clearance carried from the last step does not already rule a collision out
+//! ([`crate::collision::clearance`]).
 
+use std::mem::MaybeUninit;
 use std::sync::Arc;
 
 use super::lanes_io;
 use super::par_slice::ParSlice;
 use super::views::Views;
-use crate::collision::spheres::{SphereModel, MAX_LINKS};
+use crate::collision::clearance::{PairLevers, CLEARANCE_CAP, CLEARANCE_MARGIN};
+use crate::collision::spheres::{SphereModel, MAX_LINKS, MAX_PAIRS};
 use crate::env::damper::damp_at;
 use crate::env::integrate::{command, integrate};
 use crate::env::observation::MAX_OBS_DIM;
@@ -16,16 +20,16 @@ use crate::env::reward::reward;
 use crate::env::{measure, Control, EnvParams, Measure, ObsLayout};
 use crate::kinematics::{forward, link_frames, JointFrames};
 use crate::math::lane::MAX_LANES;
-use crate::math::{Iso, Lane, Quat, Quaternion, Real, Vec3, Vector3, MAX_DOF};
+use crate::math::{Lane, Quat, Quaternion, Real, Transform, Vec3, Vector3, MAX_DOF};
 use crate::rng::{index, KeyedRng, Stream};
 use crate::robot::Chain;
 use crate::workspace::Workspace;
 
 /// What every environment shares: the robot, the task, the random key, the point set and, for
-/// collision-aware tasks, the sphere model.
+/// collision-aware tasks, the sphere model and its joints' levers.
 pub struct EnvKernel {
     pub chain: Chain,
-    pub collision: Option<Arc<SphereModel>>,
+    pub collision: Option<(Arc<SphereModel>, PairLevers)>,
     pub params: EnvParams,
     pub layout: ObsLayout,
     pub rng: KeyedRng,
@@ -86,7 +90,8 @@ impl EnvKernel {
         v.ep_return.set(e, 0.0);
         let dof = self.chain.dof();
         let mut m = measure(&self.chain, &self.params, &q[..dof], Vec3::from_array(tp), Quat::from_array(tq));
-        self.sphere_pass(1, &q[..dof], &mut m.qd_pinv[..dof]);
+        // A new configuration: no clearance carries over.
+        self.sphere_pass(v, e, 1, &q[..dof], None, &mut m.qd_pinv[..dof]);
         self.publish(v, e, 1, &q, &[0.0; MAX_DOF], &m);
     }
 
@@ -101,36 +106,80 @@ impl EnvKernel {
         self.start_episode(v, e, start, target);
     }
 
-    /// Per lane: the damper's correction of the base velocity `qd_pinv` at `q`, and whether the
-    /// configuration self-collides (all false where the task ignores collisions). Runs per
-    /// environment: the sphere test's link loop does not vectorise.
+    /// Per lane of envs `e0..e0 + valid`: the damper's correction of the base velocity `qd_pinv`
+    /// at `q`, and whether the configuration self-collides (all false where the task ignores
+    /// collisions). `dq_abs` are the joints' absolute changes since the clearances were stored
+    /// (`None`: a new configuration). A pair is tested per environment (the test's link loop does
+    /// not vectorise), and only where its clearance carried forward is too small to answer.
     #[inline(always)]
-    fn sphere_pass<L: Lane>(&self, valid: usize, q: &[L], qd_pinv: &mut [L]) -> [bool; MAX_LANES] {
+    unsafe fn sphere_pass<L: Lane>(
+        &self,
+        v: &Views,
+        e0: usize,
+        valid: usize,
+        q: &[L],
+        dq_abs: Option<&[L]>,
+        qd_pinv: &mut [L],
+    ) -> [bool; MAX_LANES] {
         let mut out = [false; MAX_LANES];
         let (test, damps) = (self.params.collisions, self.params.damper.on());
-        let Some(model) = self.collision.as_ref().filter(|_| test || damps) else {
+        let Some((model, levers)) = self.collision.as_ref().filter(|_| test || damps) else {
             return out;
         };
-        let dof = q.len();
-        let (mut joints, mut velocity) = ([[0.0; MAX_LANES]; MAX_DOF], [[0.0; MAX_LANES]; MAX_DOF]);
-        for k in 0..dof {
-            joints[k] = lanes_io::to_array(q[k]);
-            velocity[k] = lanes_io::to_array(qd_pinv[k]);
-        }
-        for (l, c) in out.iter_mut().enumerate().take(valid) {
-            let (mut ql, mut vl) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
-            for k in 0..dof {
-                (ql[k], vl[k]) = (joints[k][l], velocity[k][l]);
+        // What the step must know: an overlap, and for the damper every pair within its reach.
+        let need = CLEARANCE_MARGIN + if damps { self.params.damper.influence } else { 0.0 };
+        // Per lane, the pairs whose carried clearance does not answer that.
+        let mut stale = [[0u64; MAX_PAIRS / 64]; MAX_LANES];
+        let mut any_stale = [false; MAX_LANES];
+        for p in 0..model.pairs.len() {
+            let carried = match dq_abs {
+                Some(dq) => v.lanes::<L>(&v.clearance, p, e0, valid) - levers.motion(p, dq),
+                None => L::splat(Real::NEG_INFINITY),
+            };
+            v.set_lanes(&v.clearance, p, e0, valid, carried);
+            for (l, c) in lanes_io::to_array(carried)[..valid].iter().enumerate() {
+                if *c <= need {
+                    stale[l][p / 64] |= 1 << (p % 64);
+                    any_stale[l] = true;
+                }
             }
-            // Link frames once for both.
-            let links = self.chain.links.len();
-            let mut frames = [Iso::IDENTITY; MAX_LINKS];
-            link_frames(&self.chain, &ql[..dof], &mut frames[..links]);
-            *c = test && model.collides_at(&frames[..links]);
+        }
+        if !any_stale.contains(&true) {
+            return out;
+        }
+        let (n, dof, links) = (v.n, q.len(), self.chain.links.len());
+        // Link frames on all lanes at once, then one set per lane for both the test and the damper.
+        let mut frames = [L::Iso::identity(); MAX_LINKS];
+        link_frames(&self.chain, q, &mut frames[..links]);
+        let mut per_lane = [[MaybeUninit::uninit(); MAX_LINKS]; MAX_LANES];
+        lanes_io::split_frames::<L>(&frames[..links], valid, &mut per_lane);
+        let (mut joints, mut velocity) = ([[0.0; MAX_LANES]; MAX_DOF], [[0.0; MAX_LANES]; MAX_DOF]);
+        if damps {
+            for k in 0..dof {
+                joints[k] = lanes_io::to_array(q[k]);
+                velocity[k] = lanes_io::to_array(qd_pinv[k]);
+            }
+        }
+        for (l, c) in out.iter_mut().enumerate().take(valid).filter(|(l, _)| any_stale[*l]) {
+            // SAFETY: split_frames wrote lanes 0..valid of every link.
+            let frames = unsafe { lanes_io::lane_frames(&per_lane, l, links) };
+            for p in (0..model.pairs.len()).filter(|p| stale[l][p / 64] & (1 << (p % 64)) != 0) {
+                let clearance = model.pair_clearance_at(p, frames, need + CLEARANCE_CAP);
+                v.clearance.set(p * n + e0 + l, clearance);
+                // √d2 − r may round an overlap to 0: the exact test decides near contact.
+                if test && clearance < CLEARANCE_MARGIN && model.pair_collides_at(p, frames) {
+                    *c = true;
+                    break;
+                }
+            }
             if damps {
+                let (mut ql, mut vl) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
+                for k in 0..dof {
+                    (ql[k], vl[k]) = (joints[k][l], velocity[k][l]);
+                }
                 let mut joints = JointFrames::default();
                 forward(&self.chain, &ql[..dof], &mut joints);
-                damp_at(&self.chain, model, &self.params.damper, &frames[..links], &joints, &mut vl[..dof]);
+                damp_at(&self.chain, model, &self.params.damper, frames, &joints, &mut vl[..dof]);
                 for k in 0..dof {
                     velocity[k][l] = vl[k];
                 }
@@ -152,6 +201,7 @@ impl EnvKernel {
         let valid = L::WIDTH.min(n - e0);
         let mut q: [L; MAX_DOF] = self.load_joints(v, &v.q, e0, valid);
         let qd_pinv: [L; MAX_DOF] = self.load_joints(v, &v.qd_pinv, e0, valid);
+        let q_before = q;
         let mut action = [L::splat(0.0); MAX_DOF];
         if p.control != Control::Pinv {
             lanes_io::load_rows(&actions[e0 * dof..(e0 + valid) * dof], &mut action[..dof]);
@@ -166,7 +216,11 @@ impl EnvKernel {
         let mut m = measure(&self.chain, p, &q[..dof], L::Vec3::new(px, py, pz), L::Quat::from_xyzw(qx, qy, qz, qw));
         let dist = m.dx.length();
         let speed = norm(&qd[..dof]);
-        let collided = self.sphere_pass(valid, &q[..dof], &mut m.qd_pinv[..dof]);
+        let mut dq_abs = [L::splat(0.0); MAX_DOF];
+        for k in 0..dof {
+            dq_abs[k] = (q[k] - q_before[k]).abs();
+        }
+        let collided = self.sphere_pass(v, e0, valid, &q[..dof], Some(&dq_abs[..dof]), &mut m.qd_pinv[..dof]);
         let r = reward(p, dist, speed, m.beta, L::mask_from(&collided)).total();
         self.publish(v, e0, valid, &q, &qd, &m);
         let (r, dist, speed, beta) =

@@ -6,9 +6,12 @@
 //! (`n_envs` not a multiple of the lane width): its missing lanes repeat the last environment,
 //! so they compute finite values that are never stored.
 
+use std::mem::MaybeUninit;
+
+use crate::collision::spheres::MAX_LINKS;
 use crate::env::observation::MAX_OBS_DIM;
 use crate::math::lane::MAX_LANES;
-use crate::math::{Lane, Real};
+use crate::math::{Iso, Lane, Real, Transform, Vec3, Vector3};
 
 /// Lanes from `src` (one value per environment, `1..=L::WIDTH` of them).
 #[inline(always)]
@@ -83,4 +86,35 @@ pub fn store_rows<L: Lane>(cols: &[L], dst: &mut [Real]) {
             *v = column[l];
         }
     }
+}
+
+/// Lane `l`'s transform of every one of `frames` for the lanes `l < valid`: `out[l][k]` is lane
+/// `l` of `frames[k]`. Returns lane `l`'s transforms as `&out[l][..frames.len()]` through
+/// [`lane_frames`].
+#[inline(always)]
+pub fn split_frames<L: Lane>(frames: &[L::Iso], valid: usize, out: &mut [[MaybeUninit<Iso>; MAX_LINKS]; MAX_LANES]) {
+    for (k, f) in frames.iter().enumerate() {
+        let [x, y, z] = f.axes();
+        let t = f.translation();
+        let mut c = [[0.0; MAX_LANES]; 12];
+        for (i, v) in
+            [x.x(), x.y(), x.z(), y.x(), y.y(), y.z(), z.x(), z.y(), z.z(), t.x(), t.y(), t.z()].into_iter().enumerate()
+        {
+            v.store(&mut c[i]);
+        }
+        for (l, lane) in out.iter_mut().enumerate().take(valid) {
+            let v = |i: usize| Vec3::new(c[i][l], c[i + 1][l], c[i + 2][l]);
+            lane[k].write(Iso::from_cols(v(0), v(3), v(6), v(9)));
+        }
+    }
+}
+
+/// Lane `l`'s first `links` transforms as [`split_frames`] wrote them.
+///
+/// # Safety
+/// `split_frames` wrote `out[l][..links]` (`l < valid`, `links <= frames.len()` there).
+#[inline(always)]
+pub unsafe fn lane_frames(out: &[[MaybeUninit<Iso>; MAX_LINKS]; MAX_LANES], l: usize, links: usize) -> &[Iso] {
+    // SAFETY: the entries are initialised (the caller's promise); MaybeUninit<Iso> has Iso's layout.
+    unsafe { std::slice::from_raw_parts(out[l].as_ptr().cast::<Iso>(), links) }
 }

@@ -15,6 +15,7 @@ use std::sync::Arc;
 
 use super::layout::{EnvState, StepOutputs};
 use super::EnvBackend;
+use crate::collision::clearance::PairLevers;
 use crate::collision::SphereModel;
 use crate::env::{EnvParams, ObsLayout};
 use crate::math::{Lane, Real};
@@ -33,6 +34,10 @@ pub struct CpuBackend {
     simd: Kernel,
     n: usize,
     state: EnvState,
+    /// Each environment's clearance per tested pair `(pairs, n_envs)`: the state of a cache that
+    /// never changes a result, so it is not part of [`EnvState`] (−∞ after a restore: every
+    /// environment tests again).
+    clearance: Vec<Real>,
     out: StepOutputs,
     reset_points: Vec<u32>,
     pool: rayon::ThreadPool,
@@ -67,6 +72,7 @@ impl CpuBackend {
             simd: Kernel::detect(),
             n: n_envs,
             state: EnvState::zeros(n_envs, dof),
+            clearance: Vec::new(),
             out: StepOutputs::zeros(n_envs, layout.dim()),
             reset_points,
             pool,
@@ -76,7 +82,9 @@ impl CpuBackend {
     /// Tests self-collisions with `model` (the task's `collisions` switch decides whether they
     /// count).
     pub fn with_collisions(mut self, model: Arc<SphereModel>) -> Self {
-        self.kernel.collision = Some(model);
+        let levers = PairLevers::new(&self.kernel.chain, &model);
+        self.clearance = vec![Real::NEG_INFINITY; model.pairs.len() * self.n];
+        self.kernel.collision = Some((model, levers));
         self
     }
 
@@ -97,7 +105,7 @@ impl CpuBackend {
 
     /// Calls `f` for every environment, one at a time (resets: scalar, rare).
     fn for_each_env(&mut self, f: impl Fn(&EnvKernel, &Views, usize) + Sync) {
-        let views = Views::new(&mut self.state, &mut self.out, self.n, &self.reset_points);
+        let views = Views::new(&mut self.state, &mut self.clearance, &mut self.out, self.n, &self.reset_points);
         let kernel = &self.kernel;
         for_each_block(&self.pool, self.n, 1, |e| f(kernel, &views, e));
     }
@@ -139,7 +147,7 @@ impl EnvBackend for CpuBackend {
         let dof = self.kernel.chain.dof();
         let uses_actions = self.kernel.params.control != crate::env::Control::Pinv;
         assert!(!uses_actions || actions.len() == self.n * dof, "actions must be (n_envs, dof)");
-        let views = Views::new(&mut self.state, &mut self.out, self.n, &self.reset_points);
+        let views = Views::new(&mut self.state, &mut self.clearance, &mut self.out, self.n, &self.reset_points);
         let op = StepOp { kernel: &self.kernel, views: &views, actions };
         // SAFETY: a block touches only its own environments' indices.
         unsafe { self.simd.run(&self.pool, self.n, &op) }
@@ -157,6 +165,7 @@ impl EnvBackend for CpuBackend {
         assert_eq!(state.t.len(), self.n, "snapshot of another size");
         assert_eq!(obs.len(), self.out.obs.len(), "snapshot of another observation size");
         self.state = state;
+        self.clearance.fill(Real::NEG_INFINITY);
         self.out.obs = obs;
     }
 }

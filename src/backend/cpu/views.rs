@@ -18,6 +18,9 @@ pub struct Views<'a> {
     pub t: ParSlice<'a, u32>,
     pub clock: ParSlice<'a, u32>,
     pub ep_return: ParSlice<'a, Real>,
+    /// Each environment's clearance per tested pair (m, `(pairs, n_envs)`), a lower bound carried
+    /// from step to step ([`crate::collision::clearance`]).
+    pub clearance: ParSlice<'a, Real>,
     pub obs: ParSlice<'a, Real>,
     pub reward: ParSlice<'a, Real>,
     pub terminated: ParSlice<'a, u8>,
@@ -31,7 +34,13 @@ pub struct Views<'a> {
 }
 
 impl<'a> Views<'a> {
-    pub fn new(s: &'a mut EnvState, o: &'a mut StepOutputs, n: usize, reset_points: &'a [u32]) -> Self {
+    pub fn new(
+        s: &'a mut EnvState,
+        clearance: &'a mut [Real],
+        o: &'a mut StepOutputs,
+        n: usize,
+        reset_points: &'a [u32],
+    ) -> Self {
         Views {
             n,
             reset_points,
@@ -43,6 +52,7 @@ impl<'a> Views<'a> {
             t: ParSlice::new(&mut s.t),
             clock: ParSlice::new(&mut s.clock),
             ep_return: ParSlice::new(&mut s.ep_return),
+            clearance: ParSlice::new(clearance),
             obs: ParSlice::new(&mut o.obs),
             reward: ParSlice::new(&mut o.reward),
             terminated: ParSlice::new(&mut o.terminated),
