@@ -192,12 +192,14 @@ pub enum Error {
     },
 
     /// A `--robot` value that is neither a shipped robot, a directory nor a URDF file.
-    #[error("unknown robot '{name}': give a shipped robot ({shipped}), a robot directory holding robot.toml, or a .urdf file")]
+    #[error("unknown robot '{name}'{hint}: give a shipped robot ({shipped}), a robot directory holding robot.toml, or a .urdf file")]
     UnknownRobot {
         /// What was given.
         name: String,
         /// Shipped robot names.
         shipped: String,
+        /// " (did you mean 'x'?)" for a shipped name it is close to, else empty.
+        hint: String,
     },
 
     /// A joint-space input of the wrong length.

@@ -78,8 +78,10 @@ impl ModelFile {
     /// Parses a model file; `path` names it in errors. Sphere centres and radii must be finite,
     /// radii positive, and every value within [`MAX_EXTENT`] of the link frame.
     pub fn parse(text: &str, path: &Path) -> Result<Self> {
-        let m: ModelFile =
-            toml::from_str(text).map_err(|e| Error::Config { path: path.to_owned(), message: e.to_string() })?;
+        let m: ModelFile = toml::from_str(text).map_err(|e| Error::Config {
+            path: path.to_owned(),
+            message: crate::io::did_you_mean::with_hint(&e.to_string()),
+        })?;
         for (k, l) in m.links.iter().enumerate() {
             if m.links[..k].iter().any(|o| o.link == l.link) {
                 return Err(Error::Config {

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::env::params::{Base, JointLimitParams};
 use crate::env::{Control, EnvParams, RewardWeights, Task};
 use crate::error::{Error, Result};
+use crate::io::did_you_mean::with_hint;
 use crate::policy::matmul::Precision;
 
 /// The four trainable agents of the thesis (thesis section 5.6).
@@ -401,7 +402,7 @@ impl TrainConfig {
     /// [`TrainConfig::parse`] under `profile` where given (`--profile`), else under the text's
     /// own `profile` key.
     pub fn parse_as(text: &str, path: &Path, profile: Option<super::profile::Profile>) -> Result<Self> {
-        let bad = |message: String| Error::Config { path: path.to_owned(), message };
+        let bad = |message: String| Error::Config { path: path.to_owned(), message: with_hint(&message) };
         let mut table: toml::Table = toml::from_str(text).map_err(|e| bad(e.to_string()))?;
         let named = match (profile, table.get("profile")) {
             (Some(p), _) => p,

@@ -64,8 +64,10 @@ impl RobotConfig {
 
     /// Parses and validates a config from TOML text; `path` names it in errors.
     pub fn from_toml(text: &str, path: &Path) -> Result<Self> {
-        let mut cfg: RobotConfig =
-            toml::from_str(text).map_err(|e| Error::Config { path: path.to_owned(), message: e.to_string() })?;
+        let mut cfg: RobotConfig = toml::from_str(text).map_err(|e| Error::Config {
+            path: path.to_owned(),
+            message: crate::io::did_you_mean::with_hint(&e.to_string()),
+        })?;
         if cfg.name.is_empty() {
             cfg.name = cfg.urdf.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         }

@@ -63,7 +63,8 @@ pub fn load_robot(spec: &str) -> Result<Robot> {
             _ => from_bare_urdf(p),
         };
     }
-    Err(Error::UnknownRobot { name: spec.to_owned(), shipped: shipped::names() })
+    let hint = crate::io::did_you_mean::hint(spec, shipped::SHIPPED.iter().map(|r| r.name));
+    Err(Error::UnknownRobot { name: spec.to_owned(), shipped: shipped::names(), hint })
 }
 
 fn read(path: &Path) -> Result<String> {

@@ -77,8 +77,10 @@ impl Sweep {
     pub fn load_as(given: &Path, profile: Option<crate::config::profile::Profile>) -> Result<Self> {
         let (text, shown) = crate::config::shipped::read_config(crate::config::shipped::ConfigKind::Sweep, given)?;
         let path = shown.as_path();
-        let file: SweepFile =
-            toml::from_str(&text).map_err(|e| Error::Config { path: path.to_owned(), message: e.to_string() })?;
+        let file: SweepFile = toml::from_str(&text).map_err(|e| Error::Config {
+            path: path.to_owned(),
+            message: crate::io::did_you_mean::with_hint(&e.to_string()),
+        })?;
         if let Some(k) = file.base.keys().find(|k| RESERVED.contains(&k.as_str())) {
             return Err(Error::Config {
                 path: path.to_owned(),
