@@ -155,10 +155,10 @@ fn checkpoint_failure_breakdown_agrees_with_its_metrics() {
 
 /// Where stderr is not a terminal (a pipe here, as under nohup or Slurm), `train` prints one
 /// plain line per iteration.
-#[test]
-fn piped_training_logs_one_line_per_iteration() {
-    let dir = tempfile::tempdir().unwrap();
-    let cfg = dir.path().join("tiny.toml");
+/// `reachrl train` on a tiny planar config (800 steps, 2 iterations) in `dir`, with `extra`
+/// arguments.
+fn train_tiny(dir: &Path, extra: &[&str]) -> std::process::Output {
+    let cfg = dir.join("tiny.toml");
     let robot = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/planar2");
     std::fs::write(
         &cfg,
@@ -168,15 +168,40 @@ fn piped_training_logs_one_line_per_iteration() {
         ),
     )
     .unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_reachrl"))
+    std::process::Command::new(env!("CARGO_BIN_EXE_reachrl"))
         .args(["train", "--config"])
         .arg(&cfg)
         .arg("--runs-dir")
-        .arg(dir.path().join("runs"))
+        .arg(dir.join("runs"))
         .arg("--cache-dir")
-        .arg(dir.path().join("cache"))
+        .arg(dir.join("cache"))
+        .args(extra)
         .output()
-        .unwrap();
+        .unwrap()
+}
+
+/// `--set` changes a key by its dotted path, checked like the file's own: the run's stored
+/// config has it, and a misspelt key is refused with the key named.
+#[test]
+fn set_overrides_reach_the_run_and_misspelt_keys_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = train_tiny(dir.path(), &["--set", "ppo.n_steps=25", "--set", "env.reward.velocity=0.5"]);
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{log}");
+    assert_eq!(log.lines().filter(|l| l.starts_with("it ")).count(), 4, "800 steps of 8 × 25: {log}");
+    let stored = std::fs::read_to_string(dir.path().join("runs/tiny/config.toml")).unwrap();
+    let stored: toml::Table = toml::from_str(&stored).unwrap();
+    assert_eq!(stored["ppo"]["n_steps"].as_integer(), Some(25));
+    assert_eq!(stored["env"]["reward"]["velocity"].as_float(), Some(0.5));
+    let out = train_tiny(dir.path(), &["--name", "typo", "--set", "env.reward.velocty=0"]);
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && log.contains("velocty") && log.contains("tiny.toml"), "{log}");
+}
+
+#[test]
+fn piped_training_logs_one_line_per_iteration() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = train_tiny(dir.path(), &[]);
     let log = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{log}");
     let lines: Vec<&str> = log.lines().filter(|l| l.starts_with("it ")).collect();

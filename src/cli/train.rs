@@ -65,6 +65,10 @@ pub struct Args {
     /// read as stopped. Set a key in the config to switch that setting back alone.
     #[arg(long, value_enum, conflicts_with = "resume")]
     profile: Option<crate::config::profile::Profile>,
+    /// Set one config key by its dotted path, checked like the file's own keys; repeatable:
+    /// `--set env.reward.velocity=0 --set ppo.hidden=[64,64]`.
+    #[arg(long = "set", value_name = "KEY=VALUE", conflicts_with = "resume")]
+    set: Vec<crate::config::overrides::Assignment>,
 }
 
 /// Trains, then evaluates and draws the learning curve.
@@ -73,7 +77,7 @@ pub fn run(a: Args) -> Result<()> {
     let mut t = match (&a.config, &a.resume) {
         (_, Some(dir)) => Trainer::resume(dir, a.cache_dir.as_ref())?,
         (Some(path), None) => {
-            let mut cfg = TrainConfig::load_as(path, a.profile)?;
+            let mut cfg = TrainConfig::load_with(path, a.profile, &a.set)?;
             if let Some(s) = a.steps {
                 if s == 0 {
                     return Err(Error::InvalidValue {

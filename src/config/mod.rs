@@ -3,6 +3,7 @@
 //! load → validate → resolve.
 
 mod footprint;
+pub mod overrides;
 pub mod profile;
 pub mod shipped;
 pub mod train;

@@ -374,7 +374,17 @@ impl TrainConfig {
     /// [`TrainConfig::load`] under `profile` where given (`--profile`), else under the file's
     /// own `profile` key.
     pub fn load_as(path: &Path, profile: Option<super::profile::Profile>) -> Result<Self> {
+        Self::load_with(path, profile, &[])
+    }
+
+    /// [`TrainConfig::load_as`] with `--set` overrides applied to the file's keys first.
+    pub fn load_with(
+        path: &Path,
+        profile: Option<super::profile::Profile>,
+        set: &[super::overrides::Assignment],
+    ) -> Result<Self> {
         let (text, shown) = super::shipped::read_config(super::shipped::ConfigKind::Training, path)?;
+        let text = super::overrides::apply_to_text(&text, set, &shown)?;
         let mut cfg = Self::parse_as(&text, &shown, profile)?;
         if cfg.name.is_empty() {
             cfg.name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());

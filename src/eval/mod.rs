@@ -1,5 +1,6 @@
 //! Evaluation on the fixed test episodes: the episodes, the metrics, the runner.
 
+pub mod controller;
 pub mod episodes;
 pub mod escapes;
 pub mod failures;
