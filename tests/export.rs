@@ -84,6 +84,15 @@ fn onnx_actor_matches_the_programs_forward_pass() {
     assert_eq!(limits, t.robot.chain.joints.iter().map(|j| j.velocity).collect::<Vec<_>>());
     assert!(meta("observation_normalisation").starts_with("built in"));
     assert!(meta("base_controller").contains("damped least squares"));
+    // The same facts once more, machine-readable.
+    let contract: serde_json::Value = serde_json::from_str(&meta("contract_json")).unwrap();
+    assert_eq!(contract["observation"]["dim"], dim);
+    assert_eq!(contract["robot"]["ee_link"], t.robot.chain.ee_link.as_str());
+    assert_eq!(contract["robot"]["joints"][1]["lower"].as_f64().map(|x| x as f32), Some(t.robot.chain.joints[1].lower));
+    assert_eq!(contract["observation"]["slices"][4]["name"], "qd_pinv");
+    assert_eq!(contract["control"], "hybrid");
+    assert_eq!(contract["action"]["switching_radius_m"].as_f64().map(|x| x as f32), Some(t.cfg.eval.switching_radius));
+    assert_eq!(contract["quaternions"]["observation_dq"], "wxyz");
     let model = model
         .with_input_fact(0, f32::fact([n, dim]).into())
         .unwrap()

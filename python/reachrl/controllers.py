@@ -1,5 +1,6 @@
 """Controllers for batches of states: the base controllers alone, and trained policies."""
 
+import json
 from typing import Any, Dict, Optional, Union
 
 import numpy as np
@@ -66,6 +67,12 @@ class Policy:
         self.action_limits = np.array(n.action_limits, dtype=np.float32)
         self.obs_layout = list(n.obs_layout)
         self.config_toml = n.config_toml
+        self.contract = json.loads(n.contract_json)
+
+    def onnx(self) -> bytes:
+        """The actor as ONNX, as ``reachrl export`` writes it; its metadata's ``contract_json``
+        entry is :attr:`contract`."""
+        return self._native.onnx()
 
     @classmethod
     def load(cls, run_dir: str, cache_dir: Optional[str] = None) -> "Policy":

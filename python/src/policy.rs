@@ -83,6 +83,19 @@ impl Policy {
         self.policy.cfg.to_toml()
     }
 
+    /// The actor as an ONNX model (bytes), with the run's normalisation, action limits and
+    /// metadata, as `reachrl export` writes it.
+    fn onnx<'py>(&self, py: Python<'py>) -> Bound<'py, pyo3::types::PyBytes> {
+        pyo3::types::PyBytes::new(py, &self.policy.actor_onnx())
+    }
+
+    /// The ONNX metadata's `contract_json` entry: everything a controller outside the program
+    /// needs, machine-readable.
+    #[getter]
+    fn contract_json(&self) -> String {
+        self.policy.actor_metadata().into_iter().find(|(k, _)| k == "contract_json").map(|(_, v)| v).unwrap_or_default()
+    }
+
     /// Deterministic actions `(n, dof)` for observations `(n, obs_dim)`: the actor's mean
     /// (after the run's observation normalisation) clipped to the action limits.
     fn residual<'py>(&self, py: Python<'py>, obs: PyReadonlyArray2<'py, f32>) -> PyResult<Bound<'py, PyAny>> {

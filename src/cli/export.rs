@@ -44,6 +44,9 @@ pub fn run(a: Args) -> Result<()> {
                     println!("    {part}");
                 }
             }
+            "contract_json" => {
+                println!("  {key}: {} bytes of JSON, every entry above machine-readable (docs/python.md)", value.len())
+            }
             _ => println!("  {key}: {value}"),
         }
     }

@@ -1,6 +1,8 @@
 //! What an exported actor needs beside its weights to be used outside this program: the
 //! observation layout, what the action means and the units, as ONNX `metadata_props` (key,
-//! value) entries.
+//! value) entries for people, and all of it once more as one machine-readable JSON entry,
+//! `contract_json` ([`contract`]), from which a controller can be rebuilt without this program
+//! (`python/tests/test_contract.py` does).
 
 use crate::env::params::{Base, OrientationError};
 use crate::env::{Control, EnvParams, ObsLayout, Task};
@@ -22,6 +24,125 @@ pub struct ActorFacts<'a> {
     pub limits: &'a [f32],
     /// Whether observation normalisation is built into the graph.
     pub normalised: bool,
+    /// The radius (m) inside which the switching variant sends no residual (hybrid agents).
+    pub switching_radius: Option<f32>,
+    /// The operand precision the networks were trained in.
+    pub precision: crate::policy::matmul::Precision,
+}
+
+/// The contract as JSON: robot (links, joints and limits), task, observation layout, action
+/// and command rules, base controller and actuator parameters, switching, episode start and
+/// quaternion orders, every number as the program uses it.
+pub fn contract(f: &ActorFacts) -> serde_json::Value {
+    use serde_json::json;
+    let p = f.params;
+    let layout = ObsLayout::new(f.chain.dof(), p);
+    let joints: Vec<_> = f
+        .chain
+        .joints
+        .iter()
+        .map(|j| {
+            json!({
+                "name": j.name,
+                "type": format!("{:?}", j.kind).to_lowercase(),
+                "lower": if j.is_limited() { Some(j.lower) } else { None },
+                "upper": if j.is_limited() { Some(j.upper) } else { None },
+                "velocity_limit": j.velocity,
+            })
+        })
+        .collect();
+    let slices: Vec<_> = layout
+        .slices()
+        .iter()
+        .map(|s| json!({"name": s.name, "start": s.start, "len": s.len, "meaning": s.meaning}))
+        .collect();
+    let base = match p.base {
+        Base::Dls => json!({"kind": "dls"}),
+        Base::Nullspace(l) => json!({
+            "kind": "nullspace",
+            "joint_limits": {
+                "gain": l.gain, "weighting": l.weighting, "handover_m": l.handover,
+                "rule": "per limited joint: s = clamp((q - mid) / half_range, -1, 1); z = -gain s; w = 1 + weighting 2|s| / max(1 - s^2, 1e-3) where the plain DLS velocity has the sign of s (toward the nearer limit), else 1; qd_pinv = W^-1 J^T (J W^-1 J^T + k^2 I)^-1 (v - J z) + z; plain DLS where |dx| < handover_m; continuous joints: w = 1, z = 0",
+            },
+        }),
+    };
+    let damper = p.damper.on().then(|| {
+        json!({
+            "influence_m": p.damper.influence, "safety_m": p.damper.safety, "gain_per_s": p.damper.gain,
+            "sweeps": crate::env::damper::SWEEPS, "max_pairs": crate::env::damper::MAX_CONSTRAINED,
+            "needs": "the robot's sphere model (docs/agent7.md)",
+        })
+    });
+    let actuator = match p.actuator {
+        crate::env::Actuator::Kinematic => json!({
+            "kind": "kinematic",
+            "rule": "per joint: v = clamp(qd_cmd, -velocity_limit, velocity_limit); limited joints q' = clamp(q + v dt, lower, upper) and qd' = (q' - q) / dt; continuous joints q' = wrap(q + v dt) to [-pi, pi) and qd' = v",
+        }),
+        crate::env::Actuator::Servo(s) => json!({
+            "kind": "servo",
+            "displacement": s.displacement, "displacement_carry": s.displacement_carry,
+            "readback": s.readback, "readback_carry": s.readback_carry,
+            "rule": "per joint, v the clamped command and r the velocity read back last step: rate = displacement v + displacement_carry r, reading = readback v + readback_carry r; at a position limit the joint stops there and reads back the rate achieved",
+        }),
+    };
+    let control = match p.control {
+        Control::Hybrid => "hybrid",
+        Control::Pure => "pure",
+        Control::Pinv => "pinv",
+    };
+    let command = match p.control {
+        Control::Hybrid => "qd_cmd = bound(qd_pinv + bound(action)), bound(x) = clamp(x, -action_bound, action_bound) where action_bound is set, else x",
+        _ => "qd_cmd = bound(action), bound(x) = clamp(x, -action_bound, action_bound) where action_bound is set, else x",
+    };
+    json!({
+        "format": "reachrl-actor/1",
+        "run": f.run,
+        "agent": f.agent,
+        "env_steps": f.env_steps,
+        "precision": f.precision,
+        "robot": {"name": f.chain.name, "base_link": f.chain.base_link, "ee_link": f.chain.ee_link, "joints": joints},
+        "task": match p.task { Task::Reach => "reach", Task::Pose => "pose" },
+        "control": control,
+        "dt_s": p.dt,
+        "episode_len": p.episode_len,
+        "success_radius_m": p.success_radius,
+        "episode_start": {"qd": 0.0},
+        "observation": {
+            "dim": layout.dim(),
+            "slices": slices,
+            "normalisation": if f.normalised { "built into the graph: feed raw observations" } else { "none" },
+            "q_continuous": "wrapped to [-pi, pi)",
+            "dq": "q_ee * conj(q_target), sign chosen so that w >= 0, written (w, x, y, z)",
+            "S": "1 if |dx| < success_radius_m else 0",
+        },
+        "action": {
+            "limits": f.limits,
+            "clip": "the graph's output `action` is `action_mean` clipped to ±limits",
+            "switching_radius_m": f.switching_radius,
+            "switching": "evaluation's /Sw rows and the shipped best agents send action = 0 where |dx| < switching_radius_m",
+        },
+        "command": {"action_bound": (p.action_bound > 0.0).then_some(p.action_bound), "rule": command},
+        "base_controller": {
+            "base": base,
+            "damping": p.damping,
+            "gain_per_s": p.gain,
+            "task_velocity": match p.task {
+                Task::Reach => "v = gain dx, divided by far_error_divisor where far_error_distance > 0 and |dx| > far_error_distance",
+                Task::Pose => "v = gain [dx; e_rot], e_rot per orientation_error",
+            },
+            "far_error_distance_m": p.far_error_distance,
+            "far_error_divisor": p.far_error_divisor,
+            "orientation_error": match p.orientation_error {
+                OrientationError::RotationVector => "rotation vector of q_target * conj(q_ee) (w >= 0): axis times angle",
+                OrientationError::Rpy => "roll, pitch, yaw of q_target * conj(q_ee) (KDL GetRPY, R = Rz Ry Rx)",
+            },
+            "dls": "qd_pinv = J^T (J J^T + damping^2 I)^-1 v, J the 3 x n position (reach) or 6 x n (pose: linear rows, then angular) end-effector Jacobian in the base frame",
+            "damper": damper,
+        },
+        "actuator": actuator,
+        "quaternions": {"observation_dq": "wxyz", "targets_and_poses": "xyzw"},
+        "units": "lengths m, angles rad, joint velocities rad/s (m/s for prismatic joints), positions in the base link's frame",
+    })
 }
 
 /// The metadata entries, in a fixed order.
@@ -64,7 +185,7 @@ pub fn actor_metadata(f: &ActorFacts) -> Vec<(String, String)> {
         ("outputs", "action_mean: the actor's mean; action: action_mean clipped to the action limits".to_owned()),
         ("dt_s", f.params.dt.to_string()),
         ("success_radius_m", f.params.success_radius.to_string()),
-        ("units", "lengths m, angles rad, joint velocities rad/s (m/s for prismatic joints), quaternions (w, x, y, z), positions in the robot's base frame".to_owned()),
+        ("units", "lengths m, angles rad, joint velocities rad/s (m/s for prismatic joints), positions in the robot's base frame; the observation's dq is (w, x, y, z), every other quaternion (targets, poses, MCAP, the Python package) (x, y, z, w)".to_owned()),
     ];
     let p = f.params;
     if p.action_bound > 0.0 {
@@ -130,5 +251,6 @@ pub fn actor_metadata(f: &ActorFacts) -> Vec<(String, String)> {
             ));
         }
     }
+    m.push(("contract_json", contract(f).to_string()));
     m.into_iter().map(|(k, v)| (k.to_owned(), v)).collect()
 }

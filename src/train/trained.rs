@@ -135,6 +135,8 @@ impl TrainedPolicy {
             env_steps: self.state.env_steps,
             limits: &self.limits,
             normalised: self.obs_norm.is_some(),
+            switching_radius: self.cfg.agent.hybrid().then_some(self.cfg.eval.switching_radius),
+            precision: self.cfg.precision.unwrap_or(Precision::Fp32),
         })
     }
 
