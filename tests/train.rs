@@ -214,3 +214,51 @@ fn piped_training_logs_one_line_per_iteration() {
         assert!(!l.contains("region"), "no curriculum, no region: {l}");
     }
 }
+
+/// A finished run trains on with `--resume DIR --steps N` (its config records the new total),
+/// a total at or below what it has trained is refused, `--iteration` picks a kept checkpoint,
+/// and `--init-from` starts a new run from its networks.
+#[test]
+fn finished_runs_extend_and_seed_new_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    assert!(train_tiny(dir.path(), &[]).status.success());
+    let run = dir.path().join("runs/tiny");
+    let bin = || std::process::Command::new(env!("CARGO_BIN_EXE_reachrl"));
+    let resume = |steps: &str| {
+        bin()
+            .args(["train", "--resume"])
+            .arg(&run)
+            .args(["--steps", steps, "--cache-dir"])
+            .arg(dir.path().join("cache"))
+            .output()
+            .unwrap()
+    };
+    let out = resume("1200");
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{log}");
+    assert!(log.lines().any(|l| l.starts_with("it 3/3  steps 1,200")), "{log}");
+    let stored: toml::Table = toml::from_str(&std::fs::read_to_string(run.join("config.toml")).unwrap()).unwrap();
+    assert_eq!(stored["total_steps"].as_integer(), Some(1200));
+    let out = resume("1200");
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && log.contains("more than the 1200 steps"), "{log}");
+
+    // Iterations 2 and 3 have checkpoints; 1 has none.
+    let at = |it: u64| reachrl::train::TrainedPolicy::load_at(&run, Some(it));
+    assert_eq!(at(2).unwrap().state.env_steps, 800);
+    let e = at(1).err().expect("no checkpoint of iteration 1").to_string();
+    assert!(e.contains("--iteration") && e.contains("2, 3"), "{e}");
+
+    let mut cfg = reachrl::train::trained::read_config(&run).unwrap();
+    cfg.name = "seeded".into();
+    let mut t = Trainer::create(cfg, &dir.path().join("runs"), Some(&dir.path().join("cache"))).unwrap();
+    t.init_from(&run).unwrap();
+    assert_eq!(t.policy.ac.params, at(3).unwrap().ac.params);
+    assert_eq!(t.policy.state.env_steps, 0);
+    let mut other = reachrl::train::trained::read_config(&run).unwrap();
+    other.name = "wider".into();
+    other.ppo.hidden = vec![32, 16];
+    let mut w = Trainer::create(other, &dir.path().join("runs"), Some(&dir.path().join("cache"))).unwrap();
+    let e = w.init_from(&run).err().expect("other sizes are refused").to_string();
+    assert!(e.contains("hidden sizes [32, 16]"), "{e}");
+}

@@ -64,6 +64,10 @@ pub struct Args {
     /// Evaluate a trained run instead: its directory (`runs/<name>`); robot and task come from it.
     #[arg(long, conflicts_with_all = ["robot", "task"])]
     checkpoint: Option<std::path::PathBuf>,
+    /// With --checkpoint: the checkpoint of this iteration instead of the newest (a run keeps
+    /// its newest `[checkpoint] keep`).
+    #[arg(long, requires = "checkpoint")]
+    iteration: Option<u64>,
     /// With --checkpoint: also evaluate with switching (DLS alone within 5 cm).
     #[arg(long, requires = "checkpoint")]
     switching: bool,
@@ -447,9 +451,9 @@ fn baseline_rows(a: &Args, t: &TrainedPolicy) -> Result<Vec<EvalRow>> {
     Ok(rows)
 }
 
-/// Evaluates a trained run's newest checkpoint.
+/// Evaluates a trained run's newest checkpoint (or `--iteration`'s).
 fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
-    let mut t = TrainedPolicy::load(dir)?;
+    let mut t = TrainedPolicy::load_at(dir, a.iteration)?;
     if let Some(p) = a.precision {
         t.ac.kernel = p.kernel();
     }

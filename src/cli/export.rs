@@ -12,6 +12,9 @@ pub struct Args {
     /// The run directory (its newest checkpoint is exported).
     #[arg(long)]
     checkpoint: PathBuf,
+    /// The checkpoint of this iteration instead of the newest.
+    #[arg(long)]
+    iteration: Option<u64>,
     /// The ONNX file to write.
     #[arg(long)]
     onnx: PathBuf,
@@ -23,7 +26,7 @@ pub struct Args {
 
 /// Writes the file.
 pub fn run(a: Args) -> Result<()> {
-    let t = TrainedPolicy::load(&a.checkpoint)?;
+    let t = TrainedPolicy::load_at(&a.checkpoint, a.iteration)?;
     let bytes = t.actor_onnx();
     crate::io::write_atomic(&a.onnx, &bytes)?;
     println!(

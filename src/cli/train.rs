@@ -22,8 +22,9 @@ pub struct Args {
     /// Where run directories are created.
     #[arg(long, default_value = "runs")]
     runs_dir: PathBuf,
-    /// Override the config's total environment steps (quick trials).
-    #[arg(long, conflicts_with = "resume")]
+    /// Override the config's total environment steps (quick trials); with --resume, the run's
+    /// new total: a finished run trains on to it.
+    #[arg(long)]
     steps: Option<u64>,
     /// Override the run name (the run directory's name).
     #[arg(long, conflicts_with = "resume")]
@@ -65,6 +66,10 @@ pub struct Args {
     /// read as stopped. Set a key in the config to switch that setting back alone.
     #[arg(long, value_enum, conflicts_with = "resume")]
     profile: Option<crate::config::profile::Profile>,
+    /// Start the new run's networks from the trained policy in this run directory (same
+    /// observation layout and network sizes), with a fresh optimiser.
+    #[arg(long, conflicts_with = "resume")]
+    init_from: Option<PathBuf>,
     /// Set one config key by its dotted path, checked like the file's own keys; repeatable:
     /// `--set env.reward.velocity=0 --set ppo.hidden=[64,64]`.
     #[arg(long = "set", value_name = "KEY=VALUE", conflicts_with = "resume")]
@@ -75,7 +80,10 @@ pub struct Args {
 pub fn run(a: Args) -> Result<()> {
     check_json(a.json.as_deref())?;
     let mut t = match (&a.config, &a.resume) {
-        (_, Some(dir)) => Trainer::resume(dir, a.cache_dir.as_ref())?,
+        (_, Some(dir)) => match a.steps {
+            Some(steps) => Trainer::extend(dir, a.cache_dir.as_ref(), steps)?,
+            None => Trainer::resume(dir, a.cache_dir.as_ref())?,
+        },
         (Some(path), None) => {
             let mut cfg = TrainConfig::load_with(path, a.profile, &a.set)?;
             if let Some(s) = a.steps {
@@ -104,7 +112,12 @@ pub fn run(a: Args) -> Result<()> {
             cfg.collisions |= a.collisions;
             // The overrides are checked like the file's own values.
             cfg.validate(path)?;
-            Trainer::create(cfg, &a.runs_dir, a.cache_dir.as_ref())?
+            let mut t = Trainer::create(cfg, &a.runs_dir, a.cache_dir.as_ref())?;
+            if let Some(dir) = &a.init_from {
+                t.init_from(dir)?;
+                eprintln!("networks initialised from {}", dir.display());
+            }
+            t
         }
         (None, None) => unreachable!("clap requires --config or --resume"),
     };

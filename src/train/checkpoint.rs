@@ -433,22 +433,50 @@ fn read_norm(model: &TensorFile, path: &Path, obs_dim: usize) -> Result<ObsNorm>
     })
 }
 
-/// The trained policy of the newest checkpoint: parameters, observation statistics (if the run
-/// normalises) and counters (evaluation, export).
+/// Reads the checkpoint of iteration `it` of `run_dir` with `read`; an error listing the
+/// iterations there are where it has none.
+fn at_iteration<T>(run_dir: &Path, it: u64, read: impl Fn(&Path, TrainerJson) -> Result<T>) -> Result<T> {
+    let root = checkpoints_dir(run_dir);
+    let dirs = checkpoint_dirs(&root)?;
+    match dirs.iter().find(|(n, _)| *n == it) {
+        Some((_, name)) => {
+            let dir = root.join(name);
+            read_json(&dir).and_then(|j| read(&dir, j))
+        }
+        None => Err(Error::InvalidValue {
+            what: "--iteration".into(),
+            value: it.to_string(),
+            valid: format!(
+                "an iteration with a checkpoint in {}: {} (runs keep their newest `[checkpoint] keep`)",
+                root.display(),
+                dirs.iter().map(|(n, _)| n.to_string()).collect::<Vec<_>>().join(", ")
+            ),
+        }),
+    }
+}
+
+/// The trained policy of the newest checkpoint, or of iteration `iteration` where given:
+/// parameters, observation statistics (if the run normalises) and counters (evaluation,
+/// export).
 #[allow(clippy::type_complexity)]
 pub fn load_params(
     run_dir: &Path,
+    iteration: Option<u64>,
     n_params: usize,
     obs_dim: usize,
     normalized: bool,
     expected: &TrainedWith,
 ) -> Result<(Vec<f32>, Option<ObsNorm>, TrainerState, PathBuf)> {
-    newest_intact(run_dir, |dir, j| {
+    let read = |dir: &Path, j: TrainerJson| {
         check_trained_with(dir, &j, expected)?;
         let path = dir.join("model.safetensors");
         let model = TensorFile::read(&path)?;
         let norm = if normalized { Some(read_norm(&model, &path, obs_dim)?) } else { None };
         let params = finite(&path, "params", model.f32("params", &[n_params])?)?;
         Ok((params, norm, j.state, dir.to_owned()))
-    })
+    };
+    match iteration {
+        Some(it) => at_iteration(run_dir, it, read),
+        None => newest_intact(run_dir, read),
+    }
 }

@@ -166,6 +166,57 @@ impl Trainer {
         Ok(t)
     }
 
+    /// Starts this new run's networks (and observation statistics) from the trained policy in
+    /// `dir` (`train --init-from DIR`: fine-tuning, a new task setting, another seed's
+    /// continuation), with a fresh optimiser and zero counters; the source must have the same
+    /// observation layout, joints and network sizes. The run directory's `initialised_from`
+    /// names the source and its iteration.
+    pub fn init_from(&mut self, dir: &Path) -> Result<()> {
+        let src = TrainedPolicy::load(dir)?;
+        let p = &mut self.policy;
+        let shape = |t: &TrainedPolicy| (t.layout, t.cfg.ppo.hidden.clone(), t.ac.params.len());
+        if shape(&src) != shape(p) || src.obs_norm.is_some() != p.obs_norm.is_some() {
+            return Err(Error::InvalidValue {
+                what: "--init-from".into(),
+                value: dir.display().to_string(),
+                valid: format!(
+                    "a run with this run's observation layout ({} entries), joints ({}), hidden sizes {:?} and observation normalisation ({}); it has {} entries, {} joints, {:?}, normalisation {}",
+                    p.layout.dim(),
+                    p.layout.dof,
+                    p.cfg.ppo.hidden,
+                    p.obs_norm.is_some(),
+                    src.layout.dim(),
+                    src.layout.dof,
+                    src.cfg.ppo.hidden,
+                    src.obs_norm.is_some()
+                ),
+            });
+        }
+        p.ac.params = src.ac.params;
+        p.obs_norm = src.obs_norm;
+        let note = format!("{} (iteration {}, {} steps)\n", dir.display(), src.state.iteration, src.state.env_steps);
+        crate::io::write_atomic(&self.run_dir.join("initialised_from"), note.as_bytes())?;
+        Ok(())
+    }
+
+    /// [`Trainer::resume`] with the run's total steps changed to `steps` (a finished run goes
+    /// on, `train --resume DIR --steps N`); the run's config.toml records the new total.
+    pub fn extend(run_dir: &Path, cache: Option<&PathBuf>, steps: u64) -> Result<Self> {
+        let mut t = Self::resume(run_dir, cache)?;
+        let done = t.policy.state.env_steps;
+        if steps <= done {
+            return Err(Error::InvalidValue {
+                what: "--steps".into(),
+                value: steps.to_string(),
+                valid: format!("more than the {done} steps {} has trained", run_dir.display()),
+            });
+        }
+        t.policy.cfg.total_steps = Some(steps);
+        crate::io::write_atomic(&run_dir.join("config.toml"), t.policy.cfg.to_toml().as_bytes())?;
+        eprintln!("extending {} to {steps} steps", t.policy.cfg.name);
+        Ok(t)
+    }
+
     /// Everything a run needs, freshly initialised; the metrics log is not opened for writing
     /// (`create` and `resume` do that).
     fn build(cfg: TrainConfig, run_dir: PathBuf, cache: Option<&PathBuf>) -> Result<Self> {

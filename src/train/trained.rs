@@ -77,11 +77,17 @@ impl TrainedPolicy {
     /// The policy of the finished or interrupted run in `run_dir`: its newest intact checkpoint
     /// (or the shipped policy of `sweep ship`), nothing written.
     pub fn load(run_dir: &Path) -> Result<Self> {
+        Self::load_at(run_dir, None)
+    }
+
+    /// [`TrainedPolicy::load`], of the checkpoint of iteration `iteration` where given.
+    pub fn load_at(run_dir: &Path, iteration: Option<u64>) -> Result<Self> {
         let cfg = read_config(run_dir)?;
         let robot = load_robot(&cfg.robot)?;
         let mut p = Self::new(cfg, robot);
         let (params, norm, state, dir) = checkpoint::load_params(
             run_dir,
+            iteration,
             p.ac.params.len(),
             p.ac.obs_dim,
             p.cfg.ppo.normalize_observations,

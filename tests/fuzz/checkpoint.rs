@@ -67,7 +67,7 @@ fn checkpoint_reader_never_panics() {
             restore(&root);
             std::fs::write(root.join(FILES[which as usize % FILES.len()]), bytes).unwrap();
             let _ = load(&run_dir, n_params, 8, 2, obs_dim, true, &trained_with);
-            let _ = load_params(&run_dir, n_params, obs_dim, true, &trained_with);
+            let _ = load_params(&run_dir, None, n_params, obs_dim, true, &trained_with);
         }),
     });
 }
