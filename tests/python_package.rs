@@ -1,7 +1,8 @@
 //! The Python package (`python/`): built as a wheel with maturin, installed into the Python
 //! interpreter `REACHRL_PYTHON` names, and its own tests (`python/tests`) run there with pytest.
 //! Without that variable the test skips visibly, unless `CI` is set: `.ci/run` makes a venv with
-//! maturin, pytest, numpy, gymnasium and onnxruntime and sets it.
+//! maturin, pytest, numpy, gymnasium, onnxruntime and tbparse and sets it. The program's binary is
+//! passed as `REACHRL_BIN` (the TensorBoard test trains with it).
 
 use std::path::Path;
 use std::process::Command;
@@ -49,6 +50,9 @@ fn the_python_package_builds_installs_and_passes_its_tests() {
     // Run from the tests' folder, so `import reachrl` is the installed wheel, not the sources.
     run(
         "pytest",
-        Command::new(&python).args(["-m", "pytest", "-q", "-rs", "."]).current_dir(root.join("python/tests")),
+        Command::new(&python)
+            .args(["-m", "pytest", "-q", "-rs", "."])
+            .env("REACHRL_BIN", env!("CARGO_BIN_EXE_reachrl"))
+            .current_dir(root.join("python/tests")),
     );
 }

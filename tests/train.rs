@@ -239,6 +239,9 @@ fn finished_runs_extend_and_seed_new_runs() {
     assert!(log.lines().any(|l| l.starts_with("it 3/3  steps 1,200")), "{log}");
     let stored: toml::Table = toml::from_str(&std::fs::read_to_string(run.join("config.toml")).unwrap()).unwrap();
     assert_eq!(stored["total_steps"].as_integer(), Some(1200));
+    // The resumed run's TensorBoard events are one file again, replayed from metrics.csv.
+    let events = std::fs::read_dir(run.join("tensorboard")).unwrap().count();
+    assert_eq!(events, 1);
     let out = resume("1200");
     let log = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && log.contains("more than the 1200 steps"), "{log}");

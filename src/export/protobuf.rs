@@ -1,6 +1,6 @@
-//! The few pieces of the protocol-buffer wire format an ONNX file needs: varints, tagged
-//! length-delimited fields, packed floats and int64s. Messages are built inside out, each as
-//! its bytes, and nested with [`Message::message`].
+//! The few pieces of the protocol-buffer wire format an ONNX file and a TensorBoard event file
+//! need: varints, tagged length-delimited fields, floats, doubles, packed floats and int64s.
+//! Messages are built inside out, each as its bytes, and nested with [`Message::message`].
 
 /// A message being encoded.
 #[derive(Clone, Debug, Default)]
@@ -63,6 +63,13 @@ impl Message {
         self
     }
 
+    /// A 64-bit float field.
+    pub fn double(mut self, field: u32, v: f64) -> Self {
+        self.tag(field, 1);
+        self.bytes.extend_from_slice(&v.to_le_bytes());
+        self
+    }
+
     /// A packed repeated float field.
     pub fn floats(self, field: u32, v: &[f32]) -> Self {
         let data: Vec<u8> = v.iter().flat_map(|x| x.to_le_bytes()).collect();
@@ -89,6 +96,8 @@ mod tests {
         assert_eq!(Message::new().string(2, "testing").bytes[..2], [0x12, 0x07]);
         // Field 4 = 1.0f32: tag 0x25 (fixed32), then little-endian bytes.
         assert_eq!(Message::new().float(4, 1.0).bytes, [0x25, 0, 0, 0x80, 0x3f]);
+        // Field 1 = 1.0f64: tag 0x09 (fixed64).
+        assert_eq!(Message::new().double(1, 1.0).bytes, [0x09, 0, 0, 0, 0, 0, 0, 0xf0, 0x3f]);
         // Packed int64s [3, 270]: tag 0x0a, length 3, 0x03 0x8e 0x02.
         assert_eq!(Message::new().int64s(1, &[3, 270]).bytes, [0x0a, 0x03, 0x03, 0x8e, 0x02]);
     }

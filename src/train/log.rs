@@ -1,4 +1,5 @@
-//! The per-iteration metrics log, `metrics.csv` in the run directory, under fixed column names.
+//! The per-iteration metrics log, `metrics.csv` in the run directory, under fixed column names,
+//! and the same numbers as TensorBoard scalars ([`super::tensorboard`]).
 
 use std::path::{Path, PathBuf};
 
@@ -143,9 +144,22 @@ impl MetricsTable {
     }
 }
 
-/// Appends rows to `metrics.csv`.
+/// A row as `(column, value)` pairs, with the numbers `metrics.csv` writes.
+fn scalars(row: &IterationLog) -> Vec<(String, f64)> {
+    let mut w = csv::WriterBuilder::new().has_headers(false).from_writer(Vec::new());
+    w.serialize(CsvRow::from(row)).expect("a row of numbers serialises");
+    let line = String::from_utf8(w.into_inner().expect("writing to memory does not fail")).expect("CSV of numbers");
+    header()
+        .iter()
+        .zip(line.trim_end().split(','))
+        .map(|(h, v)| (h.to_owned(), v.parse().unwrap_or(f64::NAN)))
+        .collect()
+}
+
+/// Appends rows to `metrics.csv` and the run's TensorBoard event file.
 pub struct MetricsLog {
     path: PathBuf,
+    events: Option<super::tensorboard::EventFile>,
 }
 
 impl MetricsLog {
@@ -167,12 +181,16 @@ impl MetricsLog {
         }
         let body = w.into_inner().map_err(|e| Error::writing(&path, e.into_error()))?;
         crate::io::write_atomic(&path, &body)?;
-        Ok(MetricsLog { path })
+        let kept = MetricsTable::read(&path)?;
+        let rows: Vec<Vec<(String, f64)>> =
+            kept.rows.iter().map(|r| kept.header.iter().cloned().zip(r.iter().copied()).collect()).collect();
+        let events = super::tensorboard::EventFile::create(run_dir, &rows)?;
+        Ok(MetricsLog { path, events: Some(events) })
     }
 
     /// The log of `run_dir` without touching the file (for a run being inspected, not trained).
     pub fn open_readonly(run_dir: &Path) -> Self {
-        MetricsLog { path: run_dir.join("metrics.csv") }
+        MetricsLog { path: run_dir.join("metrics.csv"), events: None }
     }
 
     /// Appends one row.
@@ -180,7 +198,11 @@ impl MetricsLog {
         let f = std::fs::OpenOptions::new().append(true).open(&self.path).map_err(|e| Error::writing(&self.path, e))?;
         let mut w = csv::WriterBuilder::new().has_headers(false).from_writer(f);
         w.serialize(CsvRow::from(row)).map_err(|e| Error::csv("writing", &self.path, e))?;
-        w.flush().map_err(|e| Error::writing(&self.path, e))
+        w.flush().map_err(|e| Error::writing(&self.path, e))?;
+        match &self.events {
+            Some(events) => events.append(&scalars(row)),
+            None => Ok(()),
+        }
     }
 
     /// The file.

@@ -13,6 +13,7 @@ pub mod progress;
 pub mod rollout;
 pub mod runner;
 pub mod stop;
+pub mod tensorboard;
 pub mod trained;
 pub mod world;
 
