@@ -1,5 +1,6 @@
 //! MCAP output read back with the mcap crate: evaluation episodes (schemas, channels, one
-//! message per step and topic, link frames for every link) and training metrics.
+//! message per step and topic from step 0, link frames for every link, the robot description
+//! and the run's metadata) and training metrics.
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -34,6 +35,13 @@ fn read(path: &std::path::Path) -> (Channels, Vec<(String, serde_json::Value)>) 
     (channels, messages)
 }
 
+/// The joint vector of workspace point `i` of the test's workspace.
+fn env_start(robot: &reachrl::robot::Robot, i: usize) -> Vec<f64> {
+    let mut spec = WorkspaceSpec::new([0.0, 0.2]);
+    spec.samples = 5000;
+    Workspace::sample(&robot.chain, &spec, None).joints(i).iter().map(|&x| x as f64).collect()
+}
+
 #[test]
 fn evaluation_episodes_read_back() {
     let robot = load_robot(&format!("{}/robots/planar2", env!("CARGO_MANIFEST_DIR"))).unwrap();
@@ -45,16 +53,37 @@ fn evaluation_episodes_read_back() {
     let mut env = CpuBackend::new(robot.chain.clone(), p, ws, 3, 0, 1);
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("episodes.mcap");
+    let run = [("controller".to_owned(), "Agent 5 (DLS)".to_owned())].into();
     let (written, counts) =
-        record_episodes(&mut env, &robot.chain, &[0, 1, 2], &[3, 4, 5], &p, &path, |_, _| {}).unwrap();
+        record_episodes(&mut env, &robot, &[0, 1, 2], &[3, 4, 5], &p, &path, run, |_, _| {}).unwrap();
     assert_eq!(written, path);
-    assert_eq!((counts.episodes, counts.steps), (3, 120));
+    // Steps 0 (the start) to 40 of each episode.
+    assert_eq!((counts.episodes, counts.steps), (3, 123));
     let (channels, messages) = read(&path);
     let ch = |t: &str| channels[t].clone();
-    assert_eq!(ch("/joint_states"), ("reachrl.JointState".into(), "json".into(), 120));
-    assert_eq!(ch("/tf"), ("foxglove.FrameTransforms".into(), "json".into(), 120));
+    assert_eq!(ch("/joint_states"), ("reachrl.JointState".into(), "json".into(), 123));
+    assert_eq!(ch("/tf"), ("foxglove.FrameTransforms".into(), "json".into(), 123));
     assert_eq!(ch("/target_pose"), ("foxglove.PoseInFrame".into(), "json".into(), 3));
-    assert_eq!(ch("/episode_status"), ("reachrl.EpisodeStatus".into(), "json".into(), 120));
+    assert_eq!(ch("/episode_status"), ("reachrl.EpisodeStatus".into(), "json".into(), 123));
+    let status = &messages.iter().find(|(t, _)| t == "/episode_status").unwrap().1;
+    assert_eq!((status["step"].as_u64(), status["reward"].as_f64()), (Some(0), Some(0.0)));
+    let js0 = &messages.iter().find(|(t, _)| t == "/joint_states").unwrap().1;
+    let start: Vec<f64> = js0["position"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    let want: Vec<f64> = env_start(&robot, 0);
+    for (a, b) in start.iter().zip(&want) {
+        assert!((a - b).abs() < 1e-6, "step 0 is the start configuration: {start:?} vs {want:?}");
+    }
+    // The robot description and the run's metadata.
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    let urdf = summary.attachment_indexes.iter().find(|a| a.name == "robot_description.urdf").expect("URDF");
+    let a = mcap::read::attachment(&bytes, urdf).unwrap();
+    assert_eq!(a.data.as_ref(), robot.urdf_text.as_bytes());
+    let meta = summary.metadata_indexes.iter().find(|m| m.name == "reachrl").expect("metadata");
+    let m = mcap::read::metadata(&bytes, meta).unwrap();
+    assert_eq!(m.metadata["quaternion_order"], "xyzw");
+    assert_eq!(m.metadata["controller"], "Agent 5 (DLS)");
+    assert_eq!(m.metadata["robot"], robot.chain.name);
     // Every link but the base has a transform from the base frame; the last step of each
     // episode is marked done (the time limit: no collision).
     let tf = &messages.iter().find(|(t, _)| t == "/tf").unwrap().1;

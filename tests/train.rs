@@ -262,6 +262,6 @@ fn finished_runs_extend_and_seed_new_runs() {
     other.name = "wider".into();
     other.ppo.hidden = vec![32, 16];
     let mut w = Trainer::create(other, &dir.path().join("runs"), Some(&dir.path().join("cache"))).unwrap();
-    let e = w.init_from(&run).err().expect("other sizes are refused").to_string();
+    let e = w.init_from(&run).expect_err("other sizes are refused").to_string();
     assert!(e.contains("hidden sizes [32, 16]"), "{e}");
 }

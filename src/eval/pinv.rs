@@ -217,7 +217,14 @@ fn evaluate_controller(
         let k = (*k).min(s.episodes);
         let (mut env, _) = make(k)?;
         let (starts, targets) = (&starts[..k], &targets[..k]);
-        record_episodes(env.as_mut(), chain, starts, targets, &params, path, tracking(k))?;
+        let agent = match (planner.is_some(), s.env.damper.on(), s.env.base) {
+            (true, ..) => "Agent 8 (planned path, then the base controller)",
+            (_, true, _) => "Agent 7 (DLS, joint limits, self-collision damper)",
+            (_, _, crate::env::params::Base::Nullspace(_)) => "Agent 6 (DLS with joint-limit handling)",
+            _ => "Agent 5 (DLS)",
+        };
+        let run = [("controller".to_owned(), agent.to_owned())].into();
+        record_episodes(env.as_mut(), robot, starts, targets, &params, path, run, tracking(k))?;
     }
     let metrics = Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, pose, s.collisions);
     let survey = s.survey_escapes.then_some((&params, &*ws, &targets[..]));

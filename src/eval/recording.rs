@@ -1,8 +1,11 @@
 //! Evaluation episodes as MCAP, for Foxglove: joint states, every link frame as
 //! `foxglove.FrameTransforms`, the target as `foxglove.PoseInFrame`, and the errors and reward of
-//! each step. Episodes follow one another in log time (100 steps apart), so a user
-//! opens the file, adds the robot's URDF (its link names are the frame ids), and plays them back.
+//! each step, from step 0 (the start, before the first command) on. Episodes follow one another
+//! in log time (100 steps apart). The file carries the robot's URDF as the attachment
+//! `robot_description.urdf` (its link names are the frame ids) and a metadata record `reachrl`
+//! (run, robot, task, controller, period, quaternion order: every quaternion is (x, y, z, w)).
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
@@ -14,7 +17,7 @@ use crate::error::Result;
 use crate::io::mcap_json::{McapJson, Time};
 use crate::kinematics::{link_frames, rotation_angle};
 use crate::math::{Iso, Quat, Real};
-use crate::robot::Chain;
+use crate::robot::Robot;
 
 /// Topic names.
 pub const TOPIC_JOINTS: &str = "/joint_states";
@@ -139,49 +142,82 @@ pub struct RecordCounts {
 
 /// Runs one episode per environment of `backend` from `starts`/`targets` with actions from
 /// `act`, for at most `params.episode_len` steps spaced `params.dt` apart in log time, and
-/// writes them to `path`.
+/// writes them to `path` with `robot`'s URDF and the entries `run` (what was recorded: run,
+/// controller) in the metadata record.
+#[allow(clippy::too_many_arguments)]
 pub fn record_episodes(
     backend: &mut dyn EnvBackend,
-    chain: &Chain,
+    robot: &Robot,
     starts: &[u32],
     targets: &[u32],
     params: &EnvParams,
     path: &Path,
+    run: BTreeMap<String, String>,
     act: impl FnMut(&[Real], &mut Vec<Real>),
 ) -> Result<(PathBuf, RecordCounts)> {
+    let chain = &robot.chain;
     let n = backend.n_envs();
     let layout = backend.layout();
     let (dof, dim) = (chain.dof(), layout.dim());
     backend.reset_to(starts, targets);
     let (state, _) = backend.snapshot();
+    let angle_of = |obs: &[Real]| {
+        // dq = (w, x, y, z) closes the observation.
+        let d = &obs[dim - 4..];
+        rotation_angle(Quat::from_xyzw(d[1], d[2], d[3], d[0]))
+    };
+    // Step 0: the start, before the first command.
+    let start_obs = backend.outputs().obs.clone();
     let target = |e: usize| {
         let p = |k: usize| state.target_pos[k * n + e];
         let q = |k: usize| state.target_quat[k * n + e];
         ([p(0), p(1), p(2)], [q(0), q(1), q(2), q(3)])
     };
     let targets_at_start: Vec<_> = (0..n).map(target).collect();
-    let mut episodes: Vec<Vec<Frame>> = (0..n).map(|_| Vec::new()).collect();
+    let mut episodes: Vec<Vec<Frame>> = start_obs
+        .chunks_exact(dim)
+        .map(|obs| {
+            vec![Frame {
+                q: obs[..dof].to_vec(),
+                qd: obs[dof..2 * dof].to_vec(),
+                distance: layout.distance(obs),
+                angle: layout.with_orientation.then(|| angle_of(obs)),
+                reward: 0.0,
+                done: false,
+                collided: false,
+            }]
+        })
+        .collect();
     first_episodes(backend, params.episode_len, act, |s| {
         let (e, o, obs) = (s.env, s.outputs, s.obs);
         episodes[e].push(Frame {
             q: obs[..dof].to_vec(),
             qd: obs[dof..2 * dof].to_vec(),
             distance: if s.ended { o.ends.distance[e] } else { layout.distance(obs) },
-            angle: layout.with_orientation.then(|| {
-                if s.ended {
-                    o.ends.angle[e]
-                } else {
-                    // dq = (w, x, y, z) closes the observation.
-                    let d = &obs[dim - 4..];
-                    rotation_angle(Quat::from_xyzw(d[1], d[2], d[3], d[0]))
-                }
-            }),
+            angle: layout.with_orientation.then(|| if s.ended { o.ends.angle[e] } else { angle_of(obs) }),
             reward: o.reward[e],
             done: s.ended,
             collided: o.terminated[e] != 0,
         });
     });
     let mut f = McapJson::create(path)?;
+    f.attach("robot_description.urdf", "application/xml", robot.urdf_text.as_bytes())?;
+    let mut entries = run;
+    entries.extend(
+        [
+            ("robot", chain.name.clone()),
+            ("base_link", chain.base_link.clone()),
+            ("ee_link", chain.ee_link.clone()),
+            ("joints", chain.joint_names()),
+            ("task", format!("{:?}", params.task).to_lowercase()),
+            ("dt_s", params.dt.to_string()),
+            ("episodes", n.to_string()),
+            ("quaternion_order", "xyzw".to_owned()),
+            ("step_0", "the start configuration, before the first command".to_owned()),
+        ]
+        .map(|(k, v)| (k.to_owned(), v)),
+    );
+    f.metadata("reachrl", entries)?;
     let ch_joints = f.channel(TOPIC_JOINTS, "reachrl.JointState", &joint_state_schema())?;
     let ch_tf = f.channel(TOPIC_TF, "foxglove.FrameTransforms", &frame_transforms_schema())?;
     let ch_target = f.channel(TOPIC_TARGET, "foxglove.PoseInFrame", &pose_in_frame_schema())?;
@@ -227,7 +263,7 @@ pub fn record_episodes(
             let status = Status {
                 timestamp: ts,
                 episode: e,
-                step: k as u32 + 1,
+                step: k as u32,
                 distance_m: fr.distance,
                 angle_rad: fr.angle,
                 reward: fr.reward,

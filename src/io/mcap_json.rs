@@ -80,6 +80,24 @@ impl McapJson {
             .map_err(|e| mcap_err(&self.path, e))
     }
 
+    /// Adds the attachment `name` (`media_type`) holding `data`.
+    pub fn attach(&mut self, name: &str, media_type: &str, data: &[u8]) -> Result<()> {
+        let a = mcap::Attachment {
+            log_time: 0,
+            create_time: 0,
+            name: name.to_owned(),
+            media_type: media_type.to_owned(),
+            data: std::borrow::Cow::Borrowed(data),
+        };
+        self.writer.as_mut().expect("unfinished").attach(&a).map_err(|e| mcap_err(&self.path, e))
+    }
+
+    /// Adds the metadata record `name` with these entries.
+    pub fn metadata(&mut self, name: &str, entries: BTreeMap<String, String>) -> Result<()> {
+        let m = mcap::records::Metadata { name: name.to_owned(), metadata: entries };
+        self.writer.as_mut().expect("unfinished").write_metadata(&m).map_err(|e| mcap_err(&self.path, e))
+    }
+
     /// Writes the summary and moves the file into place.
     pub fn finish(mut self) -> Result<PathBuf> {
         let mut writer = self.writer.take().expect("unfinished");

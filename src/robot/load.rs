@@ -28,6 +28,8 @@ pub struct Robot {
     pub collision_model: Option<(PathBuf, String)>,
     /// The robot config file (`None` for a bare URDF).
     pub config_path: Option<PathBuf>,
+    /// The URDF's text (the robot description recordings carry).
+    pub urdf_text: String,
 }
 
 impl Robot {
@@ -124,16 +126,17 @@ fn from_bare_urdf(urdf_path: &Path) -> Result<Robot> {
     let name = urdf_path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| parsed.name.clone());
     let cfg = RobotConfig::for_bare_urdf(name, urdf_path.to_owned(), root, leaf);
     let resolver = MeshResolver::new(urdf_path, Default::default());
-    assemble(parsed, urdf_path, cfg, Some(resolver))
+    assemble(parsed, &text, urdf_path, cfg, Some(resolver))
 }
 
 fn from_urdf_text(text: &str, urdf_path: &Path, cfg: RobotConfig, resolver: Option<MeshResolver>) -> Result<Robot> {
     let parsed = parse_urdf(text, urdf_path)?;
-    assemble(parsed, urdf_path, cfg, resolver)
+    assemble(parsed, text, urdf_path, cfg, resolver)
 }
 
 fn assemble(
     parsed: urdf_rs::Robot,
+    text: &str,
     urdf_path: &Path,
     cfg: RobotConfig,
     resolver: Option<MeshResolver>,
@@ -148,6 +151,7 @@ fn assemble(
         collision,
         collision_model: None,
         config_path: None,
+        urdf_text: text.to_owned(),
     })
 }
 

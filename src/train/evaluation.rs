@@ -136,13 +136,21 @@ impl TrainedPolicy {
         let (starts, targets) = world.test_episodes(episodes);
         let (mut env, _) = world.backend(self, episodes)?;
         let radius = switching.then_some(self.cfg.eval.switching_radius);
+        let run = [
+            ("run", self.cfg.name.clone()),
+            ("controller", format!("agent {}{}", u8::from(self.cfg.agent), if switching { "/Sw" } else { "" })),
+            ("env_steps", self.state.env_steps.to_string()),
+        ]
+        .map(|(k, v)| (k.to_owned(), v))
+        .into();
         crate::eval::recording::record_episodes(
             env.as_mut(),
-            &self.robot.chain,
+            &self.robot,
             &starts,
             &targets,
             &self.params,
             path,
+            run,
             self.controller(episodes, radius),
         )
     }
