@@ -1,14 +1,16 @@
-//! The results shipped in `results/sweep/` load and evaluate without retraining: the README's
-//! main command on the shipped Panda agent reproduces the figures stored beside it, with
-//! Agents 5 and 6 on the same test episodes.
+//! The results shipped in `results/` load and evaluate without retraining: the README's main
+//! command on the best shipped Panda agent reproduces the figures stored beside it, with
+//! Agents 5 and 6 on the same test episodes; the shipped sweeps rebuild their tables.
 
 use std::process::Command;
 
 const EXE: &str = env!("CARGO_BIN_EXE_reachrl");
 
 #[test]
-fn the_readme_main_command_evaluates_the_shipped_panda_agent_beside_agents_5_and_6() {
-    let run = format!("{}/results/sweep/panda-reach-a4", env!("CARGO_MANIFEST_DIR"));
+fn the_readme_main_command_evaluates_the_best_shipped_panda_agent_beside_agents_5_and_6() {
+    let run = format!("{}/results/best/panda-reach", env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    assert!(readme.contains("cargo run --release -- eval --checkpoint results/best/panda-reach --switching --baseline"));
     let dir = tempfile::tempdir().unwrap();
     let json = dir.path().join("eval.json");
     let out = Command::new(EXE)
@@ -20,7 +22,7 @@ fn the_readme_main_command_evaluates_the_shipped_panda_agent_beside_agents_5_and
         .unwrap();
     let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     assert!(out.status.success(), "{stderr}");
-    for agent in ["4", "4/Sw", "5", "6"] {
+    for agent in ["3", "3/Sw", "5", "6"] {
         assert!(
             stdout.lines().any(|l| l.starts_with(&format!("| panda | {agent} "))),
             "no row for agent {agent}:\n{stdout}"
