@@ -1,7 +1,7 @@
 //! Line plots of training curves (PNG and SVG from one drawing routine): the points of short
-//! curves marked, so a run of one iteration still shows, a legend whenever a curve is drawn, dashed reference
-//! lines (the thesis's figures) and text sized to stay legible when the figure is shown at half
-//! size.
+//! curves marked, so a run of one iteration still shows, a legend whenever a curve is drawn, in
+//! the corner the curves leave most free, dashed reference lines (the thesis's figures) and text
+//! sized to stay legible when the figure is shown at half size.
 
 use std::path::Path;
 
@@ -36,8 +36,9 @@ pub struct Panel {
     /// Fixed ends of the y axis where the quantity has natural bounds (a share: 0 and 1; a
     /// distance: 0 and none); None: from the data.
     pub y_bounds: (Option<f64>, Option<f64>),
-    /// Where the legend goes: a corner the curves tend to leave free (lower right for a rising
-    /// quantity, upper right for a falling one).
+    /// The preferred corner of the legend (lower right for a rising quantity, upper right for a
+    /// falling one): it goes to the corner whose box covers the fewest curve points, this one
+    /// on a tie.
     pub legend: SeriesLabelPosition,
 }
 
@@ -91,6 +92,49 @@ fn ranges(p: &Panel) -> ((f64, f64), (f64, f64)) {
     (x, (lo, hi))
 }
 
+/// The corner for the legend of `labels` entries: of the four, the one whose box (about the
+/// legend's share of the plot) covers the fewest points of the curves and reference lines, each
+/// segment sampled along its length; on a tie the panel's preferred corner, then upper right,
+/// lower right, upper left, lower left.
+fn legend_corner(p: &Panel, ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)), labels: usize) -> SeriesLabelPosition {
+    use SeriesLabelPosition::*;
+    let (w, h) = (0.45, (0.07 * labels as f64 + 0.05).min(0.9));
+    let unit = |(x, y): (f64, f64)| ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0));
+    let mut pts: Vec<(f64, f64)> = Vec::new();
+    let mut sample = |a: (f64, f64), b: (f64, f64)| {
+        for k in 0..=16 {
+            let t = k as f64 / 16.0;
+            pts.push(unit((a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))));
+        }
+    };
+    for (_, v) in &p.series {
+        let finite: Vec<_> = v.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
+        match finite.as_slice() {
+            [one] => sample(*one, *one),
+            many => many.windows(2).for_each(|s| sample(s[0], s[1])),
+        }
+    }
+    for r in p.references.iter().filter(|r| r.y.is_finite()) {
+        sample((x0, r.y), (x1, r.y));
+    }
+    let covered = |corner: &SeriesLabelPosition| {
+        let (left, upper) = match corner {
+            UpperLeft => (true, true),
+            LowerLeft => (true, false),
+            LowerRight => (false, false),
+            _ => (false, true),
+        };
+        pts.iter()
+            .filter(|(x, y)| {
+                (if left { *x <= w } else { *x >= 1.0 - w }) && (if upper { *y >= 1.0 - h } else { *y <= h })
+            })
+            .count()
+    };
+    let mut corners = vec![p.legend.clone()];
+    corners.extend([UpperRight, LowerRight, UpperLeft, LowerLeft]);
+    corners.into_iter().min_by_key(covered).expect("four corners")
+}
+
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     title: &str,
@@ -122,6 +166,9 @@ fn draw<DB: DrawingBackend>(
             .draw()
             .map_err(err)?;
         let mut drawn = false;
+        let labels = p.series.iter().filter(|(_, v)| v.iter().any(|(x, y)| x.is_finite() && y.is_finite())).count()
+            + p.references.iter().filter(|r| r.y.is_finite()).count();
+        let corner = legend_corner(p, ((x0, x1), (y0, y1)), labels);
         for (i, (name, pts)) in p.series.iter().enumerate() {
             let color = PALETTE[i % PALETTE.len()];
             let finite: Vec<(f64, f64)> = pts.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
@@ -153,7 +200,7 @@ fn draw<DB: DrawingBackend>(
             chart
                 .configure_series_labels()
                 .label_font(("sans-serif", LEGEND))
-                .position(p.legend.clone())
+                .position(corner)
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK)
                 .draw()
@@ -184,6 +231,31 @@ pub fn plot_panels(title: &str, xlabel: &str, panels: &[Panel], png: &Path, svg:
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_legend_goes_to_the_corner_the_curves_leave_free() {
+        let diagonal = |pref| {
+            let mut p = Panel::new("t", "y", vec![("rising".into(), (0..=10).map(|i| (i as f64, i as f64)).collect())]);
+            p.legend = pref;
+            legend_corner(&p, ranges(&p), 1)
+        };
+        // A rising diagonal leaves the upper left and lower right free: the preference decides.
+        assert_eq!(diagonal(SeriesLabelPosition::UpperLeft), SeriesLabelPosition::UpperLeft);
+        assert_eq!(diagonal(SeriesLabelPosition::LowerRight), SeriesLabelPosition::LowerRight);
+        // The preferred corner is taken: the first free one of upper right, lower right, upper
+        // left, lower left.
+        assert_eq!(diagonal(SeriesLabelPosition::UpperRight), SeriesLabelPosition::LowerRight);
+        // A share that stays near 0 with a reference line near 1 leaves only the middle free
+        // on the left; the legend must not go to the lower right it prefers.
+        let mut share = Panel::new(
+            "t",
+            "share",
+            vec![("low".into(), (0..=10).map(|i| (i as f64, 0.02 * i as f64 % 0.1)).collect())],
+        );
+        share.y_bounds = (Some(0.0), Some(1.0));
+        let (corner, r) = (legend_corner(&share, ranges(&share), 1), ranges(&share));
+        assert!(matches!(corner, SeriesLabelPosition::UpperRight | SeriesLabelPosition::UpperLeft), "{r:?}");
+    }
 
     #[test]
     fn one_point_and_shares_get_usable_ranges() {
