@@ -74,13 +74,14 @@ fn the_shipped_runs_rebuild_the_committed_tables() {
     report_rebuilds(&["--runs-dir", "results/sweep", "--best-dir", "results/best"], "results/sweep/tables.md");
 }
 
-/// `reachrl report --profile thesis-code --runs-dir results/thesis-code` rebuilds the tables of
-/// the runs trained under the thesis-code profile (`results/thesis-code/tables.md`), each cell
-/// default (`results/sweep`) / thesis-code / thesis.
+/// `reachrl report --profile thesis-code --runs-dir results/thesis-code --seeds-dir
+/// results/thesis-code-seeds` rebuilds the tables of the runs trained under the thesis-code
+/// profile (`results/thesis-code/tables.md`), each cell default (`results/sweep`) / thesis-code
+/// / thesis, mean ± half the range where a run has further seeds.
 #[test]
 fn the_thesis_code_runs_rebuild_their_committed_tables() {
     report_rebuilds(
-        &["--profile", "thesis-code", "--runs-dir", "results/thesis-code"],
+        &["--profile", "thesis-code", "--runs-dir", "results/thesis-code", "--seeds-dir", "results/thesis-code-seeds"],
         "results/thesis-code/tables.md",
     );
 }

@@ -50,6 +50,11 @@ pub struct Args {
     /// values (default: results/sweep, the shipped sweep).
     #[arg(long)]
     default_runs_dir: Option<PathBuf>,
+    /// Further seeds of the sweep's runs: `<run>-s<k>/` directories (as `sweep ship --run`
+    /// writes them, e.g. results/thesis-code-seeds); a run with some shows mean ± half the range
+    /// over all its seeds.
+    #[arg(long)]
+    seeds_dir: Option<PathBuf>,
 }
 
 /// The best agents shipped beside the sweep's results.
@@ -78,6 +83,13 @@ fn default_runs_dir(sweep: &Sweep, profile: Profile, root: &Path) -> (PathBuf, b
 
 /// Builds and writes the report, and prints the tables.
 pub fn run(a: Args) -> Result<()> {
+    if let Some(d) = a.seeds_dir.as_ref().filter(|d| !d.is_dir()) {
+        return Err(crate::error::Error::InvalidValue {
+            what: "--seeds-dir".into(),
+            value: d.display().to_string(),
+            valid: "a directory of finished runs named <run>-s<k> (e.g. results/thesis-code-seeds)".into(),
+        });
+    }
     if let Some(d) = a.best_dir.as_ref().filter(|d| !d.is_dir()) {
         return Err(crate::error::Error::InvalidValue {
             what: "--best-dir".into(),
@@ -123,6 +135,7 @@ pub fn run(a: Args) -> Result<()> {
             validation: false,
         },
         best_dir,
+        seeds_dir: a.seeds_dir,
         profile: a.profile,
         defaults,
     };

@@ -127,6 +127,10 @@ pub struct Row {
     /// and agent, where there are some.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub default: Option<Metrics>,
+    /// The metrics of the run's further seeds (`report --seeds-dir`); with some, a cell shows
+    /// mean ± half the range over all the seeds.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub seeds: Vec<Metrics>,
 }
 
 /// How long a run trained against how long its config says it should.
@@ -198,6 +202,19 @@ fn cell(v: Option<f64>, col: Column) -> String {
     v.map_or("–".to_owned(), |x| format!("{x:.digits$}"))
 }
 
+/// A row's own value in column `col`: the run's, or with further seeds their mean ± half the
+/// range (`missing` without a run).
+fn ours_cell(r: &Row, col: Column) -> String {
+    let Some(m) = &r.metrics else { return "missing".to_owned() };
+    let values: Vec<f64> = std::iter::once(m).chain(&r.seeds).filter_map(|m| col.ours(m)).collect();
+    if values.len() < 2 {
+        return cell(col.ours(m), col);
+    }
+    let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    let mean = values.iter().sum::<f64>() / values.len() as f64;
+    format!("{}±{}", cell(Some(mean), col), cell(Some(0.5 * (hi - lo)), col).trim_start_matches('0'))
+}
+
 impl ResultTable {
     /// The table's caption.
     pub fn caption(&self) -> String {
@@ -232,10 +249,7 @@ impl ResultTable {
             let robot = if r.robot == last { String::new() } else { r.robot.clone() };
             last = r.robot.clone();
             let cells = cols.iter().map(|&c| {
-                let ours = match &r.metrics {
-                    Some(m) => cell(c.ours(m), c),
-                    None => "missing".to_owned(),
-                };
+                let ours = ours_cell(r, c);
                 let thesis = cell(r.thesis.as_ref().and_then(|t| c.thesis(t)).map(f64::from), c);
                 match self.compared() {
                     true => format!("{} / {ours} / {thesis}", cell(r.default.as_ref().and_then(|m| c.ours(m)), c)),
@@ -273,6 +287,19 @@ impl ResultTable {
             let _ = writeln!(
                 s,
                 "{BEST}: the best learned agent shipped for the robot and task (`--best-dir`), with switching"
+            );
+        }
+        let seeded: Vec<String> = self
+            .rows
+            .iter()
+            .filter(|r| !r.seeds.is_empty() && r.metrics.is_some())
+            .map(|r| format!("{} {} ({})", r.robot, r.agent, r.seeds.len() + 1))
+            .collect();
+        if !seeded.is_empty() {
+            let _ = writeln!(
+                s,
+                "\n±: mean ± half the range over the run's seeds (the run and `--seeds-dir`'s <run>-s<k>): {}",
+                seeded.join(", ")
             );
         }
         let missing: Vec<String> =
@@ -369,6 +396,7 @@ mod tests {
             thesis: thesis_row("panda", false, 5, false),
             steps,
             default: None,
+            seeds: Vec::new(),
         };
         ResultTable {
             id: "7.1".into(),
@@ -411,6 +439,22 @@ mod tests {
         assert!(short.ends_with(",200000,18000000,yes,test,"), "no default value: {short}");
         let full = csv.lines().find(|l| l.starts_with("7.1,panda,4,SR@1cm,")).unwrap();
         assert!(full.ends_with(",18000000,18000000,no,test,"), "{full}");
+    }
+
+    /// A run with further seeds shows their mean ± half the range, and the footnote says so.
+    #[test]
+    fn seeded_cells_show_the_mean_and_half_the_range() {
+        let mut t = table();
+        // The run ends at 0.4 and 3 cm (MAE 1.70), its seed at 0.4 and 5 cm (2.70).
+        let seed = Metrics::from_finals(&[0.004, 0.05], &[0.0, 0.0], &[0.0, 0.0], &[false, false], false, false);
+        t.rows[2].seeds = vec![seed];
+        let md = t.markdown();
+        let four = md.lines().find(|l| l.split('|').nth(2).map(str::trim) == Some("4")).unwrap();
+        assert!(four.contains("2.20±.50 / "), "MAE mean of 1.70 and 2.70: {four}");
+        assert!(four.contains("0.500±.000 / "), "SR@1cm 0.5 both: {four}");
+        assert!(md.contains("±: mean ± half the range over the run's seeds") && md.contains("panda 4 (2)"), "{md}");
+        let three = md.lines().find(|l| l.split('|').nth(2).map(str::trim) == Some("3 †")).unwrap();
+        assert!(!three.contains('±'), "{three}");
     }
 
     #[test]

@@ -41,6 +41,8 @@ pub struct ReportOptions {
     /// Shipped best learned agents, `<robot>-<task>[-coll]/` each (`results/best`), shown as an
     /// extra row where one exists.
     pub best_dir: Option<PathBuf>,
+    /// Further seeds of the runs, `<run>-s<k>/` each: a row's cells show mean ± half the range.
+    pub seeds_dir: Option<PathBuf>,
     /// The profile the sweep's runs are read under (the tables' captions and Agent 5's settings
     /// come from the runs' configs).
     pub profile: Profile,
@@ -112,6 +114,26 @@ fn read_eval(dir: &Path) -> std::result::Result<FinalEval, String> {
 }
 
 /// The folder name of the best agent of a robot, task and collision setting in the best dir.
+/// The final evaluations of `name`'s further seeds in `dir` (`<name>-s<k>/`, by k); an
+/// unreadable one is an error naming it.
+fn seed_evals(dir: Option<&Path>, name: &str) -> Result<Vec<FinalEval>> {
+    let Some(dir) = dir else { return Ok(Vec::new()) };
+    let prefix = format!("{name}-s");
+    let mut found: Vec<(u32, PathBuf)> = std::fs::read_dir(dir)
+        .map_err(|e| Error::reading(dir, e))?
+        .flatten()
+        .filter_map(|e| {
+            let n = e.file_name().to_string_lossy().into_owned();
+            Some((n.strip_prefix(&prefix)?.parse().ok()?, e.path()))
+        })
+        .collect();
+    found.sort();
+    found
+        .into_iter()
+        .map(|(_, d)| read_eval(&d).map_err(|message| Error::BadData { path: d.join(EVAL_FILE), message }))
+        .collect()
+}
+
 pub fn best_name(robot: &str, pose: bool, collisions: bool) -> String {
     format!("{robot}-{}{}", if pose { "pose" } else { "reach" }, if collisions { "-coll" } else { "" })
 }
@@ -165,6 +187,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                 thesis: thesis(5, false),
                 steps: None,
                 default: None,
+                seeds: Vec::new(),
             });
             for (agent_label, agent, sw) in agent_rows(collisions).into_iter().skip(1) {
                 let Some(run) = names.get(&(label.clone(), pose, agent, collisions)) else {
@@ -176,6 +199,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                         thesis: thesis(agent, sw),
                         steps: None,
                         default: None,
+                        seeds: Vec::new(),
                     });
                     continue;
                 };
@@ -187,6 +211,10 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                     Ok(e) => format!("{name} ({:.1} M steps)", e.env_steps as f64 / 1e6),
                     Err(why) => format!("{name}: {why}"),
                 };
+                let seeds = seed_evals(o.seeds_dir.as_deref(), name)?
+                    .into_iter()
+                    .filter_map(|e| if sw { e.switching } else { Some(e.policy) })
+                    .collect();
                 rows.push(Row {
                     robot: label.clone(),
                     agent: agent_label.into(),
@@ -195,6 +223,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                     thesis: thesis(agent, sw),
                     steps: e.ok().map(|e| TrainedSteps { trained: e.env_steps, config: run.total_steps() }),
                     default: None,
+                    seeds,
                 });
             }
             // Beyond the thesis: Agent 6 on the same test episodes.
@@ -214,6 +243,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                 thesis: None,
                 steps: None,
                 default: None,
+                seeds: Vec::new(),
             };
             rows.push(evaluated(AGENT_6, a6.metrics, format!("evaluated now ({})", a6.device)));
             // Agent 7 where collisions count (it serves nowhere else), Agent 8 in every table;
@@ -259,6 +289,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                         thesis: None,
                         steps: None,
                         default: None,
+                        seeds: Vec::new(),
                     });
                 }
             }
