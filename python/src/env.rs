@@ -164,7 +164,8 @@ impl Env {
 
     /// One control step with `actions` `(n, dof)` (rad/s; hybrid agents: the residual added to
     /// the base velocity). Returns observations, rewards, terminated and truncated flags, and
-    /// for the episodes that ended, their final observations and final distances (m).
+    /// where an episode ended, every environment's final observation and final distance (m),
+    /// valid where it ended (`None` for both where none did).
     #[allow(clippy::type_complexity)]
     fn step<'py>(
         &mut self,
@@ -175,8 +176,8 @@ impl Env {
         Bound<'py, PyAny>,
         Bound<'py, PyAny>,
         Bound<'py, PyAny>,
-        Bound<'py, PyAny>,
-        Bound<'py, PyAny>,
+        Option<Bound<'py, PyAny>>,
+        Option<Bound<'py, PyAny>>,
     )> {
         let n = self.backend.n_envs();
         let (a, rows_given) = rows(&actions, "actions", self.dof)?;
@@ -189,13 +190,14 @@ impl Env {
         let out = self.backend.outputs();
         let dim = self.layout.dim();
         let flags = |v: &[u8]| v.iter().map(|&x| x != 0).collect::<Vec<bool>>();
+        let ended = out.terminated.iter().chain(&out.truncated).any(|&x| x != 0);
         Ok((
             array(py, out.obs.clone(), &[n, dim])?,
             array(py, out.reward.clone(), &[n])?,
             array(py, flags(&out.terminated), &[n])?,
             array(py, flags(&out.truncated), &[n])?,
-            array(py, out.ends.obs.clone(), &[n, dim])?,
-            array(py, out.ends.distance.clone(), &[n])?,
+            if ended { Some(array(py, out.ends.obs.clone(), &[n, dim])?) } else { None },
+            if ended { Some(array(py, out.ends.distance.clone(), &[n])?) } else { None },
         ))
     }
 
