@@ -47,7 +47,7 @@ class BaseController:
 
     def command(self, q, target_pos, target_quat=None, qd=None) -> np.ndarray:
         """Joint velocity commands ``(n, dof)`` (rad/s, before the joints' velocity limits)."""
-        return self._native.command(*_states(self.dof, q, qd, target_pos, target_quat))
+        return self._native.command(_states(self.dof, q, qd, target_pos, target_quat))
 
 
 class Policy:
@@ -85,7 +85,7 @@ class Policy:
 
     def observe(self, q, target_pos, target_quat=None, qd=None) -> np.ndarray:
         """The observations ``(n, obs_dim)`` the policy reads at these states."""
-        return self._native.observe(*_states(self.dof, q, qd, target_pos, target_quat))
+        return self._native.observe(_states(self.dof, q, qd, target_pos, target_quat))
 
     def act(self, q, target_pos, target_quat=None, qd=None,
             switching: Union[bool, float] = True) -> np.ndarray:
@@ -102,4 +102,4 @@ class Policy:
             radius = None
         else:
             radius = float(switching)
-        return self._native.act(*_states(self.dof, q, qd, target_pos, target_quat), radius)
+        return self._native.act(_states(self.dof, q, qd, target_pos, target_quat), radius)

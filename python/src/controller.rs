@@ -20,13 +20,15 @@ pub fn controller_for(robot: &Robot, params: reachrl::env::EnvParams, cache: Opt
     Controller::new(robot.chain.clone(), params, spheres).map_err(to_py)
 }
 
+/// A batch of states from Python: `q`, `qd` `(n, dof)`, `target_pos` `(n, 3)`, `target_quat`
+/// `(n, 4)` (x, y, z, w), as one tuple.
+pub type States<'py> =
+    (PyReadonlyArray2<'py, f32>, PyReadonlyArray2<'py, f32>, PyReadonlyArray2<'py, f32>, PyReadonlyArray2<'py, f32>);
+
 /// Observations `(n, obs_dim)` and base velocities `(n, dof)` of a batch of states.
 pub fn observe_batch(
     c: &Controller,
-    q: &PyReadonlyArray2<'_, f32>,
-    qd: &PyReadonlyArray2<'_, f32>,
-    target_pos: &PyReadonlyArray2<'_, f32>,
-    target_quat: &PyReadonlyArray2<'_, f32>,
+    (q, qd, target_pos, target_quat): &States<'_>,
 ) -> PyResult<(Vec<f32>, Vec<f32>, usize)> {
     let dof = c.chain.dof();
     let (q, nq) = rows(q, "q", dof)?;
@@ -73,18 +75,10 @@ impl BaseController {
         self.inner.chain.dof()
     }
 
-    /// Joint velocity commands `(n, dof)` (rad/s, before the velocity limits) for states
-    /// `q`, `qd` `(n, dof)` and targets `target_pos` `(n, 3)`, `target_quat` `(n, 4)` (x, y,
-    /// z, w; ignored by the reach task).
-    fn command<'py>(
-        &self,
-        py: Python<'py>,
-        q: PyReadonlyArray2<'py, f32>,
-        qd: PyReadonlyArray2<'py, f32>,
-        target_pos: PyReadonlyArray2<'py, f32>,
-        target_quat: PyReadonlyArray2<'py, f32>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let (_, base, n) = observe_batch(&self.inner, &q, &qd, &target_pos, &target_quat)?;
+    /// Joint velocity commands `(n, dof)` (rad/s, before the velocity limits) for the states
+    /// `(q, qd, target_pos, target_quat)` (`target_quat` ignored by the reach task).
+    fn command<'py>(&self, py: Python<'py>, states: States<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let (_, base, n) = observe_batch(&self.inner, &states)?;
         let dof = self.inner.chain.dof();
         let cmd: Vec<f32> = base.chunks_exact(dof).flat_map(|b| self.inner.command(b, None)).collect();
         array(py, cmd, &[n, dof])

@@ -64,12 +64,11 @@ impl Env {
             threads: cfg.threads,
         })
         .map_err(to_py)?;
-        let policy = reachrl::train::trained::TrainedPolicy::new(cfg.clone(), robot);
         Ok(Env {
             backend,
-            layout: policy.layout,
-            limits: policy.limits,
-            dof: policy.robot.chain.dof(),
+            layout: ObsLayout::new(robot.chain.dof(), &params),
+            limits: reachrl::train::trained::action_limits(&robot.chain, &params),
+            dof: robot.chain.dof(),
             cfg,
             world,
             device,

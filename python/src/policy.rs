@@ -9,7 +9,7 @@ use reachrl::eval::controller::Controller;
 use reachrl::train::trained::TrainedPolicy;
 
 use crate::arrays::{array, rows, to_py};
-use crate::controller::{controller_for, observe_batch};
+use crate::controller::{controller_for, observe_batch, States};
 use crate::env::layout_rows;
 
 /// The policy of the run directory `run_dir` (its newest checkpoint, or a shipped policy).
@@ -103,32 +103,18 @@ impl Policy {
         array(py, self.policy.actions(obs), &[n, self.dof()])
     }
 
-    /// Observations `(n, obs_dim)` for states (as `BaseController.command` takes them).
-    fn observe<'py>(
-        &self,
-        py: Python<'py>,
-        q: PyReadonlyArray2<'py, f32>,
-        qd: PyReadonlyArray2<'py, f32>,
-        target_pos: PyReadonlyArray2<'py, f32>,
-        target_quat: PyReadonlyArray2<'py, f32>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let (obs, _, n) = observe_batch(&self.controller, &q, &qd, &target_pos, &target_quat)?;
+    /// Observations `(n, obs_dim)` for the states `(q, qd, target_pos, target_quat)`.
+    fn observe<'py>(&self, py: Python<'py>, states: States<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let (obs, _, n) = observe_batch(&self.controller, &states)?;
         array(py, obs, &[n, self.policy.layout.dim()])
     }
 
     /// The whole controller: joint velocity commands `(n, dof)` (rad/s, before the velocity
-    /// limits) for states, with no residual within `switching` (m) of the target where given.
-    #[pyo3(signature = (q, qd, target_pos, target_quat, switching=None))]
-    fn act<'py>(
-        &self,
-        py: Python<'py>,
-        q: PyReadonlyArray2<'py, f32>,
-        qd: PyReadonlyArray2<'py, f32>,
-        target_pos: PyReadonlyArray2<'py, f32>,
-        target_quat: PyReadonlyArray2<'py, f32>,
-        switching: Option<f32>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let (obs, base, n) = observe_batch(&self.controller, &q, &qd, &target_pos, &target_quat)?;
+    /// limits) for the states `(q, qd, target_pos, target_quat)`, with no residual within
+    /// `switching` (m) of the target where given.
+    #[pyo3(signature = (states, switching=None))]
+    fn act<'py>(&self, py: Python<'py>, states: States<'py>, switching: Option<f32>) -> PyResult<Bound<'py, PyAny>> {
+        let (obs, base, n) = observe_batch(&self.controller, &states)?;
         let dof = self.dof();
         let mut residual = Vec::new();
         self.policy.controller(n, switching)(&obs, &mut residual);

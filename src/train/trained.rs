@@ -46,6 +46,15 @@ pub fn read_config(run_dir: &Path) -> Result<TrainConfig> {
     Ok(cfg)
 }
 
+/// The actions' bounds: the joints' velocity limits, within the action bound if any.
+pub fn action_limits(chain: &crate::robot::Chain, params: &EnvParams) -> Vec<f32> {
+    chain
+        .joints
+        .iter()
+        .map(|j| if params.action_bound > 0.0 { j.velocity.min(params.action_bound) } else { j.velocity })
+        .collect()
+}
+
 impl TrainedPolicy {
     /// The untrained policy of `cfg` on `robot`: freshly initialised networks, empty observation
     /// statistics, zero counters.
@@ -58,13 +67,7 @@ impl TrainedPolicy {
         let curriculum = Curriculum::new(cfg.agent.curriculum(), &cfg.curriculum, cfg.collisions);
         TrainedPolicy {
             obs_norm: cfg.ppo.normalize_observations.then(|| ObsNorm::new(layout.dim(), CLIP)),
-            // The actions' bounds: the joints' velocity limits, within the action bound if any.
-            limits: robot
-                .chain
-                .joints
-                .iter()
-                .map(|j| if params.action_bound > 0.0 { j.velocity.min(params.action_bound) } else { j.velocity })
-                .collect(),
+            limits: action_limits(&robot.chain, &params),
             state: TrainerState { iteration: 0, env_steps: 0, clock: 0, curriculum },
             cfg,
             robot,
