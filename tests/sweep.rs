@@ -35,6 +35,21 @@ fn thesis_sweep_has_the_48_runs() {
     assert!(sweep.select(Some("panda-reach")).is_empty());
 }
 
+/// `sweep run --set` reaches every run's config after the file's `[base]`; keys the sweep sets
+/// per run and misspelt keys are refused, naming the key.
+#[test]
+fn set_overrides_every_run_but_not_the_per_run_keys() {
+    use reachrl::config::overrides::Assignment;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/sweep.toml");
+    let sweep = Sweep::load_with(&path, None, &[Assignment::new("env.reward.velocity", 0.0)]).unwrap();
+    assert_eq!(sweep.runs.len(), 48);
+    assert!(sweep.runs.iter().all(|r| r.config.env.reward.velocity == 0.0));
+    let e = Sweep::load_with(&path, None, &[Assignment::new("agent", 2)]).err().unwrap().to_string();
+    assert!(e.contains("--set agent") && e.contains("--only"), "{e}");
+    let e = Sweep::load_with(&path, None, &[Assignment::new("env.reward.velocty", 0.0)]).err().unwrap().to_string();
+    assert!(e.contains("velocty"), "{e}");
+}
+
 /// A 4-run sweep of short planar-arm trainings (a checkpoint every iteration).
 fn tiny_sweep(dir: &Path, robots: &[&str], iterations: u32) -> PathBuf {
     let planar = format!("{}/robots/planar2", env!("CARGO_MANIFEST_DIR"));

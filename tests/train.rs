@@ -265,3 +265,44 @@ fn finished_runs_extend_and_seed_new_runs() {
     let e = w.init_from(&run).expect_err("other sizes are refused").to_string();
     assert!(e.contains("hidden sizes [32, 16]"), "{e}");
 }
+
+/// `eval --checkpoint --set` evaluates under a changed environment setting with the trained
+/// networks, refuses a key that changes what the networks read, and needs a checkpoint.
+#[test]
+fn eval_set_changes_the_environment_but_not_the_policy() {
+    let dir = tempfile::tempdir().unwrap();
+    assert!(train_tiny(dir.path(), &[]).status.success());
+    let run = dir.path().join("runs/tiny");
+    let t = reachrl::train::TrainedPolicy::load(&run).unwrap();
+    let set = |key: &str, value: toml::Value| vec![reachrl::config::overrides::Assignment::new(key, value)];
+    let changed =
+        reachrl::train::TrainedPolicy::load(&run).unwrap().with_overrides(&set("env.episode_len", 7.into())).unwrap();
+    assert_eq!(changed.params.episode_len, 7);
+    assert_eq!(changed.cfg.env.episode_len, 7);
+    assert_eq!(changed.ac.params, t.ac.params, "the networks stay the trained ones");
+    let refused = reachrl::train::TrainedPolicy::load(&run)
+        .unwrap()
+        .with_overrides(&set("env.observe_positions", true.into()))
+        .err()
+        .expect("a wider observation is refused")
+        .to_string();
+    assert!(refused.contains("env.observe_positions") && refused.contains("observation layout"), "{refused}");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_reachrl"))
+        .args(["eval", "--episodes", "8", "--checkpoint"])
+        .arg(&run)
+        .args(["--set", "env.episode_len=7", "--cache-dir"])
+        .arg(dir.path().join("cache"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // Without a checkpoint the flags of a trained run's evaluation are errors, not ignored.
+    for flags in [&["--set", "env.episode_len=7"][..], &["--iteration", "3"], &["--switching"], &["--baseline"]] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_reachrl"))
+            .args(["eval", "--robot", "panda", "--episodes", "5"])
+            .args(flags)
+            .output()
+            .unwrap();
+        let log = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && log.contains(flags[0]) && log.contains("--checkpoint"), "{flags:?}: {log}");
+    }
+}

@@ -37,6 +37,7 @@ class VectorEnv(gymnasium.vector.VectorEnv):
         self.dof = self._env.dof
         self.obs_layout = list(self._env.obs_layout)
         self.config_toml = self._env.config_toml
+        self.total_steps = self._env.total_steps
         self.device = self._env.device
         limits = np.array(self._env.action_limits, dtype=np.float32)
         self.single_action_space = spaces.Box(-limits, limits, dtype=np.float32)

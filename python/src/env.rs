@@ -129,6 +129,12 @@ impl Env {
         self.cfg.env.dt
     }
 
+    /// The config's training length (env steps; the agent's default where the config sets none).
+    #[getter]
+    fn total_steps(&self) -> u64 {
+        self.cfg.total_steps()
+    }
+
     /// Starts a fresh episode in every environment; returns the observations `(n, obs_dim)`.
     fn reset<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.backend.reset();

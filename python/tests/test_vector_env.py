@@ -18,6 +18,9 @@ def test_spaces_shapes_and_a_zero_residual_that_is_plain_dls(cache):
     assert isinstance(env, gymnasium.vector.VectorEnv)
     assert env.single_observation_space.shape == (7 + 7 + 3 + 1 + 7,)
     assert env.action_space.shape == (32, 7)
+    # The training length the config implies: agent 3's default, or the key where set.
+    assert env.total_steps == 18_000_000
+    assert make(cache, n=1, set={"total_steps": 5000}).total_steps == 5000
     obs, info = env.reset(seed=0)
     assert obs.shape == (32, 25) and obs.dtype == np.float32 and info == {}
     d0 = np.linalg.norm(obs[:, 14:17], axis=1)

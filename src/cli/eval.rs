@@ -75,6 +75,12 @@ pub struct Args {
     /// (DLS with joint-limit handling) — on the same test episodes, as rows of the same table.
     #[arg(long, requires = "checkpoint")]
     baseline: bool,
+    /// With --checkpoint: change a key of the run's config for this evaluation, by its dotted
+    /// path (repeatable): environment, evaluation and workspace settings, e.g.
+    /// `--set env.damper.influence=0.05 --set eval.switching_radius=0.02`; keys that change
+    /// what the networks read or output are refused.
+    #[arg(long = "set", value_name = "KEY=VALUE", requires = "checkpoint")]
+    set: Vec<crate::config::overrides::Assignment>,
     /// With --checkpoint: operand precision of the policy's matrix products (default: the one
     /// the run trained in).
     #[arg(long, value_enum, requires = "checkpoint")]
@@ -236,6 +242,24 @@ fn check(a: &Args) -> Result<()> {
     };
     if a.episodes == 0 || a.episodes > N_TEST_EPISODES {
         return bad("--episodes", a.episodes.to_string(), "1 to 1000");
+    }
+    // clap drops `requires = "checkpoint"` where --robot or --task is given (they conflict with
+    // --checkpoint), so the checkpoint-only flags are checked here.
+    if a.checkpoint.is_none() {
+        let given = [
+            ("--set", !a.set.is_empty()),
+            ("--iteration", a.iteration.is_some()),
+            ("--switching", a.switching),
+            ("--baseline", a.baseline),
+            ("--precision", a.precision.is_some()),
+        ];
+        if let Some((flag, _)) = given.iter().find(|(_, on)| *on) {
+            return bad(
+                flag,
+                "given without --checkpoint".into(),
+                "a flag of a trained run's evaluation: add --checkpoint DIR",
+            );
+        }
     }
     check_non_negative("--action-bound", a.action_bound.unwrap_or(0.0))?;
     check_non_negative("--far-error-distance", a.far_error_distance.unwrap_or(0.0))?;
@@ -453,7 +477,7 @@ fn baseline_rows(a: &Args, t: &TrainedPolicy) -> Result<Vec<EvalRow>> {
 
 /// Evaluates a trained run's newest checkpoint (or `--iteration`'s).
 fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
-    let mut t = TrainedPolicy::load_at(dir, a.iteration)?;
+    let mut t = TrainedPolicy::load_at(dir, a.iteration)?.with_overrides(&a.set)?;
     if let Some(p) = a.precision {
         t.ac.kernel = p.kernel();
     }

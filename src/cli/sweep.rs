@@ -67,7 +67,12 @@ struct Select {
 
 impl Select {
     fn load(&self) -> Result<(Sweep, Vec<SweepRun>)> {
-        let sweep = Sweep::load_as(&self.sweep, self.profile)?;
+        self.load_with(&[])
+    }
+
+    /// The runs with `set` applied to every run's config.
+    fn load_with(&self, set: &[crate::config::overrides::Assignment]) -> Result<(Sweep, Vec<SweepRun>)> {
+        let sweep = Sweep::load_with(&self.sweep, self.profile, set)?;
         let runs: Vec<SweepRun> = sweep.select(self.only.as_deref()).into_iter().cloned().collect();
         if runs.is_empty() {
             return Err(Error::InvalidValue {
@@ -112,6 +117,11 @@ struct RunArgs {
     /// Override every new run's worker threads.
     #[arg(long)]
     threads: Option<usize>,
+    /// Change a key of every new run's config by its dotted path (repeatable), after the sweep
+    /// file's `[base]`, e.g. `--set env.reward.velocity=0`; a run already in the runs directory
+    /// continues with its own config. Use a separate --runs-dir for such variants.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<crate::config::overrides::Assignment>,
     /// Run only shard i of n (`i/n`): the runs at positions i, i+n, …; defaults to
     /// $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT when both are set.
     #[arg(long)]
@@ -207,7 +217,7 @@ fn list(s: &Select) -> Result<()> {
 }
 
 fn run_runs(a: RunArgs) -> Result<()> {
-    let (sweep, runs) = a.select.load()?;
+    let (sweep, runs) = a.select.load_with(&a.set)?;
     let shard = match &a.shard {
         Some(text) => Some(Shard::parse(text)?),
         None => Shard::from_slurm_env()?,

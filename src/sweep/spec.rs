@@ -75,6 +75,16 @@ impl Sweep {
     /// [`Sweep::load`] with every run under `profile` where given (`--profile`; it replaces a
     /// `profile` key of the file's `[base]`).
     pub fn load_as(given: &Path, profile: Option<crate::config::profile::Profile>) -> Result<Self> {
+        Self::load_with(given, profile, &[])
+    }
+
+    /// [`Sweep::load_as`] with `set` (`sweep run --set`) applied to every run's config after
+    /// the file's `[base]`; the keys the sweep sets per run cannot be set.
+    pub fn load_with(
+        given: &Path,
+        profile: Option<crate::config::profile::Profile>,
+        set: &[crate::config::overrides::Assignment],
+    ) -> Result<Self> {
         let (text, shown) = crate::config::shipped::read_config(crate::config::shipped::ConfigKind::Sweep, given)?;
         let path = shown.as_path();
         let file: SweepFile = toml::from_str(&text).map_err(|e| Error::Config {
@@ -90,6 +100,16 @@ impl Sweep {
                 ),
             });
         }
+        if let Some(a) = set.iter().find(|a| RESERVED.contains(&a.key.as_str())) {
+            return Err(Error::InvalidValue {
+                what: format!("--set {}", a.key),
+                value: a.value.to_string(),
+                valid: format!(
+                    "a key the sweep does not set per run (it sets {}; choose runs with --only)",
+                    RESERVED.join(", ")
+                ),
+            });
+        }
         let dir = path.parent().unwrap_or(Path::new("."));
         let mut runs = Vec::new();
         for group in &file.groups {
@@ -97,6 +117,7 @@ impl Sweep {
                 for task in &file.tasks {
                     for &agent in &group.agents {
                         let mut t = file.base.clone();
+                        crate::config::overrides::apply(&mut t, set, path)?;
                         let task_name = match task {
                             Task::Reach => "reach",
                             Task::Pose => "pose",

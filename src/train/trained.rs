@@ -103,6 +103,43 @@ impl TrainedPolicy {
         Ok(p)
     }
 
+    /// The same policy under its config changed by `set` (`eval --set`): settings of the
+    /// environment, the evaluation and the workspace change; what the networks read and
+    /// output may not (robot, task, agent, observation layout, network shape), and such an
+    /// assignment is an error naming it. The fingerprint check ran on the config as trained.
+    pub fn with_overrides(mut self, set: &[crate::config::overrides::Assignment]) -> Result<Self> {
+        if set.is_empty() {
+            return Ok(self);
+        }
+        let shown = Path::new(&self.cfg.name).join("config.toml");
+        let text = crate::config::overrides::apply_to_text(&self.cfg.to_toml(), set, &shown)?;
+        let cfg = TrainConfig::parse(&text, &shown)?;
+        let params = cfg.env_params();
+        let layout = ObsLayout::new(self.robot.chain.dof(), &params);
+        let fixed = [
+            ("robot", self.cfg.robot != cfg.robot),
+            ("task", self.cfg.task != cfg.task),
+            ("agent", u8::from(self.cfg.agent) != u8::from(cfg.agent)),
+            ("the observation layout", self.layout != layout),
+            ("ppo.hidden", self.cfg.ppo.hidden != cfg.ppo.hidden),
+            ("ppo.normalize_observations", self.cfg.ppo.normalize_observations != cfg.ppo.normalize_observations),
+        ];
+        if let Some((what, _)) = fixed.iter().find(|(_, changed)| *changed) {
+            let keys: Vec<&str> = set.iter().map(|a| a.key.as_str()).collect();
+            return Err(Error::InvalidValue {
+                what: format!("--set {}", keys.join(", ")),
+                value: format!("changes {what} of the trained policy {}", self.cfg.name),
+                valid: "settings that keep what the networks read and output: env.* (but \
+                        env.observe_positions), eval.*, workspace.*, collisions, threads, backend"
+                    .into(),
+            });
+        }
+        self.limits = action_limits(&self.robot.chain, &params);
+        self.cfg = cfg;
+        self.params = params;
+        Ok(self)
+    }
+
     /// The networks' input for raw observations: normalised when the run normalises.
     pub fn network_input(&self, raw: &[f32], out: &mut Vec<f32>) {
         match &self.obs_norm {
