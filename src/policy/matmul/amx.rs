@@ -57,12 +57,7 @@ fn request_tile_permission() -> bool {
 /// use, and the operating system's permission (asked for once per process).
 pub fn available() -> bool {
     static OK: OnceLock<bool> = OnceLock::new();
-    *OK.get_or_init(|| {
-        cpu_has_amx_bf16()
-            && is_x86_feature_detected!("avx512bf16")
-            && is_x86_feature_detected!("avx512bw")
-            && request_tile_permission()
-    })
+    *OK.get_or_init(|| cpu_has_amx_bf16() && super::pack::bf16_packers_available() && request_tile_permission())
 }
 
 /// `ldtilecfg`'s 64-byte operand: palette 1, all eight tiles 16 rows × 64 bytes.

@@ -94,7 +94,7 @@ impl Kernel {
         match self {
             Kernel::Fp32 | Kernel::Bf16Software => true,
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512Bf16 => is_x86_feature_detected!("avx512bf16") && is_x86_feature_detected!("avx512bw"),
+            Kernel::Avx512Bf16 => super::pack::bf16_packers_available(),
             #[cfg(target_arch = "x86_64")]
             Kernel::Amx => {
                 static HIDDEN: std::sync::OnceLock<bool> = std::sync::OnceLock::new();

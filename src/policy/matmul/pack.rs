@@ -64,6 +64,16 @@ fn gather16(v: &View, r: usize, c: usize, dr: usize, dc: usize, n: usize) -> [f3
     t
 }
 
+/// Whether this processor has every instruction set the bf16 packers use: AVX-512 F, BW, VL
+/// and BF16 (the conversion writes a 256-bit register, an AVX-512 VL form).
+#[cfg(target_arch = "x86_64")]
+pub fn bf16_packers_available() -> bool {
+    is_x86_feature_detected!("avx512f")
+        && is_x86_feature_detected!("avx512bw")
+        && is_x86_feature_detected!("avx512vl")
+        && is_x86_feature_detected!("avx512bf16")
+}
+
 /// Converts 16 floats to bf16 and stores them at `dst`.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512bf16,avx512vl")]
@@ -121,7 +131,7 @@ unsafe fn load_block(data: &[f32], start: usize, stride: usize, n_rows: usize, n
 /// Packs `v` `(m, k)` as A `(mp, kp)` row-major bf16 into `out`; returns `(mp, kp)`.
 ///
 /// # Safety
-/// The processor must support AVX-512 F, BW and BF16.
+/// The processor must support AVX-512 F, BW, VL and BF16 ([`bf16_packers_available`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512bw,avx512bf16,avx512vl")]
 pub unsafe fn pack_a(v: &View, out: &mut Vec<u16>) -> (usize, usize) {
@@ -164,7 +174,7 @@ pub unsafe fn pack_a(v: &View, out: &mut Vec<u16>) -> (usize, usize) {
 /// `(kp, np)`.
 ///
 /// # Safety
-/// The processor must support AVX-512 F, BW and BF16.
+/// The processor must support AVX-512 F, BW, VL and BF16 ([`bf16_packers_available`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512bw,avx512bf16,avx512vl")]
 pub unsafe fn pack_b(v: &View, out: &mut Vec<u16>) -> (usize, usize) {
@@ -244,7 +254,7 @@ mod tests {
     use super::*;
 
     fn has_bf16() -> bool {
-        is_x86_feature_detected!("avx512bf16") && is_x86_feature_detected!("avx512bw")
+        bf16_packers_available()
     }
 
     fn matrix(rows: usize, cols: usize, seed: u32) -> Vec<f32> {
