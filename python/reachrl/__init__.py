@@ -7,6 +7,7 @@ over numpy arrays (float32, one row per environment or configuration):
   (``reachrl.sb3.Sb3VecEnv`` adapts it to Stable-Baselines3);
 - :class:`Robot` — forward kinematics and Jacobians of a shipped arm or any URDF;
 - :class:`BaseController` — Agents 5, 6 and 7 (DLS, joint-limit handling, the damper);
+- :class:`Planner` — Agent 8's plans: a collision-free IK goal and a joint path to it;
 - :class:`Policy` — a trained or shipped run: its residual, and the whole controller for states.
 
 Config keys are given as keywords (``robot="panda", task="reach", agent=3``) or by their
@@ -15,8 +16,8 @@ dotted paths in ``set`` (``set={"env.reward.velocity": 0.0}``), read and checked
 """
 
 from ._native import __version__
-from .controllers import BaseController, Policy
+from .controllers import BaseController, Planner, Policy
 from .robot import Robot
 from .vector_env import VectorEnv
 
-__all__ = ["BaseController", "Policy", "Robot", "VectorEnv", "__version__"]
+__all__ = ["BaseController", "Planner", "Policy", "Robot", "VectorEnv", "__version__"]

@@ -1,7 +1,7 @@
 """Controllers for batches of states: the base controllers alone, and trained policies."""
 
 import json
-from typing import Any, Dict, Optional, Union
+from typing import Any, Dict, List, Optional, Union
 
 import numpy as np
 
@@ -48,6 +48,27 @@ class BaseController:
     def command(self, q, target_pos, target_quat=None, qd=None) -> np.ndarray:
         """Joint velocity commands ``(n, dof)`` (rad/s, before the joints' velocity limits)."""
         return self._native.command(_states(self.dof, q, qd, target_pos, target_quat))
+
+
+class Planner:
+    """Agent 8's planner: for each state, a collision-free joint goal from batched IK with
+    restarts (the solution nearest the start), then a joint path to it checked on the sphere
+    model where ``collisions=True`` (straight where free, else RRT-Connect), as ``reachrl eval
+    --agent planner`` plans its episodes. Keys as for :class:`reachrl.VectorEnv`; the IK restarts
+    come from the config's workspace.
+    """
+
+    def __init__(self, config: Optional[str] = None, *, set: Optional[Dict[str, Any]] = None,
+                 cache_dir: Optional[str] = None, **keys):
+        keys.setdefault("agent", 3)
+        self._native = _native.Planner(config, config_keys(keys, set), cache_dir)
+        self.dof = self._native.dof
+
+    def plan(self, q, target_pos, target_quat=None) -> List[Union[np.ndarray, str]]:
+        """One plan per row: the waypoints ``(k, dof)`` from ``q`` to the goal, or why there is
+        none (``"no goal"``, ``"no free goal"``, ``"no path"``). ``target_quat`` (x, y, z, w) is
+        read by the pose task only."""
+        return self._native.plan(_states(self.dof, q, None, target_pos, target_quat))
 
 
 class Policy:

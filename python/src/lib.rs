@@ -7,6 +7,7 @@ mod arrays;
 mod config;
 mod controller;
 mod env;
+mod planner;
 mod policy;
 mod robot;
 
@@ -19,5 +20,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<env::Env>()?;
     m.add_class::<controller::BaseController>()?;
     m.add_class::<policy::Policy>()?;
+    m.add_class::<planner::Planner>()?;
     Ok(())
 }

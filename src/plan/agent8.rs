@@ -93,27 +93,47 @@ pub fn plan(
     threads: usize,
 ) -> Result<Plans> {
     let (starts, targets) = episodes;
+    let start_q: Vec<Real> = starts.iter().flat_map(|&s| ws.joints(s as usize).iter().copied()).collect();
+    let goals: Vec<IkTarget> = targets
+        .iter()
+        .map(|&t| IkTarget { pos: ws.pos[t as usize], quat: pose.then_some(ws.quat[t as usize]) })
+        .collect();
+    plan_from(chain, ws, model, (&start_q, &goals), p, threads)
+}
+
+/// Plans from each joint vector of `starts` (`n × dof`, row-major) to `targets[i]` (a
+/// position, and an orientation where the task has one): the first IK start is the episode's
+/// own, the other restarts are configurations of `ws`.
+pub fn plan_from(
+    chain: &Chain,
+    ws: &Arc<Workspace>,
+    model: Option<&SphereModel>,
+    episodes: (&[Real], &[IkTarget]),
+    p: &PlannerParams,
+    threads: usize,
+) -> Result<Plans> {
+    let (starts, targets) = episodes;
     let (dof, r) = (chain.dof(), p.restarts.max(1));
+    assert_eq!(starts.len(), targets.len() * dof, "one start joint vector per target");
     let opts = IkOptions::default();
-    let mut ik_starts = Vec::with_capacity(starts.len() * r * dof);
-    let mut ik_targets = Vec::with_capacity(starts.len() * r);
-    for (i, (&s, &t)) in starts.iter().zip(targets).enumerate() {
+    let mut ik_starts = Vec::with_capacity(targets.len() * r * dof);
+    let mut ik_targets = Vec::with_capacity(targets.len() * r);
+    for (i, target) in targets.iter().enumerate() {
         for k in 0..r {
-            let from = if k == 0 {
-                s as usize
+            if k == 0 {
+                ik_starts.extend_from_slice(&starts[i * dof..(i + 1) * dof]);
             } else {
-                index(pcg4d(i as u32, k as u32, 0xa8, Stream::TestEpisodes as u32)[0], ws.len() as u32) as usize
-            };
-            ik_starts.extend_from_slice(ws.joints(from));
-            let t = t as usize;
-            ik_targets.push(IkTarget { pos: ws.pos[t], quat: pose.then_some(ws.quat[t]) });
+                let from = index(pcg4d(i as u32, k as u32, 0xa8, Stream::TestEpisodes as u32)[0], ws.len() as u32);
+                ik_starts.extend_from_slice(ws.joints(from as usize));
+            }
+            ik_targets.push(*target);
         }
     }
     let t0 = Instant::now();
     let (mut env, _) = make_backend(BackendSpec {
         kind: BackendKind::Cpu,
         chain,
-        params: ik_params(pose, &opts),
+        params: ik_params(targets.iter().any(|t| t.quat.is_some()), &opts),
         workspace: ws.clone(),
         collision: None,
         n_envs: ik_targets.len(),
@@ -123,12 +143,12 @@ pub fn plan(
     let solutions = solve(env.as_mut(), chain, &ik_starts, &ik_targets, &opts);
     let ik_seconds = t0.elapsed().as_secs_f64();
     let checker = Checker { chain, model, opts: p.path };
-    let (plans, path_seconds): (Vec<Plan>, Vec<f64>) = (0..starts.len())
+    let (plans, path_seconds): (Vec<Plan>, Vec<f64>) = (0..targets.len())
         .into_par_iter()
         .map(|i| {
             let t0 = Instant::now();
             let mut start = [0.0; MAX_DOF];
-            start[..dof].copy_from_slice(ws.joints(starts[i] as usize));
+            start[..dof].copy_from_slice(&starts[i * dof..(i + 1) * dof]);
             let group = &solutions[i * r..(i + 1) * r];
             let solved = || group.iter().filter(|s| s.success).map(|s| &s.q[..]);
             let clear = solved().filter(|q| model.is_none_or(|m| min_distance(chain, m, q) >= p.clearance));
