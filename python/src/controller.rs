@@ -25,17 +25,25 @@ pub fn controller_for(robot: &Robot, params: reachrl::env::EnvParams, cache: Opt
 pub type States<'py> =
     (PyReadonlyArray2<'py, f32>, PyReadonlyArray2<'py, f32>, PyReadonlyArray2<'py, f32>, PyReadonlyArray2<'py, f32>);
 
-/// Observations `(n, obs_dim)` and base velocities `(n, dof)` of a batch of states.
-pub fn observe_batch(
-    c: &Controller,
-    (q, qd, target_pos, target_quat): &States<'_>,
-) -> PyResult<(Vec<f32>, Vec<f32>, usize)> {
-    let dof = c.chain.dof();
+/// The rows of a batch of states for `dof` joints as slices `(q, qd, target_pos, target_quat)`
+/// and the row count, each array's width and the row counts checked.
+#[allow(clippy::type_complexity)]
+pub fn state_rows<'a>(
+    (q, qd, target_pos, target_quat): &'a States<'_>,
+    dof: usize,
+) -> PyResult<((&'a [f32], &'a [f32], &'a [f32], &'a [f32]), usize)> {
     let (q, nq) = rows(q, "q", dof)?;
     let (qd, nqd) = rows(qd, "qd", dof)?;
     let (tp, ntp) = rows(target_pos, "target_pos", 3)?;
     let (tq, ntq) = rows(target_quat, "target_quat", 4)?;
     let n = same_rows(&[("q", nq), ("qd", nqd), ("target_pos", ntp), ("target_quat", ntq)])?;
+    Ok(((q, qd, tp, tq), n))
+}
+
+/// Observations `(n, obs_dim)` and base velocities `(n, dof)` of a batch of states.
+pub fn observe_batch(c: &Controller, states: &States<'_>) -> PyResult<(Vec<f32>, Vec<f32>, usize)> {
+    let dof = c.chain.dof();
+    let ((q, qd, tp, tq), n) = state_rows(states, dof)?;
     let dim = c.layout.dim();
     let (mut obs, mut base) = (vec![0.0; n * dim], Vec::with_capacity(n * dof));
     for e in 0..n {

@@ -11,8 +11,8 @@ use reachrl::plan::agent8::{plan_from, PlanFailure, PlannerParams};
 use reachrl::robot::{load_robot, Robot};
 use reachrl::train::World;
 
-use crate::arrays::{array, rows, same_rows, to_py};
-use crate::controller::States;
+use crate::arrays::{array, to_py};
+use crate::controller::{state_rows, States};
 
 /// Agent 8's planner on a config's robot, task and workspace; paths are checked on the sphere
 /// model where the config has collisions on.
@@ -49,12 +49,7 @@ impl Planner {
     /// every solution collides, `"no path"`: RRT-Connect gave up).
     fn plan<'py>(&self, py: Python<'py>, states: States<'py>) -> PyResult<Vec<Bound<'py, PyAny>>> {
         let dof = self.robot.chain.dof();
-        let (q, qd, target_pos, target_quat) = &states;
-        let (q, nq) = rows(q, "q", dof)?;
-        let (_, nqd) = rows(qd, "qd", dof)?;
-        let (tp, ntp) = rows(target_pos, "target_pos", 3)?;
-        let (tq, ntq) = rows(target_quat, "target_quat", 4)?;
-        let n = same_rows(&[("q", nq), ("qd", nqd), ("target_pos", ntp), ("target_quat", ntq)])?;
+        let ((q, _, tp, tq), n) = state_rows(&states, dof)?;
         let targets: Vec<IkTarget> = (0..n)
             .map(|e| IkTarget {
                 pos: [tp[3 * e], tp[3 * e + 1], tp[3 * e + 2]],
