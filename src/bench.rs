@@ -203,9 +203,124 @@ impl UpdateBench {
     pub fn run(&mut self) -> crate::ppo::LossStats {
         crate::ppo::update(&mut self.updater, &mut self.ac, &mut self.adam, &self.buf, &self.rng, 0, &self.pool)
     }
+
+    /// Floating-point operations of the update's matrix products per sample and epoch (both
+    /// networks, forward and backward).
+    pub fn flops_per_sample(&self) -> u64 {
+        self.ac.actor.train_flops_per_row() + self.ac.critic.train_flops_per_row()
+    }
+
+    /// The update's matrix products alone, as [`UpdateBench::run`] multiplies them: every
+    /// epoch's minibatches in chunks of [`crate::ppo::update::CHUNK`] rows, each chunk's forward,
+    /// weight-gradient and input-gradient products of both networks, the chunks in parallel on
+    /// the same pool and kernel — without the gathers, elementwise passes, loss, gradient
+    /// reduction and optimiser step. Its rate is the limit the host's kernels set for the
+    /// update.
+    pub fn run_products(&mut self) {
+        use crate::ppo::update::CHUNK;
+        let (n, od, batch) = (self.buf.capacity(), self.buf.obs_dim, self.updater.batch_size);
+        let ac = &self.ac;
+        let mut scratch: Vec<[NetProducts; 2]> = (0..batch.div_ceil(CHUNK))
+            .map(|_| [NetProducts::new(&ac.actor, CHUNK), NetProducts::new(&ac.critic, CHUNK)])
+            .collect();
+        let obs = &self.buf.obs;
+        for _ in 0..self.updater.epochs {
+            for mb in (0..n).step_by(batch) {
+                let chunks: Vec<(usize, usize)> = (mb..(mb + batch).min(n))
+                    .step_by(CHUNK)
+                    .map(|c| (c, CHUNK.min(n - c).min(mb + batch - c)))
+                    .collect();
+                self.pool.install(|| {
+                    scratch.par_iter_mut().zip(chunks.par_iter()).for_each(|([actor, critic], &(start, rows))| {
+                        let x = &obs[start * od..(start + rows) * od];
+                        actor.run(ac.kernel, &ac.actor, &ac.params[ac.actor_range()], x, rows);
+                        critic.run(ac.kernel, &ac.critic, &ac.params[ac.critic_range()], x, rows);
+                    })
+                });
+            }
+        }
+    }
 }
 
-/// PPO update throughput (samples × epochs per second) and the update's wall time.
+/// One network's products on a chunk, with their operands and outputs.
+struct NetProducts {
+    acts: Vec<Vec<f32>>,
+    dz: Vec<Vec<f32>>,
+    grads: Vec<f32>,
+}
+
+impl NetProducts {
+    fn new(shape: &crate::policy::mlp::MlpShape, rows: usize) -> Self {
+        let outs = || shape.sizes[1..].iter().map(|&w| vec![0.01; rows * w]).collect();
+        NetProducts { acts: outs(), dz: outs(), grads: vec![0.0; shape.n_params()] }
+    }
+
+    /// The products `mlp::forward` and `mlp::backward` make on `rows` rows of `x`.
+    fn run(
+        &mut self,
+        kernel: crate::policy::matmul::Kernel,
+        shape: &crate::policy::mlp::MlpShape,
+        params: &[f32],
+        x: &[f32],
+        rows: usize,
+    ) {
+        use crate::policy::matmul::{gemm, View};
+        let layers = shape.layers();
+        let weights = |l: usize| {
+            let (n_in, n_out, off) = (shape.sizes[l], shape.sizes[l + 1], shape.offset(l));
+            View::rows(&params[off..off + n_out * n_in], n_out, n_in)
+        };
+        for l in 0..layers {
+            let (n_in, n_out) = (shape.sizes[l], shape.sizes[l + 1]);
+            let (prev, rest) = self.acts.split_at_mut(l);
+            let input = if l == 0 { x } else { &prev[l - 1][..] };
+            gemm(
+                kernel,
+                1.0,
+                View::rows(&input[..rows * n_in], rows, n_in),
+                weights(l).t(),
+                0.0,
+                &mut rest[0][..rows * n_out],
+            );
+        }
+        for l in (0..layers).rev() {
+            let (n_in, n_out, off) = (shape.sizes[l], shape.sizes[l + 1], shape.offset(l));
+            let input = if l == 0 { x } else { &self.acts[l - 1][..rows * n_in] };
+            let (lower, upper) = self.dz.split_at_mut(l);
+            let dz = View::rows(&upper[0][..rows * n_out], rows, n_out);
+            gemm(kernel, 1.0, dz.t(), View::rows(input, rows, n_in), 1.0, &mut self.grads[off..off + n_out * n_in]);
+            if l > 0 {
+                gemm(kernel, 1.0, dz, weights(l), 0.0, &mut lower[l - 1][..rows * n_in]);
+            }
+        }
+    }
+}
+
+/// The PPO update's throughput, and that of its products alone on the same kernel and threads.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct UpdateThroughput {
+    /// Samples × epochs per second.
+    pub samples_per_s: f64,
+    /// The update's wall time, seconds.
+    pub wall_s: f64,
+    /// Floating-point operations of the products per sample and epoch.
+    pub flops_per_sample: u64,
+    /// The products' operations over the update's wall time, GFLOP/s.
+    pub gflops: f64,
+    /// The same products alone ([`UpdateBench::run_products`]), GFLOP/s: the update's limit here.
+    pub products_gflops: f64,
+}
+
+impl UpdateThroughput {
+    /// The update's share of the limit its products set.
+    pub fn fraction_of_limit(&self) -> f64 {
+        self.gflops / self.products_gflops
+    }
+}
+
+/// The PPO update's throughput and that of its products alone: `epochs` passes, one epoch at a
+/// time, each followed by the same epoch's products alone, so that both see the same machine
+/// when its speed drifts.
 pub fn ppo_update_throughput(
     n_envs: usize,
     n_steps: usize,
@@ -213,12 +328,26 @@ pub fn ppo_update_throughput(
     batch_size: usize,
     threads: usize,
     precision: Precision,
-) -> (f64, Duration) {
-    let mut b = UpdateBench::new(n_envs, n_steps, epochs, batch_size, threads, precision);
-    let start = Instant::now();
-    let stats = b.run();
-    let elapsed = start.elapsed();
-    (stats.samples as f64 / elapsed.as_secs_f64(), elapsed)
+) -> UpdateThroughput {
+    let mut b = UpdateBench::new(n_envs, n_steps, 1, batch_size, threads, precision);
+    let flops_per_sample = b.flops_per_sample();
+    let (mut samples, mut wall_s, mut products_s) = (0, 0.0, 0.0);
+    for _ in 0..epochs {
+        let start = Instant::now();
+        samples += b.run().samples;
+        wall_s += start.elapsed().as_secs_f64();
+        let start = Instant::now();
+        b.run_products();
+        products_s += start.elapsed().as_secs_f64();
+    }
+    let gflops = |s: f64| (samples * flops_per_sample) as f64 / s / 1e9;
+    UpdateThroughput {
+        samples_per_s: samples as f64 / wall_s,
+        wall_s,
+        flops_per_sample,
+        gflops: gflops(wall_s),
+        products_gflops: gflops(products_s),
+    }
 }
 
 /// A Panda reach agent-3 training run in a scratch directory, with `extra` TOML appended to its
@@ -320,4 +449,33 @@ pub fn ik_throughput(
     let secs = start.elapsed().as_secs_f64();
     let solved = sol.iter().filter(|s| s.success).count() as f64 / n.max(1) as f64;
     Ok((n as f64 / secs, solved))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::policy::matmul::Kernel;
+    use crate::policy::mlp::MlpShape;
+
+    /// The replay multiplies what the training pass multiplies: on a 2 → 2 → 1 network, the
+    /// forward products (no bias, no tanh), the weight gradients dZᵀ·A and the input gradient
+    /// dZ·W, by hand.
+    #[test]
+    fn replayed_products_are_the_training_pass_products() {
+        let shape = MlpShape::new(2, &[2], 1);
+        // Layer 0: W = [[1, 2], [3, 4]], bias [9, 9]; layer 1: W = [[1, -1]], bias [9].
+        let params = [1.0, 2.0, 3.0, 4.0, 9.0, 9.0, 1.0, -1.0, 9.0];
+        let x = [1.0, 1.0, 0.0, 2.0]; // two rows
+        let mut p = NetProducts::new(&shape, 2);
+        p.run(Kernel::Fp32, &shape, &params, &x, 2);
+        assert_eq!(p.acts[0], [3.0, 7.0, 4.0, 8.0], "X·W0ᵀ");
+        assert_eq!(p.acts[1], [-4.0, -4.0], "A0·W1ᵀ");
+        // dZ starts at 0.01 everywhere; dZ0 = dZ1·W1 = [0.01, −0.01] per row.
+        let close = |got: &[f32], want: &[f32]| got.iter().zip(want).all(|(g, w)| (g - w).abs() < 1e-6);
+        assert!(close(&p.dz[0], &[0.01, -0.01, 0.01, -0.01]), "{:?}", p.dz[0]);
+        // Weight gradients: layer 1 dZ1ᵀ·A0 = 0.01·[3 + 4, 7 + 8]; layer 0 dZ0ᵀ·X.
+        assert!(close(&p.grads[6..8], &[0.07, 0.15]), "{:?}", &p.grads[6..8]);
+        assert!(close(&p.grads[0..4], &[0.01, 0.03, -0.01, -0.03]), "{:?}", &p.grads[0..4]);
+        assert_eq!(&p.grads[4..6], [0.0, 0.0], "biases take no product");
+    }
 }

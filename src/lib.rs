@@ -2,11 +2,12 @@
 //!
 //! Hybrid control: a damped-least-squares pseudo-inverse gives joint velocities and a PPO policy
 //! adds corrective ones. The data flow follows the module tree:
-//! config → [`robot`] → [`workspace`] → [`env`] (per-environment math) → [`backend`] (batched
+//! config → [`robot`] → [`workspace`] → [`env`](mod@env) (per-environment math) → [`backend`] (batched
 //! environments) → [`eval`] → [`report`].
 
 // Index loops over joints and matrix entries mirror the WGSL kernels line by line.
 #![allow(clippy::needless_range_loop)]
+#![warn(missing_docs)]
 
 pub mod backend;
 pub mod bench;

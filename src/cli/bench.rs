@@ -81,6 +81,10 @@ struct PpoBench {
     kernel: &'static str,
     repeat: usize,
     update_samples_epochs_per_s: f64,
+    /// The update's products' operations over its wall time.
+    update_gflops: f64,
+    /// The same products alone, on the same kernel and threads: the update's limit here.
+    products_gflops: f64,
     training_env_steps_per_s: f64,
 }
 
@@ -91,19 +95,6 @@ struct BenchJson {
     ppo: Vec<PpoBench>,
     /// (measure, setting, figure) rows of `--all`.
     extra: Vec<(String, String, String)>,
-}
-
-/// The CPU's model name (from /proc/cpuinfo where there is one).
-fn cpu_model() -> String {
-    std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|t| {
-            t.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split(':').nth(1))
-                .map(|s| s.trim().to_owned())
-        })
-        .unwrap_or_else(|| std::env::consts::ARCH.to_owned())
 }
 
 /// Each precision's median figures over the repeats, and their ratio to the first precision's.
@@ -122,13 +113,24 @@ fn speedups(ppo: &[PpoBench]) -> String {
     let update = |p: &PpoBench| p.update_samples_epochs_per_s;
     let train = |p: &PpoBench| p.training_env_steps_per_s;
     let (u0, t0) = (of(seen[0], update), of(seen[0], train));
-    let mut t = Table::new(["precision (kernel)", "PPO update, median", "ratio", "whole training, median", "ratio"]);
+    let mut t = Table::new([
+        "precision (kernel)",
+        "PPO update, median",
+        "ratio",
+        "its products alone, median",
+        "update / products",
+        "whole training, median",
+        "ratio",
+    ]);
     for &pr in &seen {
         let (u, tr) = (of(pr, update), of(pr, train));
+        let (g, limit) = (of(pr, |p| p.update_gflops), of(pr, |p| p.products_gflops));
         t.row([
             format!("{} ({})", pr.name(), pr.kernel().name()),
-            format!("{} samples×epochs/s", thousands(u as u64)),
+            format!("{} samples×epochs/s ({g:.1} GFLOP/s)", thousands(u as u64)),
             format!("{:.2}×", u / u0),
+            format!("{limit:.1} GFLOP/s"),
+            format!("{:.0} %", 100.0 * g / limit),
             format!("{} env-steps/s", thousands(tr as u64)),
             format!("{:.2}×", tr / t0),
         ]);
@@ -316,6 +318,16 @@ pub fn run(a: Args) -> Result<()> {
     let mut ppo = Vec::new();
     if a.ppo {
         let threads = *a.threads.iter().max().unwrap_or(&2);
+        let cpu = crate::backend::cpu::Kernel::detect();
+        println!(
+            "processor: {} ({}); env step on {} lanes ({} environments); networks' elementwise passes on {}; products: {}",
+            crate::host::cpu_model(),
+            crate::host::Features::here().describe(),
+            cpu.name(),
+            cpu.lanes(),
+            crate::policy::activation::instructions(),
+            a.precision.iter().map(|p| format!("{} as {} on {}", p.name(), p.kernel().name(), p.kernel().instructions())).collect::<Vec<_>>().join(", "),
+        );
         let mut p = Table::new(["measure", "precision (kernel)", "run", "threads", "figure", "time"]);
         for run in 1..=a.repeat {
             for &precision in &a.precision {
@@ -325,7 +337,7 @@ pub fn run(a: Args) -> Result<()> {
                     precision.name(),
                     a.repeat
                 );
-                let (update_sps, update_t) = ppo_update_throughput(100, 1000, 10, 2048, threads, precision);
+                let update = ppo_update_throughput(100, 1000, 10, 2048, threads, precision);
                 let (train_sps, train_t) = training_throughput(2, threads, precision, a.ws.cache_dir.as_ref())?;
                 let setting = format!("{} ({kernel})", precision.name());
                 p.row([
@@ -333,8 +345,27 @@ pub fn run(a: Args) -> Result<()> {
                     setting.clone(),
                     run.to_string(),
                     threads.to_string(),
-                    format!("{} samples×epochs/s", thousands(update_sps as u64)),
-                    format!("{:.2} s", update_t.as_secs_f64()),
+                    format!(
+                        "{} samples×epochs/s, {:.1} GFLOP/s",
+                        thousands(update.samples_per_s as u64),
+                        update.gflops
+                    ),
+                    format!("{:.2} s", update.wall_s),
+                ]);
+                p.row([
+                    format!(
+                        "its products alone ({} kFLOP per sample×epoch, same shapes, kernel and threads)",
+                        update.flops_per_sample / 1000
+                    ),
+                    setting.clone(),
+                    run.to_string(),
+                    threads.to_string(),
+                    format!(
+                        "{:.1} GFLOP/s: the update reaches {:.0} %",
+                        update.products_gflops,
+                        100.0 * update.fraction_of_limit()
+                    ),
+                    String::new(),
                 ]);
                 p.row([
                     "whole training (Panda reach, agent 3, 2 iterations)".to_owned(),
@@ -349,7 +380,9 @@ pub fn run(a: Args) -> Result<()> {
                     precision,
                     kernel,
                     repeat: run,
-                    update_samples_epochs_per_s: update_sps,
+                    update_samples_epochs_per_s: update.samples_per_s,
+                    update_gflops: update.gflops,
+                    products_gflops: update.products_gflops,
                     training_env_steps_per_s: train_sps,
                 });
             }
@@ -382,7 +415,7 @@ pub fn run(a: Args) -> Result<()> {
         }
         println!(
             "\nsummary — machine: {} ({} logical CPUs); GPU adapter: {adapter}",
-            cpu_model(),
+            crate::host::cpu_model(),
             std::thread::available_parallelism().map_or(0, |n| n.get())
         );
         let mut s = Table::new(["measure", "setting", "figure"]);

@@ -41,7 +41,7 @@ pub struct PinvSetup {
     pub threads: usize,
     /// Also record the first this-many test episodes (at most `episodes`) to this MCAP file.
     pub record: Option<(PathBuf, usize)>,
-    /// Also survey what escaping the failures takes ([`EscapeSurvey`]).
+    /// Also survey what escaping the failures takes ([`EscapeSurvey`](super::escapes::EscapeSurvey)).
     pub survey_escapes: bool,
     /// Run on a fixed point set instead of the sampled workspace: a folder holding `W4.csv`
     /// and `test_episodes.csv`, or one holding such a folder per robot name

@@ -22,7 +22,7 @@ pub fn temp_path(path: &Path) -> std::path::PathBuf {
 }
 
 /// Removes the temporary files and folders a killed process left in `dir` (names starting with
-/// a dot and holding [`TEMP_MARK`]). Only for a directory this process holds the lock of: another
+/// a dot and holding `.tmp-`). Only for a directory this process holds the lock of: another
 /// writer's temporaries would go too.
 pub fn remove_stale_temps(dir: &Path) {
     let Ok(entries) = std::fs::read_dir(dir) else { return };

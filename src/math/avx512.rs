@@ -1,7 +1,7 @@
 //! [`F32x16`]: 16 environments per AVX-512 register (AVX-512F).
 //!
 //! Sound and fast only inside the `#[target_feature(enable = "avx512f")]` functions the CPU
-//! backend calls after `is_x86_feature_detected!("avx512f")` (see [`super::simd`]).
+//! backend calls after `host::Features::here().avx512f` (see [`super::simd`]).
 
 use std::arch::x86_64::*;
 use std::ops::Neg;

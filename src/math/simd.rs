@@ -150,10 +150,7 @@ mod tests {
 
     #[test]
     fn avx2_lanes_match_f32() {
-        if !crate::host::ran_on(
-            is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma"),
-            "AVX2 + FMA lanes against f32",
-        ) {
+        if !crate::host::ran_on(crate::host::Features::here().avx2_fma, "AVX2 + FMA lanes against f32") {
             return;
         }
         check::<F32x8>();
@@ -161,7 +158,7 @@ mod tests {
 
     #[test]
     fn avx512_lanes_match_f32() {
-        if !crate::host::ran_on(is_x86_feature_detected!("avx512f"), "AVX-512F lanes against f32") {
+        if !crate::host::ran_on(crate::host::Features::here().avx512f, "AVX-512F lanes against f32") {
             return;
         }
         check::<F32x16>();

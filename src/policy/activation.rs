@@ -92,17 +92,26 @@ enum Width {
 fn width() -> Width {
     static W: std::sync::OnceLock<Width> = std::sync::OnceLock::new();
     *W.get_or_init(|| {
-        if is_x86_feature_detected!("avx512f")
-            && is_x86_feature_detected!("avx512vl")
-            && is_x86_feature_detected!("fma")
-        {
+        let f = crate::host::Features::here();
+        if f.avx512f && f.avx512vl && f.avx2_fma {
             Width::Avx512
-        } else if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
+        } else if f.avx2_fma {
             Width::Avx2
         } else {
             Width::Portable
         }
     })
+}
+
+/// The instruction set the passes run on here: `AVX-512`, `AVX2+FMA` or `portable`.
+pub fn instructions() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    match width() {
+        Width::Avx512 => return "AVX-512",
+        Width::Avx2 => return "AVX2+FMA",
+        Width::Portable => {}
+    }
+    "portable"
 }
 
 /// Runs `$pass` of the widest compiled module this processor supports.
@@ -171,11 +180,14 @@ mod tests {
         column_sums_portable(&mut s_want, &xs);
         type Kernels =
             (unsafe fn(&mut [f32], &[f32], bool), unsafe fn(&mut [f32], &[f32]), unsafe fn(&mut [f32], &[f32]));
-        let widths: [(bool, Kernels); 2] = [
-            (width() == Width::Avx512, (avx512::bias_tanh, avx512::tanh_grad, avx512::column_sums)),
-            (width() != Width::Portable, (avx2::bias_tanh, avx2::tanh_grad, avx2::column_sums)),
+        let widths: [(bool, &str, Kernels); 2] = [
+            (width() == Width::Avx512, "AVX-512", (avx512::bias_tanh, avx512::tanh_grad, avx512::column_sums)),
+            (width() != Width::Portable, "AVX2+FMA", (avx2::bias_tanh, avx2::tanh_grad, avx2::column_sums)),
         ];
-        for (_, (bias_tanh, tanh_grad, column_sums)) in widths.into_iter().filter(|w| w.0) {
+        let runs = |w: &(bool, &str, Kernels)| {
+            crate::host::ran_on(w.0, &format!("{} elementwise passes against portable", w.1))
+        };
+        for (_, _, (bias_tanh, tanh_grad, column_sums)) in widths.into_iter().filter(runs) {
             let mut got = xs.clone();
             let mut g = xs.clone();
             let mut sums = vec![0.5; 10];

@@ -3,17 +3,46 @@
 /// ln(2π)/2 (also the policy kernel's, through the WGSL prelude).
 pub const HALF_LN_2PI: f32 = 0.918_938_5;
 
-/// Log-density of `a` under N(mean, exp(log_std)²), summed over dimensions.
-#[inline]
-pub fn log_prob(a: &[f32], mean: &[f32], log_std: &[f32]) -> f32 {
-    a.iter()
-        .zip(mean)
-        .zip(log_std)
-        .map(|((a, m), ls)| {
-            let z = (a - m) * (-ls).exp();
-            -0.5 * z * z - ls - HALF_LN_2PI
-        })
-        .sum()
+/// N(mean, exp(log_std)²) for every row of a batch: the per-dimension factors all rows share,
+/// `exp(−log_std)` and `exp(−2·log_std)`, computed once instead of once per row.
+pub struct Gaussian<'a> {
+    log_std: &'a [f32],
+    inv_std: Vec<f32>,
+    inv_var: Vec<f32>,
+}
+
+impl<'a> Gaussian<'a> {
+    /// The distribution with these log standard deviations.
+    pub fn new(log_std: &'a [f32]) -> Self {
+        Gaussian {
+            log_std,
+            inv_std: log_std.iter().map(|ls| (-ls).exp()).collect(),
+            inv_var: log_std.iter().map(|ls| (-2.0 * ls).exp()).collect(),
+        }
+    }
+
+    /// Log-density of `a` around `mean`, summed over dimensions.
+    #[inline]
+    pub fn log_prob(&self, a: &[f32], mean: &[f32]) -> f32 {
+        a.iter()
+            .zip(mean)
+            .zip(self.log_std.iter().zip(&self.inv_std))
+            .map(|((a, m), (ls, inv_std))| {
+                let z = (a - m) * inv_std;
+                -0.5 * z * z - ls - HALF_LN_2PI
+            })
+            .sum()
+    }
+
+    /// Adds `g · ∂log_prob/∂mean` into `d_mean` and `g · ∂log_prob/∂log_std` into `d_log_std`.
+    #[inline]
+    pub fn log_prob_backward(&self, a: &[f32], mean: &[f32], g: f32, d_mean: &mut [f32], d_log_std: &mut [f32]) {
+        for i in 0..a.len() {
+            let diff = a[i] - mean[i];
+            d_mean[i] += g * diff * self.inv_var[i];
+            d_log_std[i] += g * (diff * diff * self.inv_var[i] - 1.0);
+        }
+    }
 }
 
 /// Entropy of N(·, exp(log_std)²), summed over dimensions.
@@ -21,18 +50,6 @@ pub fn log_prob(a: &[f32], mean: &[f32], log_std: &[f32]) -> f32 {
 pub fn entropy(log_std: &[f32]) -> f32 {
     log_std.iter().map(|ls| ls + 0.5 + HALF_LN_2PI).sum()
 }
-
-/// Adds `g · ∂log_prob/∂mean` into `d_mean` and `g · ∂log_prob/∂log_std` into `d_log_std`.
-#[inline]
-pub fn log_prob_backward(a: &[f32], mean: &[f32], log_std: &[f32], g: f32, d_mean: &mut [f32], d_log_std: &mut [f32]) {
-    for i in 0..a.len() {
-        let inv_var = (-2.0 * log_std[i]).exp();
-        let diff = a[i] - mean[i];
-        d_mean[i] += g * diff * inv_var;
-        d_log_std[i] += g * (diff * diff * inv_var - 1.0);
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -40,8 +57,12 @@ mod tests {
     #[test]
     fn hand_computed_density_and_entropy() {
         // N(0, 1) at 0: −ln(2π)/2; N(1, e²) at 1: −1 − ln(2π)/2.
-        assert!((log_prob(&[0.0], &[0.0], &[0.0]) + 0.9189385).abs() < 1e-6);
-        assert!((log_prob(&[1.0, 0.0], &[1.0, 0.0], &[1.0, 0.0]) - (-1.0 - 2.0 * 0.9189385)).abs() < 1e-5);
+        assert!((Gaussian::new(&[0.0]).log_prob(&[0.0], &[0.0]) + 0.9189385).abs() < 1e-6);
+        let wide = Gaussian::new(&[1.0, 0.0]);
+        assert!((wide.log_prob(&[1.0, 0.0], &[1.0, 0.0]) - (-1.0 - 2.0 * 0.9189385)).abs() < 1e-5);
+        // N(0, e²) at e: z = 1, so −1/2 − 1 − ln(2π)/2.
+        let e = std::f32::consts::E;
+        assert!((Gaussian::new(&[1.0]).log_prob(&[e], &[0.0]) - (-1.5 - 0.9189385)).abs() < 1e-5);
         assert!((entropy(&[0.0]) - 1.4189385).abs() < 1e-6);
     }
 
@@ -49,7 +70,8 @@ mod tests {
     fn backward_matches_finite_differences() {
         let (a, m, s) = ([0.3f32, -1.2], [0.1f32, 0.4], [-0.5f32, 0.2]);
         let (mut dm, mut ds) = ([0.0; 2], [0.0; 2]);
-        log_prob_backward(&a, &m, &s, 1.0, &mut dm, &mut ds);
+        Gaussian::new(&s).log_prob_backward(&a, &m, 1.0, &mut dm, &mut ds);
+        let log_prob = |a: &[f32], m: &[f32], s: &[f32]| Gaussian::new(s).log_prob(a, m);
         let h = 1e-3;
         for i in 0..2 {
             let (mut mp, mut mm) = (m, m);

@@ -40,6 +40,15 @@ impl MlpShape {
     pub fn n_params(&self) -> usize {
         self.offset(self.layers())
     }
+
+    /// Floating-point operations of the matrix products for one row of a training pass: the
+    /// forward product of every layer, its weight gradient, and its input gradient for every
+    /// layer but the first (the input needs none); two per multiply-add.
+    pub fn train_flops_per_row(&self) -> u64 {
+        let macs: usize =
+            (0..self.layers()).map(|l| self.sizes[l] * self.sizes[l + 1] * if l == 0 { 2 } else { 3 }).sum();
+        2 * macs as u64
+    }
 }
 
 /// Activations of one batch, kept for the backward pass.
@@ -116,6 +125,15 @@ pub fn backward(
 mod tests {
     use super::*;
     use crate::rng::KeyedRng;
+
+    /// The Panda actor (25 → 128 → 128 → 128 → 7): forward 3200 + 2·16384 + 896 multiply-adds,
+    /// the same again for the weight gradients, and 2·16384 + 896 for the input gradients.
+    #[test]
+    fn training_flops_of_the_thesis_actor() {
+        let fwd = 3200 + 2 * 16384 + 896;
+        assert_eq!(MlpShape::new(25, &[128, 128, 128], 7).train_flops_per_row(), 2 * (2 * fwd + 2 * 16384 + 896));
+        assert_eq!(MlpShape::new(3, &[], 2).train_flops_per_row(), 2 * 2 * 6, "one layer: no input gradient");
+    }
 
     /// L = Σ c ⊙ f(x): gradients against central differences in f64-accumulated f32.
     #[test]

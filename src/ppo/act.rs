@@ -1,7 +1,7 @@
 //! `act`: the policy's stochastic actions for a batch of observations.
 
 use crate::policy::actor_critic::{output, Caches};
-use crate::policy::gaussian::log_prob;
+use crate::policy::gaussian::Gaussian;
 use crate::policy::ActorCritic;
 use crate::rng::{KeyedRng, Stream};
 
@@ -23,6 +23,7 @@ pub fn act(
     let d = ac.act_dim;
     let mean = output(&caches.actor);
     let log_std = ac.log_std();
+    let dist = Gaussian::new(log_std);
     actions.resize(n * d, 0.0);
     log_probs.resize(n, 0.0);
     for e in 0..n {
@@ -31,7 +32,7 @@ pub fn act(
             let eps = rng.normals(e as u32, step, Stream::Action as u32 + (k / 4) as u32)[k % 4];
             a[k] = mean[e * d + k] + log_std[k].exp() * eps;
         }
-        log_probs[e] = log_prob(a, &mean[e * d..(e + 1) * d], log_std);
+        log_probs[e] = dist.log_prob(a, &mean[e * d..(e + 1) * d]);
     }
     values.clear();
     values.extend_from_slice(output(&caches.critic));

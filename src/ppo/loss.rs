@@ -5,7 +5,7 @@
 
 use super::buffer::RolloutBuffer;
 use crate::policy::actor_critic::{output, Caches};
-use crate::policy::gaussian::{log_prob, log_prob_backward};
+use crate::policy::gaussian::Gaussian;
 use crate::policy::{mlp, ActorCritic};
 
 /// The clipped surrogate `min(r·A, clip(r)·A)` and its derivative with respect to log r
@@ -78,7 +78,7 @@ pub fn chunk_gradient(
     ac.forward(&w.obs, b, &mut w.caches);
     let mean = output(&w.caches.actor);
     let value = output(&w.caches.critic);
-    let log_std = ac.log_std();
+    let dist = Gaussian::new(ac.log_std());
     w.grads.clear();
     w.grads.resize(ac.params.len(), 0.0);
     w.d_mean.clear();
@@ -91,7 +91,7 @@ pub fn chunk_gradient(
         let i = i as usize;
         let a = &buf.actions[i * ad..(i + 1) * ad];
         let m = &mean[r * ad..(r + 1) * ad];
-        let log_ratio = log_prob(a, m, log_std) - buf.log_probs[i];
+        let log_ratio = dist.log_prob(a, m) - buf.log_probs[i];
         let ratio = log_ratio.exp();
         let adv = (buf.advantages[i] - adv_mean) / (adv_std + 1e-8);
         let (s, ds) = surrogate(ratio, adv, coefs.clip_range);
@@ -100,7 +100,7 @@ pub fn chunk_gradient(
         sums.clipped += ((ratio - 1.0).abs() > coefs.clip_range) as u8 as f64;
         // ∂L/∂log π = −ds / mb.
         let (d_mean, d_log_std) = (&mut w.d_mean[r * ad..(r + 1) * ad], &mut w.grads[ls_range.clone()]);
-        log_prob_backward(a, m, log_std, -ds * inv_mb, d_mean, d_log_std);
+        dist.log_prob_backward(a, m, -ds * inv_mb, d_mean, d_log_std);
         let err = value[r] - buf.returns[i];
         sums.value += (err * err) as f64;
         w.d_value[r] = coefs.vf_coef * 2.0 * err * inv_mb;

@@ -13,7 +13,7 @@ use crate::policy::{ActorCritic, Adam};
 use crate::rng::{index, KeyedRng, Stream};
 
 /// Rows per parallel chunk of a minibatch.
-const CHUNK: usize = 256;
+pub const CHUNK: usize = 256;
 
 /// Parameters per parallel block of the gradient reduction and the optimiser step.
 const PARAM_BLOCK: usize = 16_384;

@@ -5,7 +5,8 @@ use std::path::PathBuf;
 
 use glam::DAffine3;
 
-/// One geometry of a `<collision>` element.
+/// One geometry of a `<collision>` element; each variant's doc names its fields (lengths in m).
+#[allow(missing_docs)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum CollisionGeometry {
     /// `<box size>`: full edge lengths (m).

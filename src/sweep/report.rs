@@ -134,6 +134,8 @@ fn seed_evals(dir: Option<&Path>, name: &str) -> Result<Vec<FinalEval>> {
         .collect()
 }
 
+/// The name of the best agent of a robot, task and collision setting under `results/best/`,
+/// e.g. `panda-pose-coll`.
 pub fn best_name(robot: &str, pose: bool, collisions: bool) -> String {
     format!("{robot}-{}{}", if pose { "pose" } else { "reach" }, if collisions { "-coll" } else { "" })
 }

@@ -1,6 +1,6 @@
 //! The on-disk workspace cache: one safetensors file per (chain, sampling spec), named by a hash
 //! of both, so a changed URDF or spec never reads stale points. Tensors: `q` [N, dof], `pos`
-//! [N, 3], `quat` [N, 4] (x, y, z, w), `region` [N] (u8); metadata holds the rejection counts.
+//! `[N, 3]`, `quat` `[N, 4]` (x, y, z, w), `region` `[N]` (u8); metadata holds the rejection counts.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};

@@ -36,6 +36,9 @@ pub const PAIR_FLOATS: usize = 2;
 
 /// Offsets (in floats) of the collision table's parts within the kernels' `chain` buffer, and
 /// the counts: the WGSL `SphereTable` (checked against the shader by `super::mirror`).
+///
+/// Its fields are the shader's, under the same names.
+#[allow(missing_docs)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
 pub struct SphereTable {
@@ -91,6 +94,9 @@ pub fn chain_with_spheres(chain: &Chain, model: &SphereModel) -> (Vec<f32>, Sphe
 /// Mirror of the WGSL `CollisionParams` uniform (32 bytes): the configuration count and
 /// dof, then the collision table's `SphereTable` fields (checked against the shader by
 /// `super::mirror`).
+///
+/// Its fields are the shader's, under the same names.
+#[allow(missing_docs)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct CollisionParams {

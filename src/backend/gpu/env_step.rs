@@ -73,6 +73,9 @@ pub fn joint_code(kind: JointKind) -> u32 {
 
 /// Mirror of the WGSL `Params` uniform: 56 four-byte fields, 224 bytes, no implicit padding
 /// (checked against the shader by `super::mirror`).
+///
+/// Its fields are the shader's, under the same names.
+#[allow(missing_docs)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
 pub struct Params {

@@ -43,6 +43,9 @@ pub fn check_shape(obs_dim: usize, act_dim: usize, hidden: &[usize]) -> crate::R
 
 /// Mirror of the WGSL `PolicyParams` uniform: 28 four-byte fields, then 16 layer widths
 /// (offset 112, 16-byte aligned); 176 bytes (checked against the shader by `super::mirror`).
+///
+/// Its fields are the shader's, under the same names.
+#[allow(missing_docs)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct PolicyParams {

@@ -17,17 +17,6 @@ const XFEATURE_XTILEDATA: i64 = 18;
 #[cfg(target_os = "linux")]
 const SYS_ARCH_PRCTL: i64 = 158;
 
-/// Whether the processor has AMX-TILE and AMX-BF16 (CPUID leaf 7, EDX bits 24 and 22).
-fn cpu_has_amx_bf16() -> bool {
-    #[allow(unused_unsafe)]
-    // SAFETY: CPUID exists on every x86-64 processor; leaf 7 is read only where it exists.
-    let (max, edx) = unsafe {
-        let max = std::arch::x86_64::__cpuid(0).eax;
-        (max, if max >= 7 { std::arch::x86_64::__cpuid_count(7, 0).edx } else { 0 })
-    };
-    max >= 7 && (edx >> 22) & 1 == 1 && (edx >> 24) & 1 == 1
-}
-
 /// Asks the kernel for the tile data state (Linux ≥ 5.16 grants it per process on request).
 #[cfg(target_os = "linux")]
 fn request_tile_permission() -> bool {
@@ -57,7 +46,9 @@ fn request_tile_permission() -> bool {
 /// use, and the operating system's permission (asked for once per process).
 pub fn available() -> bool {
     static OK: OnceLock<bool> = OnceLock::new();
-    *OK.get_or_init(|| cpu_has_amx_bf16() && super::pack::bf16_packers_available() && request_tile_permission())
+    *OK.get_or_init(|| {
+        crate::host::Features::here().amx_bf16 && super::pack::bf16_packers_available() && request_tile_permission()
+    })
 }
 
 /// `ldtilecfg`'s 64-byte operand: palette 1, all eight tiles 16 rows × 64 bytes.

@@ -88,6 +88,19 @@ impl Kernel {
         }
     }
 
+    /// The instructions its products run on here: the fp32 SGEMM takes the widest of AVX-512
+    /// and AVX2/FMA the processor has (the `gemm` crate's own choice, on the same detection).
+    pub fn instructions(self) -> &'static str {
+        let f = crate::host::Features::here();
+        match self {
+            Kernel::Amx => "AMX-BF16 tiles",
+            Kernel::Avx512Bf16 => "AVX-512 BF16",
+            Kernel::Fp32 | Kernel::Bf16Software if f.avx512f => "AVX-512",
+            Kernel::Fp32 | Kernel::Bf16Software if f.avx2_fma => "AVX2+FMA",
+            Kernel::Fp32 | Kernel::Bf16Software => "portable",
+        }
+    }
+
     /// Whether it can run on this processor. `REACHRL_NO_AMX=1` hides the AMX tiles (to
     /// measure the AVX-512 BF16 kernel on a processor that has both).
     pub fn available(self) -> bool {
@@ -263,9 +276,8 @@ mod tests {
     #[test]
     fn beta_zero_does_not_read_the_output() {
         let (a, b) = (matrix(40, 40, 4), matrix(40, 40, 5));
-        for kernel in
-            [Kernel::Fp32, Kernel::Bf16Software, Kernel::Avx512Bf16, Kernel::Amx].into_iter().filter(|k| k.available())
-        {
+        let runs = |k: &Kernel| crate::host::ran_on(k.available(), &format!("beta-0 product on {}", k.name()));
+        for kernel in [Kernel::Fp32, Kernel::Bf16Software, Kernel::Avx512Bf16, Kernel::Amx].into_iter().filter(runs) {
             let mut c = vec![f32::NAN; 1600];
             gemm(kernel, 1.0, View::rows(&a, 40, 40), View::rows(&b, 40, 40), 0.0, &mut c);
             assert!(c.iter().all(|v| v.is_finite()), "{}", kernel.name());

@@ -68,10 +68,8 @@ fn gather16(v: &View, r: usize, c: usize, dr: usize, dc: usize, n: usize) -> [f3
 /// and BF16 (the conversion writes a 256-bit register, an AVX-512 VL form).
 #[cfg(target_arch = "x86_64")]
 pub fn bf16_packers_available() -> bool {
-    is_x86_feature_detected!("avx512f")
-        && is_x86_feature_detected!("avx512bw")
-        && is_x86_feature_detected!("avx512vl")
-        && is_x86_feature_detected!("avx512bf16")
+    let f = crate::host::Features::here();
+    f.avx512f && f.avx512bw && f.avx512vl && f.avx512bf16
 }
 
 /// Converts 16 floats to bf16 and stores them at `dst`.
