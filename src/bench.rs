@@ -175,7 +175,7 @@ impl UpdateBench {
         precision: Precision,
     ) -> Self {
         use crate::policy::{ActorCritic, Adam};
-        use crate::ppo::loss::Coefs;
+        use crate::ppo::update::UpdateSettings;
         use crate::ppo::{RolloutBuffer, Updater};
         let (obs_dim, act_dim) = (25, 7);
         let rng = crate::rng::KeyedRng { seed: 1 };
@@ -189,7 +189,8 @@ impl UpdateBench {
         buf.log_probs.iter_mut().for_each(|x| *x = -8.0);
         let ac = ActorCritic::new(obs_dim, act_dim, &[128, 128, 128], 0.0, 0).with_precision(precision);
         let adam = Adam::new(ac.params.len(), 3e-4, 1e-5);
-        let updater = Updater::new(epochs, batch_size, Coefs { clip_range: 0.2, vf_coef: 0.5 }, 0.0, 0.5);
+        let thesis = crate::config::train::PpoSection::default();
+        let updater = Updater::new(UpdateSettings { epochs, batch_size, ..UpdateSettings::from(&thesis) });
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
         UpdateBench { buf, ac, adam, updater, rng, pool }
     }
@@ -218,13 +219,13 @@ impl UpdateBench {
     /// update.
     pub fn run_products(&mut self) {
         use crate::ppo::update::CHUNK;
-        let (n, od, batch) = (self.buf.capacity(), self.buf.obs_dim, self.updater.batch_size);
+        let (n, od, batch) = (self.buf.capacity(), self.buf.obs_dim, self.updater.settings.batch_size);
         let ac = &self.ac;
         let mut scratch: Vec<[NetProducts; 2]> = (0..batch.div_ceil(CHUNK))
             .map(|_| [NetProducts::new(&ac.actor, CHUNK), NetProducts::new(&ac.critic, CHUNK)])
             .collect();
         let obs = &self.buf.obs;
-        for _ in 0..self.updater.epochs {
+        for _ in 0..self.updater.settings.epochs {
             for mb in (0..n).step_by(batch) {
                 let chunks: Vec<(usize, usize)> = (mb..(mb + batch).min(n))
                     .step_by(CHUNK)

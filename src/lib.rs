@@ -1,9 +1,21 @@
 //! reachrl: trains robot arms to reach positions and poses anywhere in a large workspace.
 //!
 //! Hybrid control: a damped-least-squares pseudo-inverse gives joint velocities and a PPO policy
-//! adds corrective ones. The data flow follows the module tree:
-//! config → [`robot`] → [`workspace`] → [`env`](mod@env) (per-environment math) → [`backend`] (batched
-//! environments) → [`eval`] → [`report`].
+//! adds corrective ones. The data flow follows the module tree, layer by layer:
+//!
+//! - **Description:** [`config`] (training and sweep files) → [`robot`] (URDF to a flat chain)
+//!   → [`workspace`] (sampled reachable targets) and [`collision`] (the sphere model and the
+//!   allowed pairs).
+//! - **Environment:** [`kinematics`] and [`env`](mod@env) (per-environment math over
+//!   [`math`]'s lanes) → [`backend`] (batches of environments on the CPU's vector units or a GPU).
+//! - **Learning:** [`train`] runs the loop: rollouts of the [`policy`] networks on the backend
+//!   (on a GPU backend the lockstep rollout, read back once), then [`ppo`]'s returns and update
+//!   on the CPU; the curriculum, checkpoints and logs around them.
+//! - **Measurement:** [`eval`] (fixed test episodes, Agents 5–8 and trained policies) →
+//!   [`report`] (tables, figures), [`export`] (ONNX), [`sweep`] (48 runs and the thesis's
+//!   tables), [`thesis`] (the thesis's own figures, printed beside them), [`ik`] and [`plan`]
+//!   (inverse kinematics and Agent 8's plans).
+//! - **Around them:** [`cli`], [`io`], [`host`], [`memory`], [`rng`], [`bench`](mod@bench), [`error`].
 
 // Index loops over joints and matrix entries mirror the WGSL kernels line by line.
 #![allow(clippy::needless_range_loop)]

@@ -1,7 +1,8 @@
 //! Kinematics of the flat chain: forward kinematics, the geometric Jacobian, the damped
 //! least-squares solve (plain, and weighted with a null-space term for joint limits) and rotation
 //! errors. Small pure functions over fixed-size arrays, written
-//! so that `shaders/kinematics.wgsl` can mirror them line by line.
+//! so that the kernels mirror them line by line: `shaders/frames.wgsl` the joint motion and
+//! transforms, `shaders/env_step.wgsl` FK, the Jacobian and the DLS solve.
 
 pub mod dls;
 pub mod fk;

@@ -4,6 +4,7 @@
 //! minibatch size) into its own gradient vector.
 
 use super::buffer::RolloutBuffer;
+use super::update::UpdateSettings;
 use crate::policy::actor_critic::{output, Caches};
 use crate::policy::gaussian::Gaussian;
 use crate::policy::{mlp, ActorCritic};
@@ -19,15 +20,6 @@ pub fn surrogate(ratio: f32, adv: f32, clip: f32) -> (f32, f32) {
     } else {
         (clipped, 0.0)
     }
-}
-
-/// Loss coefficients.
-#[derive(Clone, Copy, Debug)]
-pub struct Coefs {
-    /// ε of the clipped surrogate.
-    pub clip_range: f32,
-    /// Value-loss coefficient.
-    pub vf_coef: f32,
 }
 
 /// Sums a chunk contributes to the minibatch statistics.
@@ -66,7 +58,7 @@ pub fn chunk_gradient(
     adv_mean: f32,
     adv_std: f32,
     mb_len: usize,
-    coefs: Coefs,
+    settings: &UpdateSettings,
     w: &mut ChunkWork,
 ) {
     let (b, od, ad) = (idx.len(), buf.obs_dim, buf.act_dim);
@@ -94,16 +86,16 @@ pub fn chunk_gradient(
         let log_ratio = dist.log_prob(a, m) - buf.log_probs[i];
         let ratio = log_ratio.exp();
         let adv = (buf.advantages[i] - adv_mean) / (adv_std + 1e-8);
-        let (s, ds) = surrogate(ratio, adv, coefs.clip_range);
+        let (s, ds) = surrogate(ratio, adv, settings.clip_range);
         sums.policy -= s as f64;
         sums.approx_kl += ((ratio - 1.0) - log_ratio) as f64;
-        sums.clipped += ((ratio - 1.0).abs() > coefs.clip_range) as u8 as f64;
+        sums.clipped += ((ratio - 1.0).abs() > settings.clip_range) as u8 as f64;
         // ∂L/∂log π = −ds / mb.
         let (d_mean, d_log_std) = (&mut w.d_mean[r * ad..(r + 1) * ad], &mut w.grads[ls_range.clone()]);
         dist.log_prob_backward(a, m, -ds * inv_mb, d_mean, d_log_std);
         let err = value[r] - buf.returns[i];
         sums.value += (err * err) as f64;
-        w.d_value[r] = coefs.vf_coef * 2.0 * err * inv_mb;
+        w.d_value[r] = settings.vf_coef * 2.0 * err * inv_mb;
     }
     let (actor_g, rest) = w.grads.split_at_mut(ls_range.start);
     let critic_g = &mut rest[ls_range.len()..];

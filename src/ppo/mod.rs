@@ -1,5 +1,6 @@
 //! Proximal Policy Optimization (Schulman et al. 2017) as a few verbs: `act` (sample actions),
-//! `RolloutBuffer::record_step`, `compute_returns` (GAE) and `update` (→ [`LossStats`]), with
+//! `RolloutBuffer::record_step`, `RolloutBuffer::compute_returns` (GAE, in `gae`) and `update`
+//! (→ [`LossStats`]), with
 //! Stable-Baselines3's defaults and conventions.
 
 pub mod act;
@@ -10,5 +11,4 @@ pub mod update;
 
 pub use act::act;
 pub use buffer::RolloutBuffer;
-pub use gae::compute_returns;
 pub use update::{update, LossStats, Updater};

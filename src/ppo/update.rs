@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::buffer::RolloutBuffer;
-use super::loss::{chunk_gradient, ChunkWork, Coefs};
+use super::loss::{chunk_gradient, ChunkWork};
 use crate::policy::gaussian::entropy;
 use crate::policy::{ActorCritic, Adam};
 use crate::rng::{index, KeyedRng, Stream};
@@ -39,18 +39,40 @@ pub struct LossStats {
     pub samples: u64,
 }
 
-/// Settings and scratch of the update.
-pub struct Updater {
+/// What the update does: the `[ppo]` table's update settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UpdateSettings {
     /// Passes over the buffer.
     pub epochs: usize,
     /// Minibatch size.
     pub batch_size: usize,
-    /// Loss coefficients.
-    pub coefs: Coefs,
+    /// ε of the clipped surrogate.
+    pub clip_range: f32,
+    /// Value-loss coefficient.
+    pub vf_coef: f32,
     /// Entropy coefficient.
     pub ent_coef: f32,
     /// Global gradient-norm limit.
     pub max_grad_norm: f32,
+}
+
+impl From<&crate::config::train::PpoSection> for UpdateSettings {
+    fn from(p: &crate::config::train::PpoSection) -> Self {
+        UpdateSettings {
+            epochs: p.epochs,
+            batch_size: p.batch_size,
+            clip_range: p.clip_range,
+            vf_coef: p.vf_coef,
+            ent_coef: p.ent_coef,
+            max_grad_norm: p.max_grad_norm,
+        }
+    }
+}
+
+/// The update's settings and its scratch, reused from update to update.
+pub struct Updater {
+    /// The settings.
+    pub settings: UpdateSettings,
     works: Vec<ChunkWork>,
     grads: Vec<f32>,
     perm: Vec<u32>,
@@ -58,17 +80,8 @@ pub struct Updater {
 
 impl Updater {
     /// An updater with these settings.
-    pub fn new(epochs: usize, batch_size: usize, coefs: Coefs, ent_coef: f32, max_grad_norm: f32) -> Self {
-        Updater {
-            epochs,
-            batch_size,
-            coefs,
-            ent_coef,
-            max_grad_norm,
-            works: Vec::new(),
-            grads: Vec::new(),
-            perm: Vec::new(),
-        }
+    pub fn new(settings: UpdateSettings) -> Self {
+        Updater { settings, works: Vec::new(), grads: Vec::new(), perm: Vec::new() }
     }
 }
 
@@ -97,6 +110,36 @@ fn permutation(perm: &mut Vec<u32>, n: usize, rng: &KeyedRng, iteration: u32, ep
     }
 }
 
+/// `grads` = the sum of the chunks' gradients, in parallel over fixed parameter blocks; each
+/// element is summed in chunk order, so the result does not depend on the thread count.
+fn sum_gradients(works: &[ChunkWork], grads: &mut [f32], pool: &rayon::ThreadPool) {
+    pool.install(|| {
+        grads.par_chunks_mut(PARAM_BLOCK).enumerate().for_each(|(b, g)| {
+            let (off, n) = (b * PARAM_BLOCK, g.len());
+            g.copy_from_slice(&works[0].grads[off..off + n]);
+            for w in &works[1..] {
+                for (x, c) in g.iter_mut().zip(&w.grads[off..off + n]) {
+                    *x += c;
+                }
+            }
+        })
+    });
+}
+
+/// The Euclidean norm of `grads`, accumulated in f64 over fixed parameter blocks in parallel and
+/// summed in block order (deterministic for any thread count).
+fn grad_norm(grads: &[f32], pool: &rayon::ThreadPool) -> f64 {
+    pool.install(|| {
+        grads
+            .par_chunks(PARAM_BLOCK)
+            .map(|g| g.iter().map(|v| (*v as f64) * (*v as f64)).sum::<f64>())
+            .collect::<Vec<f64>>()
+    })
+    .iter()
+    .sum::<f64>()
+    .sqrt()
+}
+
 /// Runs the PPO update on `buf` (advantages and returns computed) and returns its statistics.
 pub fn update(
     u: &mut Updater,
@@ -111,10 +154,10 @@ pub fn update(
     let mut stats =
         LossStats { explained_variance: explained_variance(&buf.values, &buf.returns), ..Default::default() };
     let mut minibatches = 0usize;
-    for epoch in 0..u.epochs {
+    for epoch in 0..u.settings.epochs {
         let mut perm = std::mem::take(&mut u.perm);
         permutation(&mut perm, n, rng, iteration, epoch as u32);
-        for mb in perm.chunks(u.batch_size) {
+        for mb in perm.chunks(u.settings.batch_size) {
             let len = mb.len() as f64;
             let mean = mb.iter().map(|&i| buf.advantages[i as usize] as f64).sum::<f64>() / len;
             // Unbiased std, as torch.Tensor.std().
@@ -123,29 +166,17 @@ pub fn update(
             let (mean, std) = (mean as f32, var.sqrt() as f32);
             let chunks: Vec<&[u32]> = mb.chunks(CHUNK).collect();
             u.works.resize_with(chunks.len().max(u.works.len()), ChunkWork::default);
-            let coefs = u.coefs;
+            let settings = &u.settings;
             let model: &ActorCritic = ac;
             pool.install(|| {
                 u.works[..chunks.len()]
                     .par_iter_mut()
                     .zip(chunks.par_iter())
-                    .for_each(|(w, idx)| chunk_gradient(model, buf, idx, mean, std, mb.len(), coefs, w))
+                    .for_each(|(w, idx)| chunk_gradient(model, buf, idx, mean, std, mb.len(), settings, w))
             });
             let works = &u.works[..chunks.len()];
             u.grads.resize(ac.params.len(), 0.0);
-            // Sum the chunks' gradients and their squared norm over fixed parameter blocks, in
-            // parallel; each element is summed in chunk order, so the result is deterministic.
-            pool.install(|| {
-                u.grads.par_chunks_mut(PARAM_BLOCK).enumerate().for_each(|(b, g)| {
-                    let (off, n) = (b * PARAM_BLOCK, g.len());
-                    g.copy_from_slice(&works[0].grads[off..off + n]);
-                    for w in &works[1..] {
-                        for (x, c) in g.iter_mut().zip(&w.grads[off..off + n]) {
-                            *x += c;
-                        }
-                    }
-                })
-            });
+            sum_gradients(works, &mut u.grads, pool);
             for w in works {
                 stats.policy_loss += w.sums.policy / len;
                 stats.value_loss += w.sums.value / len;
@@ -153,21 +184,12 @@ pub fn update(
                 stats.clip_fraction += w.sums.clipped / len;
             }
             for g in &mut u.grads[ac.log_std_range()] {
-                *g -= u.ent_coef;
+                *g -= u.settings.ent_coef;
             }
             stats.entropy += entropy(ac.log_std()) as f64;
-            let norm: f64 = pool
-                .install(|| {
-                    u.grads
-                        .par_chunks(PARAM_BLOCK)
-                        .map(|g| g.iter().map(|v| (*v as f64) * (*v as f64)).sum::<f64>())
-                        .collect::<Vec<f64>>()
-                })
-                .iter()
-                .sum::<f64>()
-                .sqrt();
+            let norm = grad_norm(&u.grads, pool);
             stats.grad_norm += norm;
-            let max = u.max_grad_norm as f64;
+            let max = u.settings.max_grad_norm as f64;
             let scale = if norm > max { (max / (norm + 1e-6)) as f32 } else { 1.0 };
             pool.install(|| adam.step_scaled(&mut ac.params, &u.grads, scale));
             minibatches += 1;
@@ -185,7 +207,7 @@ pub fn update(
     ] {
         *v /= m;
     }
-    stats.samples = (n * u.epochs) as u64;
+    stats.samples = (n * u.settings.epochs) as u64;
     stats
 }
 

@@ -278,31 +278,49 @@ fn newest_intact<T>(run_dir: &Path, read: impl Fn(&Path, TrainerJson) -> Result<
     Err(skipped.into_iter().next().map(|(_, e)| e).expect("`latest` or a folder was tried"))
 }
 
-/// The newest checkpoint of `run_dir`, checked against the expected sizes.
-pub fn load(
-    run_dir: &Path,
-    n_params: usize,
-    n_envs: usize,
-    dof: usize,
-    obs_dim: usize,
-    normalized: bool,
-    expected: &TrainedWith,
-) -> Result<Checkpoint> {
+/// What a run's checkpoints must hold to belong to it: the sizes its config and robot give and
+/// the record of what it was trained with.
+pub struct Expected {
+    /// Network parameters.
+    pub n_params: usize,
+    /// Environments (`ppo.n_envs`).
+    pub n_envs: usize,
+    /// The robot's joints.
+    pub dof: usize,
+    /// Observation length.
+    pub obs_dim: usize,
+    /// Whether the run normalises observations (the checkpoint then holds their statistics).
+    pub normalized: bool,
+    /// The config and robot it was trained with.
+    pub trained_with: TrainedWith,
+}
+
+impl Expected {
+    /// What the checkpoints of `p`'s run must hold.
+    pub fn of(p: &super::TrainedPolicy) -> Self {
+        Expected {
+            n_params: p.ac.params.len(),
+            n_envs: p.cfg.ppo.n_envs,
+            dof: p.robot.chain.dof(),
+            obs_dim: p.ac.obs_dim,
+            normalized: p.cfg.ppo.normalize_observations,
+            trained_with: TrainedWith::of(p),
+        }
+    }
+}
+
+/// The newest checkpoint of `run_dir`, checked against what the run expects.
+pub fn load(run_dir: &Path, expected: &Expected) -> Result<Checkpoint> {
     newest_intact(run_dir, |dir, j| {
-        check_trained_with(dir, &j, expected)?;
-        read_checkpoint(dir, j, (n_params, n_envs, dof, obs_dim), normalized)
+        check_trained_with(dir, &j, &expected.trained_with)?;
+        read_checkpoint(dir, j, expected)
     })
 }
 
 /// One checkpoint folder, checked against the expected sizes (parameters, environments, joints,
 /// observation size) and for non-finite numbers.
-fn read_checkpoint(
-    dir: &Path,
-    j: TrainerJson,
-    sizes: (usize, usize, usize, usize),
-    normalized: bool,
-) -> Result<Checkpoint> {
-    let (n_params, n_envs, dof, obs_dim) = sizes;
+fn read_checkpoint(dir: &Path, j: TrainerJson, expected: &Expected) -> Result<Checkpoint> {
+    let Expected { n_params, n_envs, dof, obs_dim, normalized, .. } = *expected;
     let json_path = dir.join("trainer.json");
     let mismatch = |what: &str, got: usize, want: usize| Error::BadData {
         path: json_path.clone(),
@@ -462,13 +480,11 @@ fn at_iteration<T>(run_dir: &Path, it: u64, read: impl Fn(&Path, TrainerJson) ->
 pub fn load_params(
     run_dir: &Path,
     iteration: Option<u64>,
-    n_params: usize,
-    obs_dim: usize,
-    normalized: bool,
-    expected: &TrainedWith,
+    expected: &Expected,
 ) -> Result<(Vec<f32>, Option<ObsNorm>, TrainerState, PathBuf)> {
+    let Expected { n_params, obs_dim, normalized, .. } = *expected;
     let read = |dir: &Path, j: TrainerJson| {
-        check_trained_with(dir, &j, expected)?;
+        check_trained_with(dir, &j, &expected.trained_with)?;
         let path = dir.join("model.safetensors");
         let model = TensorFile::read(&path)?;
         let norm = if normalized { Some(read_norm(&model, &path, obs_dim)?) } else { None };

@@ -22,8 +22,7 @@ use crate::io::atomic::remove_stale_temps;
 use crate::io::lock::{DirLock, RUN_LOCK};
 use crate::policy::matmul::Precision;
 use crate::policy::Adam;
-use crate::ppo::loss::Coefs;
-use crate::ppo::{compute_returns, update, RolloutBuffer, Updater};
+use crate::ppo::{update, RolloutBuffer, Updater};
 use crate::rng::{index, KeyedRng, Stream};
 use crate::robot::load_robot;
 use crate::workspace::sample::MIN_REGION_POINTS;
@@ -128,15 +127,7 @@ impl Trainer {
             return Ok(t);
         }
         let p = &mut t.policy;
-        let ck = checkpoint::load(
-            run_dir,
-            p.ac.params.len(),
-            p.cfg.ppo.n_envs,
-            p.robot.chain.dof(),
-            p.ac.obs_dim,
-            p.cfg.ppo.normalize_observations,
-            &super::fingerprint::TrainedWith::of(p),
-        )?;
+        let ck = checkpoint::load(run_dir, &checkpoint::Expected::of(p))?;
         if Some(ck.precision) != p.cfg.precision {
             return Err(Error::BadData {
                 path: ck.dir.join("trainer.json"),
@@ -236,13 +227,7 @@ impl Trainer {
         env.reset();
         let p = &cfg.ppo;
         let adam = Adam::new(policy.ac.params.len(), p.learning_rate, p.adam_eps);
-        let updater = Updater::new(
-            p.epochs,
-            p.batch_size,
-            Coefs { clip_range: p.clip_range, vf_coef: p.vf_coef },
-            p.ent_coef,
-            p.max_grad_norm,
-        );
+        let updater = Updater::new(p.into());
         Ok(Trainer {
             rng: KeyedRng { seed: cfg.seed },
             pool: crate::backend::threads::pool(cfg.threads),
@@ -354,18 +339,7 @@ impl Trainer {
         let t1 = Instant::now();
         let policy = &mut self.policy;
         let p = &policy.cfg.ppo;
-        let b = &mut self.rollout.buf;
-        compute_returns(
-            b.n_envs,
-            &b.rewards,
-            &b.values,
-            &b.dones,
-            &last_values,
-            p.gamma,
-            p.gae_lambda,
-            &mut b.advantages,
-            &mut b.returns,
-        );
+        self.rollout.buf.compute_returns(&last_values, p.gamma, p.gae_lambda);
         let loss = update(
             &mut self.updater,
             &mut policy.ac,

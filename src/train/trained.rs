@@ -88,14 +88,7 @@ impl TrainedPolicy {
         let cfg = read_config(run_dir)?;
         let robot = load_robot(&cfg.robot)?;
         let mut p = Self::new(cfg, robot);
-        let (params, norm, state, dir) = checkpoint::load_params(
-            run_dir,
-            iteration,
-            p.ac.params.len(),
-            p.ac.obs_dim,
-            p.cfg.ppo.normalize_observations,
-            &super::fingerprint::TrainedWith::of(&p),
-        )?;
+        let (params, norm, state, dir) = checkpoint::load_params(run_dir, iteration, &checkpoint::Expected::of(&p))?;
         p.ac.params = params;
         p.obs_norm = norm;
         p.state = state;

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use reachrl::config::TrainConfig;
-use reachrl::train::checkpoint::{load, load_params};
+use reachrl::train::checkpoint::{load, load_params, Expected};
 use reachrl::train::Trainer;
 
 use super::{fuzz, Target};
@@ -42,8 +42,8 @@ fn checkpoint_reader_never_panics() {
     let cfg = TrainConfig::parse(&text, Path::new("fuzz.toml")).unwrap();
     let mut t = Trainer::create(cfg, dir.path(), Some(&dir.path().join("cache"))).unwrap();
     t.run(None, false).unwrap();
-    let (n_params, obs_dim) = (t.policy.ac.params.len(), t.policy.ac.obs_dim);
-    let trained_with = reachrl::train::fingerprint::TrainedWith::of(&t.policy);
+    let expected = Expected::of(&t.policy);
+    assert_eq!((expected.n_envs, expected.dof, expected.normalized), (8, 2, true), "the fuzzed run's sizes");
     drop(t);
     let root: PathBuf = dir.path().join("fuzz/checkpoints");
     let original: Vec<Vec<u8>> = FILES.iter().map(|f| std::fs::read(root.join(f)).unwrap()).collect();
@@ -66,8 +66,8 @@ fn checkpoint_reader_never_panics() {
             let Some((&which, bytes)) = input.split_first() else { return };
             restore(&root);
             std::fs::write(root.join(FILES[which as usize % FILES.len()]), bytes).unwrap();
-            let _ = load(&run_dir, n_params, 8, 2, obs_dim, true, &trained_with);
-            let _ = load_params(&run_dir, None, n_params, obs_dim, true, &trained_with);
+            let _ = load(&run_dir, &expected);
+            let _ = load_params(&run_dir, None, &expected);
         }),
     });
 }
