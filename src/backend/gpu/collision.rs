@@ -7,6 +7,7 @@ use std::sync::Arc;
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
+use super::constants::{GROUP_FLOATS, LINK_FLOATS, MAX_LINKS, PAIR_FLOATS, SPHERE_FLOATS};
 use super::device::GpuContext;
 use super::env_step::chain_table;
 use crate::collision::distance::PAIR_DISTANCE_FLOATS;
@@ -21,18 +22,6 @@ pub fn shader() -> String {
         include_str!("../../../shaders/collision.wgsl"),
     ])
 }
-
-/// Links the kernels hold frames for.
-pub const MAX_LINKS: usize = crate::collision::spheres::MAX_LINKS;
-
-/// Floats per link in the collision table: the joint it follows (−1 for the base), its offset.
-pub const LINK_FLOATS: usize = 13;
-/// Floats per sphere: centre, radius.
-pub const SPHERE_FLOATS: usize = 4;
-/// Floats per sphere group: link, first sphere, count, 0, bounding centre, bounding radius.
-pub const GROUP_FLOATS: usize = 8;
-/// Floats per tested pair: two group indices.
-pub const PAIR_FLOATS: usize = 2;
 
 /// Offsets (in floats) of the collision table's parts within the kernels' `chain` buffer, and
 /// the counts: the WGSL `SphereTable` (checked against the shader by `super::mirror`).
@@ -182,7 +171,7 @@ fn run(
             enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("collision"), timestamp_writes: None });
         pass.set_pipeline(&pipeline);
         pass.set_bind_group(0, &bind, &[]);
-        pass.dispatch_workgroups(((n * items) as u32).div_ceil(super::WORKGROUP), 1, 1);
+        pass.dispatch_workgroups(((n * items) as u32).div_ceil(super::constants::WORKGROUP), 1, 1);
     }
     enc.copy_buffer_to_buffer(&buffers[3], 0, &readback, 0, Some((4 * n * per) as u64));
     ctx.queue.submit([enc.finish()]);

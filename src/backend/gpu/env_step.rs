@@ -4,6 +4,11 @@
 
 use bytemuck::{Pod, Zeroable};
 
+use super::constants::{
+    ACTUATOR_KINEMATIC, ACTUATOR_SERVO, BASE_DLS, BASE_JOINT_LIMIT, CONTROL_HYBRID, CONTROL_PINV, CONTROL_PURE,
+    JOINT_CONTINUOUS, JOINT_FLOATS, JOINT_KIND, JOINT_LOWER, JOINT_PRISMATIC, JOINT_REVOLUTE, JOINT_UPPER,
+    JOINT_VELOCITY, ORIENTATION_ROTATION_VECTOR, ORIENTATION_RPY, TASK_POSE, TASK_REACH,
+};
 use crate::env::params::{Base, JointLimitParams, OrientationError};
 use crate::env::{Actuator, Control, EnvParams, ObsLayout, ServoModel, Task};
 use crate::math::MAX_DOF;
@@ -19,48 +24,6 @@ pub fn shader() -> String {
         include_str!("../../../shaders/env_step.wgsl"),
     ])
 }
-
-/// Floats per joint in the chain table: the origin (rotation columns, translation: 12), then
-/// kind, lower and upper limit and velocity at these positions.
-pub const JOINT_FLOATS: usize = 16;
-/// Position of the joint's kind code in its row.
-pub const JOINT_KIND: usize = 12;
-/// Position of the lower limit in a joint's row.
-pub const JOINT_LOWER: usize = 13;
-/// Position of the upper limit in a joint's row.
-pub const JOINT_UPPER: usize = 14;
-/// Position of the velocity limit in a joint's row.
-pub const JOINT_VELOCITY: usize = 15;
-
-/// The chain table's code of a revolute joint.
-pub const JOINT_REVOLUTE: u32 = 0;
-/// The chain table's code of a continuous joint.
-pub const JOINT_CONTINUOUS: u32 = 1;
-/// The chain table's code of a prismatic joint.
-pub const JOINT_PRISMATIC: u32 = 2;
-
-/// `Params::task` of reach targets.
-pub const TASK_REACH: u32 = 0;
-/// `Params::task` of pose targets.
-pub const TASK_POSE: u32 = 1;
-/// `Params::control` of pure RL (the action is the joint velocity).
-pub const CONTROL_PURE: u32 = 0;
-/// `Params::control` of hybrid control (DLS velocity + action).
-pub const CONTROL_HYBRID: u32 = 1;
-/// `Params::control` of DLS alone.
-pub const CONTROL_PINV: u32 = 2;
-/// `Params::base` of plain DLS.
-pub const BASE_DLS: u32 = 0;
-/// `Params::base` of DLS with joint-limit handling (Agent 6).
-pub const BASE_JOINT_LIMIT: u32 = 1;
-/// `Params::orientation_error` of the rotation vector.
-pub const ORIENTATION_ROTATION_VECTOR: u32 = 0;
-/// `Params::orientation_error` of roll, pitch and yaw.
-pub const ORIENTATION_RPY: u32 = 1;
-/// `Params::actuator` of the kinematic arm.
-pub const ACTUATOR_KINEMATIC: u32 = 0;
-/// `Params::actuator` of the servo model.
-pub const ACTUATOR_SERVO: u32 = 1;
 
 /// The chain table's code of a joint kind.
 pub fn joint_code(kind: JointKind) -> u32 {

@@ -5,6 +5,7 @@
 //! back; `run_steps` advances many steps with no round trip in between.
 
 pub mod collision;
+pub mod constants;
 pub mod device;
 pub mod env_step;
 #[cfg(test)]
@@ -25,9 +26,6 @@ use crate::robot::Chain;
 use crate::workspace::Workspace;
 pub use device::{AdapterChoice, GpuContext};
 use env_step::{chain_table, point_table, Params, Pipelines};
-
-/// Invocations per workgroup of the per-environment kernels (`WORKGROUP` in the prelude).
-const WORKGROUP: u32 = 64;
 
 /// N environments on a GPU.
 pub struct GpuBackend {
@@ -176,7 +174,7 @@ impl GpuBackend {
     pub(crate) fn encode_step(&self, pass: &mut wgpu::ComputePass<'_>) {
         pass.set_pipeline(&self.pipelines.step);
         pass.set_bind_group(0, &self.bind, &[]);
-        pass.dispatch_workgroups((self.n as u32).div_ceil(WORKGROUP), 1, 1);
+        pass.dispatch_workgroups((self.n as u32).div_ceil(constants::WORKGROUP), 1, 1);
     }
 
     /// Dispatches `pipeline` `times` times in one submission.
@@ -188,7 +186,7 @@ impl GpuBackend {
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &self.bind, &[]);
             for _ in 0..times {
-                pass.dispatch_workgroups((self.n as u32).div_ceil(WORKGROUP), 1, 1);
+                pass.dispatch_workgroups((self.n as u32).div_ceil(constants::WORKGROUP), 1, 1);
             }
         }
         self.ctx.queue.submit([enc.finish()]);

@@ -5,6 +5,7 @@
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
+use super::constants::{MAX_LAYERS, MAX_WIDTH};
 use super::GpuBackend;
 use crate::backend::EndedEpisode;
 use crate::policy::ActorCritic;
@@ -16,13 +17,6 @@ pub fn shader() -> String {
         include_str!("../../../shaders/policy.wgsl"),
     ])
 }
-
-/// The widest layer the kernel's per-invocation buffers hold (`MAX_WIDTH` in the prelude): the
-/// observation, every hidden layer and the action.
-pub const MAX_WIDTH: usize = 256;
-
-/// The most layers (hidden layers + the head) the uniform's `MAX_LAYERS + 1` widths describe.
-pub const MAX_LAYERS: usize = 15;
 
 /// Refuses networks the kernel cannot hold: wider layers or more of them would be read past
 /// the end of its fixed arrays, which wgpu clamps silently into wrong actions.
@@ -272,7 +266,7 @@ impl GpuRollout {
         let ctx = env.ctx.clone();
         ctx.queue.write_buffer(&self.weights, 0, bytemuck::cast_slice(params));
         ctx.queue.write_buffer(&self.counter, 0, bytemuck::cast_slice(&[0u32, clock]));
-        let groups = (env.n as u32).div_ceil(super::WORKGROUP);
+        let groups = (env.n as u32).div_ceil(super::constants::WORKGROUP);
         let mut enc = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("rollout") });
         {
             let mut pass =

@@ -6,13 +6,13 @@
 
 use std::fmt::Write;
 
-use super::collision::{GROUP_FLOATS, LINK_FLOATS, MAX_LINKS, PAIR_FLOATS, SPHERE_FLOATS};
-use super::env_step::{
+use super::constants::{
     ACTUATOR_KINEMATIC, ACTUATOR_SERVO, BASE_DLS, BASE_JOINT_LIMIT, CONTROL_HYBRID, CONTROL_PINV, CONTROL_PURE,
     JOINT_CONTINUOUS, JOINT_FLOATS, JOINT_KIND, JOINT_LOWER, JOINT_PRISMATIC, JOINT_REVOLUTE, JOINT_UPPER,
     JOINT_VELOCITY, ORIENTATION_ROTATION_VECTOR, ORIENTATION_RPY, TASK_POSE, TASK_REACH,
 };
-use super::policy::{MAX_LAYERS, MAX_WIDTH};
+use super::constants::{GROUP_FLOATS, LINK_FLOATS, MAX_LINKS, PAIR_FLOATS, SPHERE_FLOATS};
+use super::constants::{MAX_LAYERS, MAX_WIDTH};
 use crate::collision::distance::PAIR_DISTANCE_FLOATS;
 use crate::math::{MAX_DOF, PI};
 use crate::policy::activation::{TANH_CLAMP, TANH_DENOMINATOR, TANH_NUMERATOR};
@@ -33,7 +33,7 @@ pub fn prelude() -> String {
         ("MAX_LINKS", MAX_LINKS),
         ("MAX_WIDTH", MAX_WIDTH),
         ("MAX_LAYERS", MAX_LAYERS),
-        ("WORKGROUP", super::WORKGROUP as usize),
+        ("WORKGROUP", super::constants::WORKGROUP as usize),
         ("JOINT_FLOATS", JOINT_FLOATS),
         ("JOINT_KIND", JOINT_KIND),
         ("JOINT_LOWER", JOINT_LOWER),
