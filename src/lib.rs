@@ -30,6 +30,7 @@ pub mod env;
 pub mod error;
 pub mod eval;
 pub mod export;
+pub mod figure;
 pub mod host;
 pub mod ik;
 pub mod io;

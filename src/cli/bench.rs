@@ -15,8 +15,9 @@ use crate::bench::{
 use crate::collision::CollisionModel;
 use crate::env::Task;
 use crate::error::{Error, Result};
+use crate::figure::number::thousands;
 use crate::policy::matmul::Precision;
-use crate::report::table::{thousands, Table};
+use crate::report::table::Table;
 use crate::robot::load_robot;
 
 /// Arguments of `reachrl bench`.

@@ -4,8 +4,8 @@ use std::path::{Path, PathBuf};
 
 use crate::collision::SphereModel;
 use crate::error::Result;
+use crate::figure::number::thousands;
 use crate::io::cache_dir::cache_dir;
-use crate::report::table::thousands;
 use crate::robot::{load_robot, shipped, Robot};
 use crate::workspace::cache::{load_or_sample, CacheStatus};
 use crate::workspace::{Workspace, WorkspaceSpec};

@@ -201,7 +201,7 @@ fn list(s: &Select) -> Result<()> {
             format!("{:?}", c.task).to_lowercase(),
             u8::from(c.agent).to_string(),
             if c.collisions { "on" } else { "off" }.to_owned(),
-            crate::report::table::thousands(c.total_steps()),
+            crate::figure::number::thousands(c.total_steps()),
         ]);
     }
     print!("{}", t.markdown());

@@ -128,7 +128,7 @@ pub fn run(a: Args) -> Result<()> {
         robot.chain.name,
         cfg.task,
         u8::from(cfg.agent),
-        crate::report::table::thousands(cfg.total_steps()),
+        crate::figure::number::thousands(cfg.total_steps()),
         t.total_iterations(),
         cfg.ppo.n_envs,
         cfg.ppo.n_steps,
@@ -145,7 +145,7 @@ pub fn run(a: Args) -> Result<()> {
         "{} iterations in {:.1} s ({} steps so far)",
         outcome.iterations_run,
         outcome.wall_s,
-        crate::report::table::thousands(t.policy.state.env_steps)
+        crate::figure::number::thousands(t.policy.state.env_steps)
     );
     let png = draw_learning_curve(&t)?;
     eprintln!("drew {}", png.display());

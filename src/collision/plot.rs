@@ -10,10 +10,10 @@ use plotters::prelude::*;
 use super::geometry::RobotGeometry;
 use super::model::CollisionModel;
 use crate::error::Result;
+use crate::figure::palette::PALETTE;
 use crate::io::atomic::draw_atomic;
 use crate::kinematics::link_frames;
 use crate::math::{Iso, Real, Vec3};
-use crate::report::palette::PALETTE;
 use crate::robot::Robot;
 
 struct Scene {
@@ -98,7 +98,7 @@ pub fn plot_spheres(
     png: &Path,
     svg: Option<&Path>,
 ) -> Result<()> {
-    crate::report::font::register();
+    crate::figure::font::register();
     let s = scene(robot, geometry, model, q);
     let title = format!(
         "{}: {} spheres on {} links (circles) over the collision geometry (grey)",

@@ -1,8 +1,6 @@
-//! Figures and tables for people: curves, fonts for the image backends, text tables.
+//! Tables for people: text tables, evaluation tables and the thesis's tables rebuilt from runs
+//! (the figures' pieces are in [`crate::figure`]).
 
-pub mod curve;
 pub mod eval_table;
-pub mod font;
-pub mod palette;
 pub mod table;
 pub mod thesis_tables;

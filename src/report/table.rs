@@ -1,5 +1,4 @@
-//! Plain-text tables with aligned columns, for terminal output and markdown files, and the
-//! number format their cells use.
+//! Plain-text tables with aligned columns, for terminal output and markdown files.
 
 /// A table: header and rows of cells.
 #[derive(Clone, Debug, Default)]
@@ -46,19 +45,6 @@ impl Table {
         }
         out
     }
-}
-
-/// `1234567` as `1,234,567`.
-pub fn thousands(n: u64) -> String {
-    let digits = n.to_string();
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i).is_multiple_of(3) {
-            out.push(',');
-        }
-        out.push(c);
-    }
-    out
 }
 
 #[cfg(test)]

@@ -155,7 +155,7 @@ pub const SHORT_MARK: &str = "†";
 /// Steps as `18.0 M`, or in full below 100,000 (`1,600`).
 fn steps_text(steps: u64) -> String {
     match steps {
-        0..100_000 => crate::report::table::thousands(steps),
+        0..100_000 => crate::figure::number::thousands(steps),
         _ => format!("{:.1} M", steps as f64 / 1e6),
     }
 }

@@ -13,8 +13,8 @@ use crate::env::{DamperParams, EnvParams, Task};
 use crate::error::{Error, Result};
 use crate::eval::pinv::{evaluate_pinv, evaluate_planner, PinvSetup};
 use crate::eval::Metrics;
+use crate::figure::curve::{plot_panels, Panel};
 use crate::plan::agent8::PlannerParams;
-use crate::report::curve::{plot_panels, Panel};
 use crate::report::thesis_tables::{
     agent_rows, ResultTable, Row, TrainedSteps, AGENT_6, AGENT_7, AGENT_8, BEST, TABLES,
 };

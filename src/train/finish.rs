@@ -9,7 +9,7 @@ use super::log::MetricsTable;
 use super::runner::Trainer;
 use crate::env::Task;
 use crate::error::Result;
-use crate::report::curve::{plot_panels, Panel, Reference, SeriesLabelPosition};
+use crate::figure::curve::{plot_panels, Panel, Reference, SeriesLabelPosition};
 use crate::thesis::thesis_row_for;
 
 /// The final evaluation's file in a run directory.

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::log::IterationLog;
-use crate::report::table::thousands;
+use crate::figure::number::thousands;
 
 /// Where progress goes.
 pub enum Progress {

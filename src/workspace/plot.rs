@@ -11,8 +11,8 @@ use plotters::prelude::*;
 use super::regions::N_REGIONS;
 use super::sample::Workspace;
 use crate::error::Result;
+use crate::figure::number::thousands;
 use crate::io::atomic::draw_atomic;
-use crate::report::table::thousands;
 
 /// Points drawn per panel and layer in the PNG and in the SVG (a deterministic stride
 /// subsample keeps files small; every SVG point is one element).
@@ -105,7 +105,7 @@ fn draw<DB: DrawingBackend>(
 
 /// Draws the region figure of `ws` to `png` and `svg`.
 pub fn plot_regions(robot: &str, ws: &Workspace, png: &Path, svg: &Path) -> Result<()> {
-    crate::report::font::register();
+    crate::figure::font::register();
     let size = (1600, 820);
     draw_atomic(png, |tmp| draw(BitMapBackend::new(tmp, size).into_drawing_area(), robot, ws, MAX_POINTS_PNG))?;
     draw_atomic(svg, |tmp| draw(SVGBackend::new(tmp, size).into_drawing_area(), robot, ws, MAX_POINTS_SVG))

@@ -221,7 +221,7 @@ fn grid(n: usize) -> (usize, usize) {
 
 /// Draws `panels` (side by side, or two per row from four on) to `png` and `svg`.
 pub fn plot_panels(title: &str, xlabel: &str, panels: &[Panel], png: &Path, svg: &Path) -> Result<()> {
-    crate::report::font::register();
+    super::font::register();
     let (rows, cols) = grid(panels.len());
     let size = (640 * cols as u32, 500 * rows as u32 + 40);
     draw_atomic(png, |tmp| draw(BitMapBackend::new(tmp, size).into_drawing_area(), title, xlabel, panels))?;
