@@ -119,19 +119,20 @@ fn speedups(ppo: &[PpoBench]) -> String {
         "PPO update, median",
         "ratio",
         "its products alone, median",
-        "update / products",
+        "update / products, median",
         "whole training, median",
         "ratio",
     ]);
     for &pr in &seen {
         let (u, tr) = (of(pr, update), of(pr, train));
         let (g, limit) = (of(pr, |p| p.update_gflops), of(pr, |p| p.products_gflops));
+        let share = of(pr, |p| p.update_gflops / p.products_gflops);
         t.row([
             format!("{} ({})", pr.name(), pr.kernel().name()),
             format!("{} samples×epochs/s ({g:.1} GFLOP/s)", thousands(u as u64)),
             format!("{:.2}×", u / u0),
             format!("{limit:.1} GFLOP/s"),
-            format!("{:.0} %", 100.0 * g / limit),
+            format!("{:.0} %", 100.0 * share),
             format!("{} env-steps/s", thousands(tr as u64)),
             format!("{:.2}×", tr / t0),
         ]);
