@@ -161,6 +161,9 @@ pub struct UpdateBench {
     updater: crate::ppo::Updater,
     rng: crate::rng::KeyedRng,
     pool: rayon::ThreadPool,
+    /// The operands and outputs of [`UpdateBench::run_products`], one pair of networks per chunk
+    /// of a minibatch, allocated once.
+    products: Vec<[NetProducts; 2]>,
 }
 
 impl UpdateBench {
@@ -192,7 +195,11 @@ impl UpdateBench {
         let thesis = crate::config::train::PpoSection::default();
         let updater = Updater::new(UpdateSettings { epochs, batch_size, ..UpdateSettings::from(&thesis) });
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
-        UpdateBench { buf, ac, adam, updater, rng, pool }
+        let chunk = crate::ppo::update::CHUNK;
+        let products = (0..batch_size.div_ceil(chunk))
+            .map(|_| [NetProducts::new(&ac.actor, chunk), NetProducts::new(&ac.critic, chunk)])
+            .collect();
+        UpdateBench { buf, ac, adam, updater, rng, pool, products }
     }
 
     /// The network parameters (after the updates run so far).
@@ -220,10 +227,7 @@ impl UpdateBench {
     pub fn run_products(&mut self) {
         use crate::ppo::update::CHUNK;
         let (n, od, batch) = (self.buf.capacity(), self.buf.obs_dim, self.updater.settings.batch_size);
-        let ac = &self.ac;
-        let mut scratch: Vec<[NetProducts; 2]> = (0..batch.div_ceil(CHUNK))
-            .map(|_| [NetProducts::new(&ac.actor, CHUNK), NetProducts::new(&ac.critic, CHUNK)])
-            .collect();
+        let (ac, scratch) = (&self.ac, &mut self.products);
         let obs = &self.buf.obs;
         for _ in 0..self.updater.settings.epochs {
             for mb in (0..n).step_by(batch) {
