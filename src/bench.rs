@@ -231,10 +231,8 @@ impl UpdateBench {
         let obs = &self.buf.obs;
         for _ in 0..self.updater.settings.epochs {
             for mb in (0..n).step_by(batch) {
-                let chunks: Vec<(usize, usize)> = (mb..(mb + batch).min(n))
-                    .step_by(CHUNK)
-                    .map(|c| (c, CHUNK.min(n - c).min(mb + batch - c)))
-                    .collect();
+                let end = (mb + batch).min(n);
+                let chunks: Vec<(usize, usize)> = (mb..end).step_by(CHUNK).map(|c| (c, CHUNK.min(end - c))).collect();
                 self.pool.install(|| {
                     scratch.par_iter_mut().zip(chunks.par_iter()).for_each(|([actor, critic], &(start, rows))| {
                         let x = &obs[start * od..(start + rows) * od];
