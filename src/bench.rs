@@ -45,11 +45,16 @@ fn finish(what: &str, task: Task, n_envs: usize, threads: usize, steps: u64, ela
 }
 
 /// Repeats `f` (which performs `per_call` env-steps) for at least `min_time`, after one warm-up.
-fn time_loop(min_time: Duration, per_call: u64, mut f: impl FnMut()) -> (u64, Duration) {
+fn time_loop(min_time: Duration, per_call: u64, f: impl FnMut()) -> (u64, Duration) {
+    time_calls(min_time, 0, per_call, f)
+}
+
+/// [`time_loop`] over at least `min_calls` calls too.
+fn time_calls(min_time: Duration, min_calls: u64, per_call: u64, mut f: impl FnMut()) -> (u64, Duration) {
     f();
     let start = Instant::now();
     let mut steps = 0;
-    while start.elapsed() < min_time {
+    while start.elapsed() < min_time || steps < min_calls * per_call {
         f();
         steps += per_call;
     }
@@ -87,7 +92,9 @@ pub fn kinematics_throughput(
 }
 
 /// The whole batched env step (hybrid control, zero corrective action: no policy); with a
-/// collision model, the collision-aware task (test, penalty, termination).
+/// collision model, the collision-aware task (test, penalty, termination). Timed over whole
+/// episodes from a reset, as training steps them: a step's cost depends on the episode's phase
+/// (an arm still moving toward its target tests its pairs more often than one holding there).
 pub fn env_step_throughput(
     chain: &Chain,
     ws: &Arc<Workspace>,
@@ -106,7 +113,7 @@ pub fn env_step_throughput(
     };
     env.reset();
     let actions = vec![0.0; n_envs * chain.dof()];
-    let (steps, elapsed) = time_loop(min_time, n_envs as u64, || env.step(&actions));
+    let (steps, elapsed) = time_calls(min_time, params.episode_len as u64, n_envs as u64, || env.step(&actions));
     let what = if params.collisions { "env step + collisions" } else { "env step" };
     finish(what, task, n_envs, threads, steps, elapsed)
 }
