@@ -67,12 +67,29 @@ pub struct BackendSpec<'a> {
     pub threads: usize,
 }
 
+/// What `params` asks for that only the CPU environment step has, as (what, what the GPU lacks).
+fn cpu_only(params: &EnvParams) -> Option<(&'static str, &'static str)> {
+    if params.damper.on() {
+        Some(("the damper (Agent 7)", "damper"))
+    } else if params.proximity.on() {
+        Some(("env.proximity (self-collision distances)", "distance observations or penalty"))
+    } else {
+        None
+    }
+}
+
 /// Builds the environments of `spec`; returns them with a description of the device.
 pub fn make_backend(spec: BackendSpec<'_>) -> Result<(Box<dyn EnvBackend>, String)> {
     let BackendSpec { kind, chain, params, workspace: ws, collision, n_envs: n, seed, threads } = spec;
     let threads = super::threads::capped(threads);
     if params.needs_spheres() && collision.is_none() {
-        let what = if params.collisions { "collisions" } else { "the damper" };
+        let what = if params.collisions {
+            "collisions"
+        } else if params.damper.on() {
+            "the damper"
+        } else {
+            "env.proximity"
+        };
         return Err(Error::InvalidValue {
             what: what.into(),
             value: "on".into(),
@@ -80,11 +97,11 @@ pub fn make_backend(spec: BackendSpec<'_>) -> Result<(Box<dyn EnvBackend>, Strin
         });
     }
     let gpu = |choice| -> Result<(Box<dyn EnvBackend>, String)> {
-        if params.damper.on() {
+        if let Some((what, lacks)) = cpu_only(&params) {
             return Err(Error::InvalidValue {
-                what: "the damper (Agent 7)".into(),
+                what: what.into(),
                 value: format!("--backend {}", kind.name()),
-                valid: "the CPU backend (--backend cpu): the WGSL environment step has no damper".into(),
+                valid: format!("the CPU backend (--backend cpu): the WGSL environment step has no {lacks}"),
             });
         }
         let ctx = context(choice)?;
@@ -106,8 +123,7 @@ pub fn make_backend(spec: BackendSpec<'_>) -> Result<(Box<dyn EnvBackend>, Strin
         BackendKind::Cpu => Ok(cpu()),
         BackendKind::Gpu => gpu(AdapterChoice::Hardware),
         BackendKind::GpuSoftware => gpu(AdapterChoice::Software),
-        // The damper runs on the CPU only.
-        BackendKind::Auto if params.damper.on() => Ok(cpu()),
+        BackendKind::Auto if cpu_only(&params).is_some() => Ok(cpu()),
         BackendKind::Auto => gpu(AdapterChoice::Hardware).or_else(|_| Ok(cpu())),
     }
 }

@@ -69,6 +69,12 @@ impl PairDistance {
     }
 }
 
+/// Tested pair `p`'s distance at the link frames `frames` if its closest sphere pair is nearer
+/// than `below`.
+pub fn closest_pair_distance(model: &SphereModel, p: usize, frames: &[Iso], below: Real) -> Option<PairDistance> {
+    model.closest_spheres_at(p, frames, below).map(|c| PairDistance::new(p, &c))
+}
+
 /// The distances of every tested pair at the link frames `frames` whose closest sphere pair is
 /// nearer than `below` (+∞: every pair), in pair order, into `out`; returns how many were written
 /// (at most `out.len()`: the first ones in pair order).
@@ -78,8 +84,8 @@ pub fn pair_distances_at(model: &SphereModel, frames: &[Iso], below: Real, out: 
         if n == out.len() {
             break;
         }
-        if let Some(c) = model.closest_spheres_at(p, frames, below) {
-            out[n] = PairDistance::new(p, &c);
+        if let Some(d) = closest_pair_distance(model, p, frames, below) {
+            out[n] = d;
             n += 1;
         }
     }

@@ -107,6 +107,11 @@ pub struct EnvSection {
     /// safety, gain }` (m, m, m/s; Agent 7's are 0.03, 0.01, 1 with `base = "nullspace"`;
     /// `docs/agent7.md`); off by default. CPU backend only.
     pub damper: crate::env::DamperParams,
+    /// Self-collision distances for learned agents, `{ observe, gradient, penalty, range }`:
+    /// observe the `observe` smallest tested-pair distances and (`gradient`) the smallest's
+    /// joint-space gradient, and lose `penalty·(1 − d_min/range)` while a pair is within `range`
+    /// (m; `src/env/proximity.rs`). Off by default. CPU backend only.
+    pub proximity: crate::env::ProximityParams,
 }
 
 /// Which base controller (`[env] base`).
@@ -138,6 +143,7 @@ impl Default for EnvSection {
             observe_positions: p.observe_positions,
             orientation_error: p.orientation_error,
             damper: p.damper,
+            proximity: p.proximity,
         }
     }
 }
@@ -452,6 +458,7 @@ impl TrainConfig {
         p.observe_positions = self.env.observe_positions;
         p.orientation_error = self.env.orientation_error;
         p.damper = self.env.damper;
+        p.proximity = self.env.proximity;
         p.base = match self.env.base {
             BaseKind::Dls => Base::Dls,
             BaseKind::Nullspace => Base::Nullspace(self.env.joint_limits),

@@ -108,6 +108,9 @@ impl TrainConfig {
                 return fail(&key, value, &valid);
             }
         }
+        if let Some((key, value, valid)) = e.proximity.invalid(|f| format!("env.proximity.{f}")) {
+            return fail(&key, value, &valid);
+        }
         let l = &e.joint_limits;
         for (k, v) in [
             ("env.joint_limits.gain", l.gain),

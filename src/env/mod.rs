@@ -7,6 +7,7 @@ pub mod integrate;
 pub mod measure;
 pub mod observation;
 pub mod params;
+pub mod proximity;
 pub mod reward;
 
 pub use actuator::{Actuator, ServoModel};
@@ -14,4 +15,5 @@ pub use damper::DamperParams;
 pub use measure::{measure, Measure};
 pub use observation::ObsLayout;
 pub use params::{Control, EnvParams, RewardWeights, Task};
+pub use proximity::{Proximity, ProximityParams};
 pub use reward::RewardTerms;

@@ -11,18 +11,21 @@
 //! | dq | 4 | `q_cur ⊗ q_target⁻¹` as (w, x, y, z), w ≥ 0 (pose task only) |
 //! | x_ee | 3 | end-effector position (m, base frame; `observe_positions` only) |
 //! | x_target | 3 | target position (m, base frame; `observe_positions` only) |
+//! | d_near | k | the k smallest self-collision distances, `min(d, R)/R` (`proximity.observe`) |
+//! | grad_d | n | the smallest distance's gradient (m/rad; `proximity.gradient`) |
 
 use super::measure::Measure;
 use super::params::{Control, EnvParams, Task};
+use super::proximity::{Proximity, MAX_NEAREST};
 use crate::math::{Lane, Quaternion, Real, Vector3, MAX_DOF};
 
-/// Longest observation: three joint blocks, dx, S, dq and the two positions.
-pub const MAX_OBS_DIM: usize = 3 * MAX_DOF + 14;
+/// Longest observation: four joint blocks, dx, S, dq, the two positions and the distances.
+pub const MAX_OBS_DIM: usize = 4 * MAX_DOF + 14 + MAX_NEAREST;
 
 /// One part of the observation: `obs[start..start + len]`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ObsSlice {
-    /// `q`, `qd`, `dx`, `S`, `qd_pinv`, `dq`, `x_ee` or `x_target`.
+    /// `q`, `qd`, `dx`, `S`, `qd_pinv`, `dq`, `x_ee`, `x_target`, `d_near` or `grad_d`.
     pub name: &'static str,
     /// First index.
     pub start: usize,
@@ -43,6 +46,10 @@ pub struct ObsLayout {
     pub with_orientation: bool,
     /// Whether `x_ee` and `x_target` are included.
     pub with_positions: bool,
+    /// Entries of `d_near`.
+    pub nearest: usize,
+    /// Whether `grad_d` is included.
+    pub with_distance_gradient: bool,
 }
 
 impl ObsLayout {
@@ -53,6 +60,8 @@ impl ObsLayout {
             with_pinv: params.control != Control::Pure,
             with_orientation: params.task == Task::Pose,
             with_positions: params.observe_positions,
+            nearest: params.proximity.observe as usize,
+            with_distance_gradient: params.proximity.gradient,
         }
     }
 
@@ -63,6 +72,8 @@ impl ObsLayout {
             + if self.with_pinv { self.dof } else { 0 }
             + if self.with_orientation { 4 } else { 0 }
             + if self.with_positions { 6 } else { 0 }
+            + self.nearest
+            + if self.with_distance_gradient { self.dof } else { 0 }
     }
 
     /// The parts of the observation in order: name, first index, length, meaning with units
@@ -93,6 +104,20 @@ impl ObsLayout {
             parts.push(("x_ee", 3, "end-effector position (m, base frame)"));
             parts.push(("x_target", 3, "target position (m, base frame)"));
         }
+        if self.nearest > 0 {
+            parts.push((
+                "d_near",
+                self.nearest,
+                "the smallest signed distances of the sphere model's tested link pairs, ascending, each min(d, R)/R with R = env.proximity.range: 1 at R or farther, 0 or below in contact",
+            ));
+        }
+        if self.with_distance_gradient {
+            parts.push((
+                "grad_d",
+                n,
+                "the joint-space gradient of the smallest of those distances (m/rad) while it is below R, else 0",
+            ));
+        }
         let mut start = 0;
         parts
             .into_iter()
@@ -112,9 +137,18 @@ impl ObsLayout {
     }
 
     /// Writes the observation into `out` (len = `dim()`): one environment's row for `f32`
-    /// lanes, the observation's columns for wider ones.
+    /// lanes, the observation's columns for wider ones. `near` is read only where the layout
+    /// holds distances.
     #[inline(always)]
-    pub fn write<L: Lane>(&self, q: &[L], qd: &[L], m: &Measure<L>, success_radius: Real, out: &mut [L]) {
+    pub fn write<L: Lane>(
+        &self,
+        q: &[L],
+        qd: &[L],
+        m: &Measure<L>,
+        near: &Proximity<L>,
+        success_radius: Real,
+        out: &mut [L],
+    ) {
         let n = self.dof;
         out[..n].copy_from_slice(&q[..n]);
         out[n..2 * n].copy_from_slice(&qd[..n]);
@@ -143,6 +177,12 @@ impl ObsLayout {
             {
                 out[o + k] = x;
             }
+            o += 6;
+        }
+        out[o..o + self.nearest].copy_from_slice(&near.nearest[..self.nearest]);
+        o += self.nearest;
+        if self.with_distance_gradient {
+            out[o..o + n].copy_from_slice(&near.gradient[..n]);
         }
     }
 }
@@ -172,5 +212,15 @@ mod tests {
         );
         assert_eq!(l.dim(), 35);
         assert!(l.dim() <= MAX_OBS_DIM);
+        let proximity = crate::env::ProximityParams { observe: 3, gradient: true, ..crate::env::ProximityParams::OFF };
+        let l = ObsLayout::new(7, &EnvParams { proximity, ..with_positions });
+        assert_eq!(
+            l.slices()[8..].iter().map(|s| (s.name, s.start, s.len)).collect::<Vec<_>>(),
+            [("d_near", 35, 3), ("grad_d", 38, 7)]
+        );
+        assert_eq!(l.dim(), 45);
+        let widest = crate::env::ProximityParams { observe: MAX_NEAREST as u32, gradient: true, ..proximity };
+        let l = ObsLayout::new(MAX_DOF, &EnvParams { proximity: widest, ..with_positions });
+        assert_eq!(l.dim(), MAX_OBS_DIM);
     }
 }

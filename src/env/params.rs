@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::actuator::Actuator;
 use super::damper::DamperParams;
+use super::proximity::ProximityParams;
 pub use crate::kinematics::joint_limits::JointLimitParams;
 use crate::math::Real;
 
@@ -123,6 +124,10 @@ pub struct EnvParams {
     /// default). It reads the sphere model, which every backend then loads.
     #[serde(default)]
     pub damper: DamperParams,
+    /// Self-collision distances in the observation and the reward (off by default). They read
+    /// the sphere model, which every backend then loads.
+    #[serde(default)]
+    pub proximity: ProximityParams,
 }
 
 fn one() -> Real {
@@ -130,10 +135,10 @@ fn one() -> Real {
 }
 
 impl EnvParams {
-    /// Whether the environments need the robot's sphere model: collision-aware tasks, and the
-    /// damper.
+    /// Whether the environments need the robot's sphere model: collision-aware tasks, the
+    /// damper and distance observations or penalties.
     pub fn needs_spheres(&self) -> bool {
-        self.collisions || self.damper.on()
+        self.collisions || self.damper.on() || self.proximity.on()
     }
 }
 
@@ -158,6 +163,7 @@ impl EnvParams {
             orientation_error: OrientationError::RotationVector,
             observe_positions: false,
             damper: DamperParams::OFF,
+            proximity: ProximityParams::OFF,
         }
     }
 }

@@ -9,7 +9,7 @@ use std::sync::Arc;
 use crate::collision::SphereModel;
 use crate::env::damper::damp;
 use crate::env::integrate::command;
-use crate::env::{measure, Control, EnvParams, ObsLayout};
+use crate::env::{measure, Control, EnvParams, ObsLayout, Proximity};
 use crate::error::{Error, Result};
 use crate::math::{Quat, Real, Vec3, MAX_DOF};
 use crate::robot::Chain;
@@ -41,11 +41,13 @@ pub struct Controller {
 }
 
 impl Controller {
-    /// The controller of `params` on `chain`; the damper needs the robot's sphere model.
+    /// The controller of `params` on `chain`; the damper and self-collision distances need the
+    /// robot's sphere model.
     pub fn new(chain: Chain, params: EnvParams, spheres: Option<Arc<SphereModel>>) -> Result<Self> {
-        if params.damper.on() && spheres.is_none() {
+        let needs = [("the damper", params.damper.on()), ("env.proximity", params.proximity.on())];
+        if let Some((what, _)) = needs.iter().find(|(_, on)| *on).filter(|_| spheres.is_none()) {
             return Err(Error::InvalidValue {
-                what: "the damper".into(),
+                what: (*what).into(),
                 value: "on".into(),
                 valid: "a robot with a collision model".into(),
             });
@@ -86,10 +88,14 @@ impl Controller {
             Vec3::from_array(s.target_pos),
             Quat::from_array(s.target_quat).normalize(),
         );
+        let mut near = Proximity::far();
         if let Some(model) = &self.spheres {
             damp(&self.chain, model, &self.params.damper, s.q, &mut m.qd_pinv[..dof]);
+            if self.params.proximity.on() {
+                near = Proximity::at(&self.chain, model, &self.params.proximity, s.q);
+            }
         }
-        self.layout.write(s.q, s.qd, &m, self.params.success_radius, &mut obs[..self.layout.dim()]);
+        self.layout.write(s.q, s.qd, &m, &near, self.params.success_radius, &mut obs[..self.layout.dim()]);
         Ok(m.qd_pinv)
     }
 

@@ -73,6 +73,14 @@ pub fn contract(f: &ActorFacts) -> serde_json::Value {
             "needs": "the robot's sphere model (docs/agent7.md)",
         })
     });
+    let proximity = (layout.nearest > 0 || layout.with_distance_gradient).then(|| {
+        json!({
+            "range_m": p.proximity.range,
+            "distances": "per tested link pair of the robot's sphere model: the signed distance of its closest sphere pair (docs/collision.md)",
+            "d_near": "the smallest distances, ascending, each min(d, range_m) / range_m; 1 where the model has fewer pairs",
+            "grad_d": "n . (J_b(w_b) - J_a(w_a)) of the smallest pair (unit normal n between the sphere centres, witness points w) while d < range_m, else 0; ties go to the first pair in the model's order",
+        })
+    });
     let actuator = match p.actuator {
         crate::env::Actuator::Kinematic => json!({
             "kind": "kinematic",
@@ -114,6 +122,7 @@ pub fn contract(f: &ActorFacts) -> serde_json::Value {
             "q_continuous": "wrapped to [-pi, pi)",
             "dq": "q_ee * conj(q_target), sign chosen so that w >= 0, written (w, x, y, z)",
             "S": "1 if |dx| < success_radius_m else 0",
+            "proximity": proximity,
         },
         "action": {
             "limits": f.limits,

@@ -16,6 +16,7 @@ use crate::collision::spheres::{SphereModel, MAX_LINKS, MAX_PAIRS};
 use crate::env::damper::damp_at;
 use crate::env::integrate::{command, integrate};
 use crate::env::observation::MAX_OBS_DIM;
+use crate::env::proximity::{Proximity, MAX_NEAREST};
 use crate::env::reward::reward;
 use crate::env::{measure, Control, EnvParams, Measure, ObsLayout};
 use crate::kinematics::{forward, link_frames, JointFrames};
@@ -61,7 +62,17 @@ impl EnvKernel {
     /// Writes the state of envs `e0..e0 + valid` after a (re)start or step: configuration,
     /// velocities, DLS velocity and observation.
     #[inline(always)]
-    unsafe fn publish<L: Lane>(&self, v: &Views, e0: usize, valid: usize, q: &[L], qd: &[L], m: &Measure<L>) {
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn publish<L: Lane>(
+        &self,
+        v: &Views,
+        e0: usize,
+        valid: usize,
+        q: &[L],
+        qd: &[L],
+        m: &Measure<L>,
+        near: &Proximity<L>,
+    ) {
         for k in 0..self.chain.dof() {
             v.set_lanes(&v.q, k, e0, valid, q[k]);
             v.set_lanes(&v.qd, k, e0, valid, qd[k]);
@@ -69,7 +80,7 @@ impl EnvKernel {
         }
         let dim = self.layout.dim();
         let mut obs = [L::splat(0.0); MAX_OBS_DIM];
-        self.layout.write(q, qd, m, self.params.success_radius, &mut obs[..dim]);
+        self.layout.write(q, qd, m, near, self.params.success_radius, &mut obs[..dim]);
         lanes_io::store_rows(&obs[..dim], v.obs.chunk(e0 * dim, valid * dim));
     }
 
@@ -91,8 +102,8 @@ impl EnvKernel {
         let dof = self.chain.dof();
         let mut m = measure(&self.chain, &self.params, &q[..dof], Vec3::from_array(tp), Quat::from_array(tq));
         // A new configuration: no clearance carries over.
-        self.sphere_pass(v, e, 1, &q[..dof], None, &mut m.qd_pinv[..dof]);
-        self.publish(v, e, 1, &q, &[0.0; MAX_DOF], &m);
+        let (_, near) = self.sphere_pass(v, e, 1, &q[..dof], None, &mut m.qd_pinv[..dof]);
+        self.publish(v, e, 1, &q, &[0.0; MAX_DOF], &m, &near);
     }
 
     /// Starts env `e` at a random start and target from the reset points, keyed on its clock.
@@ -107,10 +118,11 @@ impl EnvKernel {
     }
 
     /// Per lane of envs `e0..e0 + valid`: the damper's correction of the base velocity `qd_pinv`
-    /// at `q`, and whether the configuration self-collides (all false where the task ignores
-    /// collisions). `dq_abs` are the joints' absolute changes since the clearances were stored
-    /// (`None`: a new configuration). A pair is tested per environment (the test's link loop does
-    /// not vectorise), and only where its clearance carried forward is too small to answer.
+    /// at `q`, whether the configuration self-collides (all false where the task ignores
+    /// collisions) and its self-collision distances (far where none are asked for). `dq_abs`
+    /// are the joints' absolute changes since the clearances were stored (`None`: a new
+    /// configuration). A pair is tested per environment (the test's link loop does not
+    /// vectorise), and only where its clearance carried forward is too small to answer.
     #[inline(always)]
     unsafe fn sphere_pass<L: Lane>(
         &self,
@@ -120,14 +132,17 @@ impl EnvKernel {
         q: &[L],
         dq_abs: Option<&[L]>,
         qd_pinv: &mut [L],
-    ) -> [bool; MAX_LANES] {
+    ) -> ([bool; MAX_LANES], Proximity<L>) {
         let mut out = [false; MAX_LANES];
-        let (test, damps) = (self.params.collisions, self.params.damper.on());
-        let Some((model, levers)) = self.collision.as_ref().filter(|_| test || damps) else {
-            return out;
+        let prox = &self.params.proximity;
+        let (test, damps, measures) = (self.params.collisions, self.params.damper.on(), prox.on());
+        let Some((model, levers)) = self.collision.as_ref().filter(|_| test || damps || measures) else {
+            return (out, Proximity::far());
         };
-        // What the step must know: an overlap, and for the damper every pair within its reach.
+        // What the step must know: an overlap, for the damper every pair within its reach, and
+        // for the distances every pair within their range.
         let need = CLEARANCE_MARGIN + if damps { self.params.damper.influence } else { 0.0 };
+        let need = if measures { need.max(prox.range) } else { need };
         // Per lane, the pairs whose carried clearance does not answer that.
         let mut stale = [[0u64; MAX_PAIRS / 64]; MAX_LANES];
         let mut any_stale = [false; MAX_LANES];
@@ -145,7 +160,7 @@ impl EnvKernel {
             }
         }
         if !any_stale.contains(&true) {
-            return out;
+            return (out, Proximity::far());
         }
         let (n, dof, links) = (v.n, q.len(), self.chain.links.len());
         // Link frames on all lanes at once, then one set per lane for both the test and the damper.
@@ -154,7 +169,8 @@ impl EnvKernel {
         let mut per_lane = [[MaybeUninit::uninit(); MAX_LINKS]; MAX_LANES];
         lanes_io::split_frames::<L>(&frames[..links], valid, &mut per_lane);
         let (mut joints, mut velocity) = ([[0.0; MAX_LANES]; MAX_DOF], [[0.0; MAX_LANES]; MAX_DOF]);
-        if damps {
+        let mut near = [Proximity::<Real>::far(); MAX_LANES];
+        if damps || measures {
             for k in 0..dof {
                 joints[k] = lanes_io::to_array(q[k]);
                 velocity[k] = lanes_io::to_array(qd_pinv[k]);
@@ -169,20 +185,35 @@ impl EnvKernel {
                 // √d2 − r may round an overlap to 0: the exact test decides near contact.
                 if test && clearance < CLEARANCE_MARGIN && model.pair_collides_at(p, frames) {
                     *c = true;
-                    break;
+                    // The distances read every pair.
+                    if !measures {
+                        break;
+                    }
                 }
             }
-            if damps {
-                let (mut ql, mut vl) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
-                for k in 0..dof {
-                    (ql[k], vl[k]) = (joints[k][l], velocity[k][l]);
-                }
+            let mut ql = [0.0; MAX_DOF];
+            for k in 0..dof {
+                ql[k] = joints[k][l];
+            }
+            let joint_frames = || {
                 let mut joints = JointFrames::default();
                 forward(&self.chain, &ql[..dof], &mut joints);
-                damp_at(&self.chain, model, &self.params.damper, frames, &joints, &mut vl[..dof]);
+                joints
+            };
+            if damps {
+                let mut vl = [0.0; MAX_DOF];
+                for k in 0..dof {
+                    vl[k] = velocity[k][l];
+                }
+                damp_at(&self.chain, model, &self.params.damper, frames, &joint_frames(), &mut vl[..dof]);
                 for k in 0..dof {
                     velocity[k][l] = vl[k];
                 }
+            }
+            if measures {
+                // Every clearance is now exact below the range, or a bound beyond it.
+                let clearance = |p: usize| v.clearance.get(p * n + e0 + l);
+                near[l] = Proximity::from_distances(&self.chain, model, prox, frames, joint_frames, clearance);
             }
         }
         if damps {
@@ -190,7 +221,23 @@ impl EnvKernel {
                 qd_pinv[k] = lanes_io::load(&velocity[k][..valid]);
             }
         }
-        out
+        let mut lanes = Proximity::far();
+        if measures {
+            let gather = |f: &dyn Fn(&Proximity<Real>) -> Real| {
+                let mut x = [0.0; MAX_LANES];
+                for l in 0..valid {
+                    x[l] = f(&near[l]);
+                }
+                lanes_io::load::<L>(&x[..valid])
+            };
+            for i in 0..MAX_NEAREST {
+                lanes.nearest[i] = gather(&|p| p.nearest[i]);
+            }
+            for k in 0..dof {
+                lanes.gradient[k] = gather(&|p| p.gradient[k]);
+            }
+        }
+        (out, lanes)
     }
 
     /// One control step of envs `e0..min(e0 + L::WIDTH, n)` under `actions` (`(n_envs, dof)`;
@@ -220,9 +267,9 @@ impl EnvKernel {
         for k in 0..dof {
             dq_abs[k] = (q[k] - q_before[k]).abs();
         }
-        let collided = self.sphere_pass(v, e0, valid, &q[..dof], Some(&dq_abs[..dof]), &mut m.qd_pinv[..dof]);
-        let r = reward(p, dist, speed, m.beta, L::mask_from(&collided)).total();
-        self.publish(v, e0, valid, &q, &qd, &m);
+        let (collided, near) = self.sphere_pass(v, e0, valid, &q[..dof], Some(&dq_abs[..dof]), &mut m.qd_pinv[..dof]);
+        let r = reward(p, dist, speed, m.beta, L::mask_from(&collided), &near).total();
+        self.publish(v, e0, valid, &q, &qd, &m, &near);
         let (r, dist, speed, beta) =
             (lanes_io::to_array(r), lanes_io::to_array(dist), lanes_io::to_array(speed), lanes_io::to_array(m.beta));
         let dim = self.layout.dim();
