@@ -7,6 +7,8 @@ use reachrl::eval::pinv::{evaluate_pinv, PinvSetup};
 use reachrl::robot::load_robot;
 use reachrl::workspace::WorkspaceSpec;
 
+mod common;
+
 fn setup(base: Base, damper: DamperParams, collisions: bool) -> PinvSetup {
     PinvSetup::validation(EnvParams { base, damper, ..EnvParams::new(Task::Reach, Control::Pinv) }, collisions, 300)
 }
@@ -51,26 +53,12 @@ fn agent_7_avoids_the_collisions_of_agents_5_and_6_on_the_panda() {
 /// CPU backend, and `auto` runs it on the CPU.
 #[test]
 fn the_damper_runs_on_the_cpu_backend_only() {
-    use reachrl::backend::{make_backend, BackendKind, BackendSpec};
-    use std::sync::Arc;
-    let robot = load_robot(concat!(env!("CARGO_MANIFEST_DIR"), "/robots/planar2")).unwrap();
-    let ws = Arc::new(reachrl::workspace::Workspace::sample(&robot.chain, &WorkspaceSpec::new([-1.0, 1.0]), None));
-    let model = Arc::new(reachrl::collision::SphereModel::default());
+    use reachrl::backend::BackendKind;
     let params = EnvParams { damper: DamperParams::AGENT7, ..EnvParams::new(Task::Reach, Control::Pinv) };
-    let spec = |kind, collision: Option<Arc<reachrl::collision::SphereModel>>| BackendSpec {
-        kind,
-        chain: &robot.chain,
-        params,
-        workspace: ws.clone(),
-        collision,
-        n_envs: 4,
-        seed: 0,
-        threads: 1,
-    };
-    let err = make_backend(spec(BackendKind::GpuSoftware, Some(model.clone()))).err().unwrap().to_string();
+    let err = common::planar_backend(BackendKind::GpuSoftware, params, true).unwrap_err();
     assert!(err.contains("--backend cpu") && err.contains("damper"), "{err}");
-    let (_, device) = make_backend(spec(BackendKind::Auto, Some(model.clone()))).unwrap();
+    let device = common::planar_backend(BackendKind::Auto, params, true).unwrap();
     assert!(device.starts_with("cpu"), "{device}");
-    let err = make_backend(spec(BackendKind::Cpu, None)).err().unwrap().to_string();
+    let err = common::planar_backend(BackendKind::Cpu, params, false).unwrap_err();
     assert!(err.contains("collision model"), "{err}");
 }

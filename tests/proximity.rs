@@ -3,7 +3,9 @@
 
 use std::sync::Arc;
 
-use reachrl::backend::{make_backend, BackendKind, BackendSpec, CpuBackend, EnvBackend};
+mod common;
+
+use reachrl::backend::{BackendKind, CpuBackend, EnvBackend};
 use reachrl::collision::CollisionModel;
 use reachrl::env::{Control, EnvParams, Proximity, ProximityParams, Task};
 use reachrl::eval::controller::{ControlState, Controller};
@@ -129,24 +131,12 @@ fn the_observed_gradient_matches_finite_differences() {
 #[test]
 fn distances_run_on_the_cpu_backend_and_need_a_sphere_model() {
     let robot = load_robot(concat!(env!("CARGO_MANIFEST_DIR"), "/robots/planar2")).unwrap();
-    let ws = Arc::new(Workspace::sample(&robot.chain, &WorkspaceSpec::new([-1.0, 1.0]), None));
-    let model = Arc::new(reachrl::collision::SphereModel::default());
     let params = EnvParams { proximity: NEAR, ..EnvParams::new(Task::Reach, Control::Hybrid) };
-    let spec = |kind, collision: Option<Arc<reachrl::collision::SphereModel>>| BackendSpec {
-        kind,
-        chain: &robot.chain,
-        params,
-        workspace: ws.clone(),
-        collision,
-        n_envs: 4,
-        seed: 0,
-        threads: 1,
-    };
-    let err = make_backend(spec(BackendKind::GpuSoftware, Some(model.clone()))).err().unwrap().to_string();
+    let err = common::planar_backend(BackendKind::GpuSoftware, params, true).unwrap_err();
     assert!(err.contains("--backend cpu") && err.contains("env.proximity"), "{err}");
-    let (_, device) = make_backend(spec(BackendKind::Auto, Some(model.clone()))).unwrap();
+    let device = common::planar_backend(BackendKind::Auto, params, true).unwrap();
     assert!(device.starts_with("cpu"), "{device}");
-    let err = make_backend(spec(BackendKind::Cpu, None)).err().unwrap().to_string();
+    let err = common::planar_backend(BackendKind::Cpu, params, false).unwrap_err();
     assert!(err.contains("env.proximity") && err.contains("collision model"), "{err}");
     assert!(Controller::new(robot.chain.clone(), params, None).is_err());
 }
