@@ -269,7 +269,7 @@ fn measure(tpos: vec3<f32>, tquat: vec4<f32>) -> Measure {
         v = dx * (p.gain * select(1.0, 1.0 / p.far_error_divisor, far));
     }
     dls(m, v, w);
-    if (p.base == BASE_JOINT_LIMIT) {
+    if (p.base == BASE_NULLSPACE) {
         limit_terms();
         dls_weighted(m, v, w);
         // Plain DLS within the hand-over distance.

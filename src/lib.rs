@@ -15,12 +15,14 @@
 //!   [`report`] (tables, figures), [`export`] (ONNX), [`sweep`] (48 runs and the thesis's
 //!   tables), [`thesis`] (the thesis's own figures, printed beside them), [`ik`] and [`plan`]
 //!   (inverse kinematics and Agent 8's plans).
+//! - **Across the layers:** [`agent`] (Agents 1–8: one number, name and description each).
 //! - **Around them:** [`cli`], [`io`], [`host`], [`memory`], [`rng`], [`bench`](mod@bench), [`error`].
 
 // Index loops over joints and matrix entries mirror the WGSL kernels line by line.
 #![allow(clippy::needless_range_loop)]
 #![warn(missing_docs)]
 
+pub mod agent;
 pub mod backend;
 pub mod bench;
 pub mod cli;

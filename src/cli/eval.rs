@@ -8,6 +8,7 @@ use serde::Serialize;
 use super::common::{
     check_count, check_json, check_non_negative, check_positive, maybe_json, robots_as, WorkspaceArgs,
 };
+use crate::agent::Agent;
 use crate::backend::BackendKind;
 use crate::config::profile::Profile;
 use crate::env::params::{Base, JointLimitParams, OrientationError};
@@ -21,34 +22,6 @@ use crate::report::eval_table::{eval_table, EvalRow};
 use crate::thesis::thesis_row_for;
 use crate::train::{TrainedPolicy, World};
 
-/// Agents `eval` can run without a checkpoint.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-enum Agent {
-    /// Agent 5: the raw damped-least-squares pseudo-inverse.
-    Pinv,
-    /// Agent 6: DLS with joint-limit handling (weighted least norm, a null-space pull toward
-    /// mid-range, plain DLS within the hand-over distance).
-    Nullspace,
-    /// Agent 7: Agent 6 with the self-collision velocity damper on the nearest link pairs'
-    /// sphere distances (`docs/agent7.md`).
-    Damper,
-    /// Agent 8: a collision-free joint goal from batched IK with restarts, a joint path to it
-    /// checked on the sphere model (straight, else RRT-Connect), tracked, then Agent 6's DLS
-    /// (with --collisions Agent 7's) from the goal (`docs/agent8.md`).
-    Planner,
-}
-
-impl Agent {
-    fn name(self) -> &'static str {
-        match self {
-            Agent::Pinv => "pinv",
-            Agent::Nullspace => "nullspace",
-            Agent::Damper => "damper",
-            Agent::Planner => "planner",
-        }
-    }
-}
-
 /// Arguments of `reachrl eval`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -58,7 +31,8 @@ pub struct Args {
     /// Reach (position) or pose (position + orientation) targets.
     #[arg(long, value_enum, default_value = "reach")]
     task: Task,
-    /// The agent to evaluate (without --checkpoint).
+    /// The agent to evaluate (without --checkpoint): one of Agents 5–8, which run without
+    /// learning.
     #[arg(long, value_enum, default_value = "pinv")]
     agent: Agent,
     /// Evaluate a trained run instead: its directory (`runs/<name>`); robot and task come from it.
@@ -338,23 +312,11 @@ pub fn run(a: Args) -> Result<()> {
         survey_escapes: a.failures,
         task: a.task,
         collisions: a.collisions,
-        env: EnvParams {
-            base: match a.agent {
-                Agent::Pinv => Base::Dls,
-                Agent::Nullspace | Agent::Damper | Agent::Planner => Base::Nullspace(JointLimitParams {
-                    gain: a.ns_gain,
-                    weighting: a.ns_weighting,
-                    handover: a.ns_handover,
-                }),
-            },
-            // Agent 8 falls back on Agent 7 where collisions count.
-            damper: if a.agent == Agent::Damper || (a.agent == Agent::Planner && a.collisions) {
-                a.damper()
-            } else {
-                DamperParams::OFF
-            },
-            ..EnvParams::new(a.task, crate::env::Control::Pinv)
-        },
+        env: a.agent.env(
+            EnvParams { collisions: a.collisions, ..EnvParams::new(a.task, crate::env::Control::Pinv) },
+            JointLimitParams { gain: a.ns_gain, weighting: a.ns_weighting, handover: a.ns_handover },
+            a.damper(),
+        ),
         episodes: a.episodes,
         validation: a.validation,
         backend: a.backend,
@@ -403,7 +365,7 @@ pub fn run(a: Args) -> Result<()> {
             breakdowns.push(format!("{name}, {}: {}", a.agent.name(), r.failures));
         }
         // The thesis has no Agent 6; its Pseudo row is the one to read it against.
-        let th = thesis_row_for(&name, pose, a.collisions, 5, false);
+        let th = thesis_row_for(&name, pose, a.collisions, Agent::Pinv, false);
         rows.push(EvalRow { robot: name.clone(), agent: a.agent.name().into(), metrics: m, thesis: th });
         let failures = a.failures.then_some(r.failures);
         out.push(EvalJson {
@@ -451,12 +413,12 @@ fn baseline_rows(a: &Args, t: &TrainedPolicy) -> Result<Vec<EvalRow>> {
     let cfg = &t.cfg;
     let spec = crate::workspace::WorkspaceSpec::for_robot(&t.robot.config, cfg.workspace.samples, cfg.workspace.seed);
     let mut rows = Vec::new();
-    for (label, base) in [("5", Base::Dls), ("6", Base::Nullspace(JointLimitParams::default()))] {
-        eprintln!("evaluating Agent {label} on the same {} test episodes", a.episodes);
+    for agent in [Agent::Pinv, Agent::Nullspace] {
+        eprintln!("evaluating Agent {agent} on the same {} test episodes", a.episodes);
         let setup = PinvSetup {
             task: cfg.task,
             collisions: cfg.collisions,
-            env: EnvParams { base, ..cfg.env_params() },
+            env: agent.env(cfg.env_params(), JointLimitParams::default(), DamperParams::OFF),
             episodes: a.episodes,
             validation: false,
             backend: a.backend,
@@ -469,8 +431,8 @@ fn baseline_rows(a: &Args, t: &TrainedPolicy) -> Result<Vec<EvalRow>> {
         };
         let r = evaluate_pinv(&t.robot, &spec, &a.ws.cache(), &setup)?;
         let (name, pose) = (&t.robot.chain.name, cfg.task == Task::Pose);
-        let thesis = (label == "5").then(|| thesis_row_for(name, pose, cfg.collisions, 5, false)).flatten();
-        rows.push(EvalRow { robot: name.clone(), agent: label.into(), metrics: r.metrics, thesis });
+        let thesis = thesis_row_for(name, pose, cfg.collisions, agent, false);
+        rows.push(EvalRow { robot: name.clone(), agent: agent.to_string(), metrics: r.metrics, thesis });
     }
     Ok(rows)
 }
@@ -494,7 +456,7 @@ fn run_checkpoint(a: &Args, dir: &std::path::Path) -> Result<()> {
         eprintln!("recorded {} episodes ({} steps) to {}", c.episodes, c.steps, path.display());
     }
     let pose = t.cfg.task == Task::Pose;
-    let agent = u8::from(t.cfg.agent);
+    let agent = t.cfg.agent;
     let mut rows = e.rows(pose, agent);
     if a.baseline {
         rows.extend(baseline_rows(a, &t)?);

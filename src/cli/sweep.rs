@@ -199,7 +199,7 @@ fn list(s: &Select) -> Result<()> {
             c.name.clone(),
             c.robot.clone(),
             format!("{:?}", c.task).to_lowercase(),
-            u8::from(c.agent).to_string(),
+            c.agent.to_string(),
             if c.collisions { "on" } else { "off" }.to_owned(),
             crate::figure::number::thousands(c.total_steps()),
         ]);

@@ -127,7 +127,7 @@ pub fn run(a: Args) -> Result<()> {
         cfg.name,
         robot.chain.name,
         cfg.task,
-        u8::from(cfg.agent),
+        cfg.agent,
         crate::figure::number::thousands(cfg.total_steps()),
         t.total_iterations(),
         cfg.ppo.n_envs,
@@ -159,8 +159,7 @@ pub fn run(a: Args) -> Result<()> {
     let e = finish(&t)?;
     let cfg = &t.policy.cfg;
     let pose = cfg.task == Task::Pose;
-    let agent = u8::from(cfg.agent);
-    let rows = e.rows(pose, agent);
+    let rows = e.rows(pose, cfg.agent);
     println!("final evaluation on {} test episodes:", cfg.eval.episodes);
     print!("{}", eval_table(&rows, pose));
     maybe_json(a.json.as_deref(), &e)

@@ -9,4 +9,5 @@ pub mod shipped;
 pub mod train;
 mod validate;
 
-pub use train::{Agent, TrainConfig};
+pub use crate::agent::Agent;
+pub use train::TrainConfig;

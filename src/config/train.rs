@@ -5,65 +5,12 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::agent::Agent;
 use crate::env::params::{Base, JointLimitParams};
 use crate::env::{Control, EnvParams, RewardWeights, Task};
 use crate::error::{Error, Result};
 use crate::io::did_you_mean::with_hint;
 use crate::policy::matmul::Precision;
-
-/// The four trainable agents of the thesis (thesis section 5.6).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(try_from = "u8", into = "u8")]
-pub enum Agent {
-    /// 1: pure RL.
-    PureRl,
-    /// 2: pure RL with curriculum.
-    PureRlCurriculum,
-    /// 3: hybrid (DLS + RL).
-    Hybrid,
-    /// 4: hybrid with curriculum.
-    HybridCurriculum,
-}
-
-impl TryFrom<u8> for Agent {
-    type Error = String;
-    fn try_from(v: u8) -> std::result::Result<Self, String> {
-        Ok(match v {
-            1 => Agent::PureRl,
-            2 => Agent::PureRlCurriculum,
-            3 => Agent::Hybrid,
-            4 => Agent::HybridCurriculum,
-            _ => return Err(format!("agent = {v}: valid agents are 1 (pure RL), 2 (pure RL + curriculum), 3 (hybrid), 4 (hybrid + curriculum); agent 5 (pinv) is evaluated, not trained")),
-        })
-    }
-}
-
-impl From<Agent> for u8 {
-    fn from(a: Agent) -> u8 {
-        a as u8 + 1
-    }
-}
-
-impl Agent {
-    /// Whether the DLS velocity is part of the command.
-    pub fn hybrid(self) -> bool {
-        matches!(self, Agent::Hybrid | Agent::HybridCurriculum)
-    }
-
-    /// Whether the curriculum schedule is used.
-    pub fn curriculum(self) -> bool {
-        matches!(self, Agent::PureRlCurriculum | Agent::HybridCurriculum)
-    }
-
-    /// The thesis's training length: hybrid 18 M steps, pure RL 33 M.
-    pub fn default_steps(self) -> u64 {
-        if self.hybrid() {
-            18_000_000
-        } else {
-            33_000_000
-        }
-    }
-}
 
 /// `[env]`: the task's numbers.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -79,9 +26,10 @@ pub struct EnvSection {
     pub episode_len: u32,
     /// Reward coefficients.
     pub reward: RewardWeights,
-    /// The base controller the hybrid agents (3, 4) correct and observe: `"dls"` (the thesis's
-    /// pseudo-inverse) or `"nullspace"` (Agent 6: DLS with joint-limit handling).
-    pub base: BaseKind,
+    /// The base controller the hybrid agents (3, 4) correct and observe: `"dls"` (Agent 5, the
+    /// thesis's pseudo-inverse) or `"nullspace"` (Agent 6: DLS with joint-limit handling).
+    #[serde(with = "crate::agent::base_name")]
+    pub base: Agent,
     /// Agent 6's parameters, used with `base = "nullspace"` (`docs/agent6.md`).
     pub joint_limits: JointLimitParams,
     /// Bound (rad/s) on the action and on the commanded velocity (0: the joints' limits only;
@@ -114,17 +62,6 @@ pub struct EnvSection {
     pub proximity: crate::env::ProximityParams,
 }
 
-/// Which base controller (`[env] base`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum BaseKind {
-    /// Damped least squares.
-    #[default]
-    Dls,
-    /// DLS with joint-limit handling (Agent 6).
-    Nullspace,
-}
-
 impl Default for EnvSection {
     fn default() -> Self {
         let p = EnvParams::new(Task::Reach, Control::Hybrid);
@@ -134,7 +71,7 @@ impl Default for EnvSection {
             gain: p.gain,
             episode_len: p.episode_len,
             reward: p.reward,
-            base: BaseKind::Dls,
+            base: Agent::Pinv,
             joint_limits: JointLimitParams::default(),
             action_bound: p.action_bound,
             far_error_distance: p.far_error_distance,
@@ -319,7 +256,8 @@ pub struct TrainConfig {
     pub robot: String,
     /// Reach or pose.
     pub task: Task,
-    /// Agent 1–4.
+    /// Agent 1–4 (`agent = n`).
+    #[serde(with = "crate::agent::trained_number")]
     pub agent: Agent,
     /// Self-collision penalty and termination.
     #[serde(default)]
@@ -443,8 +381,7 @@ impl TrainConfig {
 
     /// The per-environment parameters.
     pub fn env_params(&self) -> EnvParams {
-        let control = if self.agent.hybrid() { Control::Hybrid } else { Control::Pure };
-        let mut p = EnvParams::new(self.task, control);
+        let mut p = EnvParams::new(self.task, self.agent.control());
         p.dt = self.env.dt;
         p.damping = self.env.damping;
         p.gain = self.env.gain;
@@ -460,8 +397,8 @@ impl TrainConfig {
         p.damper = self.env.damper;
         p.proximity = self.env.proximity;
         p.base = match self.env.base {
-            BaseKind::Dls => Base::Dls,
-            BaseKind::Nullspace => Base::Nullspace(self.env.joint_limits),
+            Agent::Nullspace => Base::Nullspace(self.env.joint_limits),
+            _ => Base::Dls,
         };
         p
     }

@@ -9,6 +9,7 @@ use std::sync::Arc;
 use super::episodes::validation_episodes;
 use super::recording::record_episodes;
 use super::{evaluate, test_episodes, FailureBreakdown, Metrics};
+use crate::agent::Agent;
 use crate::backend::{make_backend, BackendKind, BackendSpec};
 use crate::collision::CollisionModel;
 use crate::env::{Control, EnvParams, Task};
@@ -217,13 +218,12 @@ fn evaluate_controller(
         let k = (*k).min(s.episodes);
         let (mut env, _) = make(k)?;
         let (starts, targets) = (&starts[..k], &targets[..k]);
-        let agent = match (planner.is_some(), s.env.damper.on(), s.env.base) {
-            (true, ..) => "Agent 8 (planned path, then the base controller)",
-            (_, true, _) => "Agent 7 (DLS, joint limits, self-collision damper)",
-            (_, _, crate::env::params::Base::Nullspace(_)) => "Agent 6 (DLS with joint-limit handling)",
-            _ => "Agent 5 (DLS)",
+        let agent = match (planner.is_some(), s.env.damper.on()) {
+            (true, _) => Agent::Planner,
+            (_, true) => Agent::Damper,
+            _ => Agent::of_base(&s.env.base),
         };
-        let run = [("controller".to_owned(), agent.to_owned())].into();
+        let run = [("controller".to_owned(), agent.title())].into();
         record_episodes(env.as_mut(), robot, starts, targets, &params, path, run, tracking(k))?;
     }
     let metrics = Metrics::from_finals(&f.distance, &f.speed, &f.angle, &f.collided, pose, s.collisions);

@@ -4,6 +4,7 @@
 //! `contract_json` ([`contract`]), from which a controller can be rebuilt without this program
 //! (`python/tests/test_contract.py` does).
 
+use crate::agent::Agent;
 use crate::env::params::{Base, OrientationError};
 use crate::env::{Control, EnvParams, ObsLayout, Task};
 use crate::robot::Chain;
@@ -17,7 +18,7 @@ pub struct ActorFacts<'a> {
     /// The environment the actor was trained in.
     pub params: &'a EnvParams,
     /// Agent 1–4.
-    pub agent: u8,
+    pub agent: Agent,
     /// Environment steps trained.
     pub env_steps: u64,
     /// Velocity limit of each joint (rad/s, m/s for prismatic joints): the action's bounds.

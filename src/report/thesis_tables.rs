@@ -7,6 +7,7 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use crate::agent::Agent;
 use crate::config::profile::Profile;
 use crate::eval::Metrics;
 use crate::thesis::ThesisRow;
@@ -15,15 +16,20 @@ use crate::thesis::ThesisRow;
 pub const TABLES: [(&str, bool, bool); 4] =
     [("7.1", false, false), ("7.2", true, false), ("7.3", false, true), ("7.4", true, true)];
 
-/// Agent rows of a table: label, agent number (5 = Pseudo), switching.
-pub fn agent_rows(collisions: bool) -> Vec<(&'static str, u8, bool)> {
-    let mut rows = vec![("Pseudo", 5, false)];
+/// Agent rows of a table: agent and switching.
+pub fn agent_rows(collisions: bool) -> Vec<(Agent, bool)> {
+    let mut rows = vec![(Agent::Pinv, false)];
     if !collisions {
-        rows.extend([("1", 1, false), ("2", 2, false)]);
+        rows.extend([(Agent::PureRl, false), (Agent::PureRlCurriculum, false)]);
     }
-    rows.extend([("3", 3, false), ("3/Sw", 3, true), ("4", 4, false), ("4/Sw", 4, true)]);
+    for a in [Agent::Hybrid, Agent::HybridCurriculum] {
+        rows.extend([(a, false), (a, true)]);
+    }
     rows
 }
+
+/// The agents beyond the thesis that a table may hold, each evaluated without learning.
+pub const BEYOND: [Agent; 3] = [Agent::Nullspace, Agent::Damper, Agent::Planner];
 
 /// A table's metric columns.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -170,15 +176,6 @@ impl Row {
     }
 }
 
-/// The agent label of Agent 6's rows (beyond the thesis's agents 1–5).
-pub const AGENT_6: &str = "6";
-
-/// The agent label of Agent 7's rows (Agent 6 with the self-collision damper).
-pub const AGENT_7: &str = "7";
-
-/// The agent label of Agent 8's rows (planned joint paths, then DLS).
-pub const AGENT_8: &str = "8";
-
 /// The agent label of the best learned agent's rows (`report --best-dir`).
 pub const BEST: &str = "best";
 
@@ -259,23 +256,11 @@ impl ResultTable {
             t.row([robot, r.agent_label()].into_iter().chain(cells));
         }
         let mut s = format!("{}\n\n{}", self.caption(), t.markdown());
-        if self.rows.iter().any(|r| r.agent == AGENT_6) {
-            let _ = writeln!(
-                s,
-                "\n{AGENT_6}: Agent 6, DLS with joint-limit handling (docs/agent6.md), beyond the thesis (no thesis value)"
-            );
-        }
-        if self.rows.iter().any(|r| r.agent == AGENT_7) {
-            let _ = writeln!(
-                s,
-                "{AGENT_7}: Agent 7, Agent 6 with a self-collision velocity damper on the sphere distances (docs/agent7.md)"
-            );
-        }
-        if self.rows.iter().any(|r| r.agent == AGENT_8) {
-            let _ = writeln!(
-                s,
-                "{AGENT_8}: Agent 8, a planned joint path to a collision-free IK goal, then DLS (docs/agent8.md)"
-            );
+        // A legend line for each agent beyond the thesis, the first after a blank line.
+        let beyond = BEYOND.into_iter().filter(|a| self.rows.iter().any(|r| r.agent == a.label()));
+        for (i, a) in beyond.enumerate() {
+            let (gap, note) = if i == 0 { ("\n", ", beyond the thesis (no thesis value)") } else { ("", "") };
+            let _ = writeln!(s, "{gap}{}: Agent {}, {}{note}", a.label(), a.number(), a.description());
         }
         if self.compared() && self.collisions {
             let _ = writeln!(
@@ -393,7 +378,7 @@ mod tests {
             agent: agent.into(),
             metrics: Some(m),
             source: "test".into(),
-            thesis: thesis_row("panda", false, 5, false),
+            thesis: thesis_row("panda", false, Agent::Pinv, false),
             steps,
             default: None,
             seeds: Vec::new(),

@@ -5,19 +5,18 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use super::spec::{robot_label, Sweep};
+use crate::agent::Agent;
 use crate::backend::BackendKind;
 use crate::config::profile::Profile;
 use crate::config::TrainConfig;
-use crate::env::params::{Base, JointLimitParams};
+use crate::env::params::JointLimitParams;
 use crate::env::{DamperParams, EnvParams, Task};
 use crate::error::{Error, Result};
 use crate::eval::pinv::{evaluate_pinv, evaluate_planner, PinvSetup};
 use crate::eval::Metrics;
 use crate::figure::curve::{plot_panels, Panel};
 use crate::plan::agent8::PlannerParams;
-use crate::report::thesis_tables::{
-    agent_rows, ResultTable, Row, TrainedSteps, AGENT_6, AGENT_7, AGENT_8, BEST, TABLES,
-};
+use crate::report::thesis_tables::{agent_rows, ResultTable, Row, TrainedSteps, BEST, TABLES};
 use crate::robot::load_robot;
 use crate::thesis::thesis_row_for;
 use crate::train::finish::{curve_points, EVAL_FILE};
@@ -61,13 +60,13 @@ pub struct ReportFiles {
 }
 
 /// (robot label, pose, agent, collisions) → the run's config.
-fn run_configs(sweep: &Sweep) -> BTreeMap<(String, bool, u8, bool), &TrainConfig> {
+fn run_configs(sweep: &Sweep) -> BTreeMap<(String, bool, Agent, bool), &TrainConfig> {
     sweep
         .runs
         .iter()
         .map(|r| {
             let c = &r.config;
-            ((robot_label(&c.robot), c.task == Task::Pose, u8::from(c.agent), c.collisions), c)
+            ((robot_label(&c.robot), c.task == Task::Pose, c.agent, c.collisions), c)
         })
         .collect()
 }
@@ -162,16 +161,20 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
             // The settings of the robot's runs of this task where it has some (a profile's
             // task-specific settings), else of its first run.
             let cfg = names.iter().find(|(k, _)| k.0 == *label && k.1 == pose).map_or(*first, |(_, c)| *c);
-            let thesis = |agent: u8, sw: bool| thesis_row_for(label, pose, collisions, agent, sw);
+            let thesis = |agent: Agent, sw: bool| thesis_row_for(label, pose, collisions, agent, sw);
             // Agent 5, evaluated now on the same test episodes.
             let robot = load_robot(&cfg.robot)?;
             let spec = WorkspaceSpec::for_robot(&robot.config, cfg.workspace.samples, cfg.workspace.seed);
             let task = if pose { Task::Pose } else { Task::Reach };
+            // Agents 5–8 run on the run's environment numbers, each with its own controller.
+            let limits = JointLimitParams::default();
+            let env_of =
+                |a: Agent, env: EnvParams| a.env(EnvParams { collisions, ..env }, limits, DamperParams::AGENT7);
             let setup = PinvSetup {
                 task,
                 collisions,
                 episodes: cfg.eval.episodes,
-                env: cfg.env_params(),
+                env: env_of(Agent::Pinv, cfg.env_params()),
                 record: None,
                 point_set: cfg.workspace.point_set().map(PathBuf::from),
                 stopped_at_contact: cfg.eval.stopped_at_contact,
@@ -183,19 +186,19 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
             let beyond = PinvSetup { backend: BackendKind::Cpu, ..setup.clone() };
             rows.push(Row {
                 robot: label.clone(),
-                agent: "Pseudo".into(),
+                agent: Agent::Pinv.label(),
                 metrics: Some(pinv.metrics),
                 source: format!("evaluated now ({})", pinv.device),
-                thesis: thesis(5, false),
+                thesis: thesis(Agent::Pinv, false),
                 steps: None,
                 default: None,
                 seeds: Vec::new(),
             });
-            for (agent_label, agent, sw) in agent_rows(collisions).into_iter().skip(1) {
+            for (agent, sw) in agent_rows(collisions).into_iter().skip(1) {
                 let Some(run) = names.get(&(label.clone(), pose, agent, collisions)) else {
                     rows.push(Row {
                         robot: label.clone(),
-                        agent: agent_label.into(),
+                        agent: agent.row_label(sw),
                         metrics: None,
                         source: "not in the sweep".into(),
                         thesis: thesis(agent, sw),
@@ -219,7 +222,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                     .collect();
                 rows.push(Row {
                     robot: label.clone(),
-                    agent: agent_label.into(),
+                    agent: agent.row_label(sw),
                     metrics,
                     source,
                     thesis: thesis(agent, sw),
@@ -230,16 +233,11 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
             }
             // Beyond the thesis: Agent 6 on the same test episodes.
             eprintln!("table {id}, {label}: Agent 6 on {} test episodes", setup.episodes);
-            let limits = Base::Nullspace(JointLimitParams::default());
-            let a6 = evaluate_pinv(
-                &robot,
-                &spec,
-                &o.cache,
-                &PinvSetup { env: EnvParams { base: limits, ..setup.env }, ..setup },
-            )?;
-            let evaluated = |agent: &str, m: Metrics, source: String| Row {
+            let a6_env = env_of(Agent::Nullspace, setup.env);
+            let a6 = evaluate_pinv(&robot, &spec, &o.cache, &PinvSetup { env: a6_env, ..setup })?;
+            let evaluated = |agent: Agent, m: Metrics, source: String| Row {
                 robot: label.clone(),
-                agent: agent.into(),
+                agent: agent.label(),
                 metrics: Some(m),
                 source,
                 thesis: None,
@@ -247,18 +245,18 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                 default: None,
                 seeds: Vec::new(),
             };
-            rows.push(evaluated(AGENT_6, a6.metrics, format!("evaluated now ({})", a6.device)));
+            rows.push(evaluated(Agent::Nullspace, a6.metrics, format!("evaluated now ({})", a6.device)));
             // Agent 7 where collisions count (it serves nowhere else), Agent 8 in every table;
             // their controllers run on the CPU backend.
-            let damper = if collisions { DamperParams::AGENT7 } else { DamperParams::OFF };
-            let env = EnvParams { base: limits, damper, ..beyond.env };
             if collisions {
                 eprintln!("table {id}, {label}: Agent 7 on {} test episodes", beyond.episodes);
+                let env = env_of(Agent::Damper, beyond.env);
                 let a7 = evaluate_pinv(&robot, &spec, &o.cache, &PinvSetup { env, ..beyond.clone() })?;
-                rows.push(evaluated(AGENT_7, a7.metrics, format!("evaluated now ({})", a7.device)));
+                rows.push(evaluated(Agent::Damper, a7.metrics, format!("evaluated now ({})", a7.device)));
             }
             eprintln!("table {id}, {label}: Agent 8 on {} test episodes", beyond.episodes);
             let planner = PlannerParams::default();
+            let env = env_of(Agent::Planner, beyond.env);
             let (a8, plans) = evaluate_planner(&robot, &spec, &o.cache, &PinvSetup { env, ..beyond }, &planner)?;
             let source = format!(
                 "evaluated now ({}; {:.2} ms planning per episode, {} of {} without a plan)",
@@ -267,7 +265,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                 plans.failures.iter().sum::<usize>(),
                 plans.episodes
             );
-            rows.push(evaluated(AGENT_8, a8.metrics, source));
+            rows.push(evaluated(Agent::Planner, a8.metrics, source));
             if let Some(best) = &o.best_dir {
                 let dir = best.join(best_name(label, pose, collisions));
                 if let Ok(e) = read_eval(&dir) {
@@ -332,7 +330,7 @@ fn draw_curves(sweep: &Sweep, o: &ReportOptions, files: &mut ReportFiles) -> Res
         for robot in &robots {
             let mut series = Vec::new();
             let mut missing = Vec::new();
-            for agent in 1..=4u8 {
+            for agent in Agent::TRAINED {
                 let Some(run) = names.get(&(robot.clone(), pose, agent, collisions)) else { continue };
                 match curve_points(&o.runs_dir.join(&run.name).join("metrics.csv")) {
                     Ok(p) if !p.is_empty() => series.push((

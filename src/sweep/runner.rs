@@ -131,7 +131,7 @@ fn run_one(run: &SweepRun, o: &RunOptions, bar: &ProgressBar) -> Result<RunStatu
     draw_learning_curve(&t)?;
     bar.set_message(format!("{}: final evaluation", run.config.name));
     let e = finish(&t)?;
-    for row in e.rows(t.policy.cfg.task == crate::env::Task::Pose, u8::from(t.policy.cfg.agent)) {
+    for row in e.rows(t.policy.cfg.task == crate::env::Task::Pose, t.policy.cfg.agent) {
         multi_line(bar, &format!("{}: result {}", run.config.name, row.summary()));
     }
     Ok(RunStatus::Finished {

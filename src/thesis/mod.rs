@@ -6,6 +6,8 @@ use std::sync::OnceLock;
 
 use serde::{Deserialize, Deserializer};
 
+use crate::agent::Agent;
+
 /// Tables 7.1–7.4, one row per table, robot, agent and switching.
 const RESULTS_CSV: &str = include_str!("results.csv");
 
@@ -50,7 +52,7 @@ pub struct ThesisRow {
 struct ResultLine {
     table: String,
     robot: String,
-    agent: u8,
+    agent: Agent,
     #[serde(deserialize_with = "yes_no")]
     switching: bool,
     mae_cm: Option<f32>,
@@ -135,26 +137,26 @@ fn table_id(pose: bool, collisions: bool) -> &'static str {
     }
 }
 
-/// The thesis's row for `robot`, task and agent (1–4, or 5 for Pseudo, whose row has no
-/// switching variant) from Tables 7.3/7.4 when `collisions`, else from Tables 7.1/7.2. `None`
-/// where the thesis has no such row (agents 1 and 2 with collisions, any other agent).
-pub fn thesis_row_for(robot: &str, pose: bool, collisions: bool, agent: u8, switching: bool) -> Option<ThesisRow> {
+/// The thesis's row for `robot`, task and agent (1–5; Agent 5, Pseudo, has no switching
+/// variant) from Tables 7.3/7.4 when `collisions`, else from Tables 7.1/7.2. `None` where the
+/// thesis has no such row (agents 1 and 2 with collisions, agents 6–8).
+pub fn thesis_row_for(robot: &str, pose: bool, collisions: bool, agent: Agent, switching: bool) -> Option<ThesisRow> {
     let table = table_id(pose, collisions);
-    let switching = switching && agent != 5;
+    let switching = switching && agent != Agent::Pinv;
     results()
         .iter()
         .find(|l| l.table == table && l.robot == robot && l.agent == agent && l.switching == switching)
         .map(ResultLine::row)
 }
 
-/// The thesis's collisions-on row (Tables 7.3, 7.4) for `robot`, task, agent (3, 4, or 5 for
-/// Pseudo) and switching.
-pub fn thesis_row_collisions(robot: &str, pose: bool, agent: u8, switching: bool) -> Option<ThesisRow> {
+/// The thesis's collisions-on row (Tables 7.3, 7.4) for `robot`, task, agent (3, 4 or 5) and
+/// switching.
+pub fn thesis_row_collisions(robot: &str, pose: bool, agent: Agent, switching: bool) -> Option<ThesisRow> {
     thesis_row_for(robot, pose, true, agent, switching)
 }
 
-/// The thesis's row for `robot`, `pose` task, `agent` (1–4, or 5 for Pseudo) and switching.
-pub fn thesis_row(robot: &str, pose: bool, agent: u8, switching: bool) -> Option<ThesisRow> {
+/// The thesis's row for `robot`, `pose` task, `agent` (1–5) and switching.
+pub fn thesis_row(robot: &str, pose: bool, agent: Agent, switching: bool) -> Option<ThesisRow> {
     thesis_row_for(robot, pose, false, agent, switching)
 }
 
@@ -175,7 +177,7 @@ mod tests {
                 };
                 for robot in ROBOTS {
                     for &(agent, sw) in agents {
-                        let r = thesis_row_for(robot, pose, collisions, agent, sw)
+                        let r = thesis_row_for(robot, pose, collisions, Agent::try_from(agent).unwrap(), sw)
                             .unwrap_or_else(|| panic!("{robot} pose={pose} coll={collisions} agent {agent} sw={sw}"));
                         assert_eq!(r.sr1.is_some(), !pose);
                         assert_eq!(r.sr5.is_some(), !pose);
@@ -192,18 +194,18 @@ mod tests {
 
     #[test]
     fn rows_read_as_the_thesis_prints_them() {
-        let pseudo = thesis_row("panda", false, 5, false).unwrap();
+        let pseudo = thesis_row("panda", false, Agent::Pinv, false).unwrap();
         assert_eq!((pseudo.mae_cm, pseudo.sr1, pseudo.sr5, pseudo.mjv), (Some(3.2), Some(0.845), Some(0.906), 0.006));
         // The Pseudo row reads the same with switching asked for.
-        assert_eq!(thesis_row("panda", false, 5, true).unwrap().sr1, Some(0.845));
-        let ur5_pose = thesis_row("ur5", true, 4, true).unwrap();
+        assert_eq!(thesis_row("panda", false, Agent::Pinv, true).unwrap().sr1, Some(0.845));
+        let ur5_pose = thesis_row("ur5", true, Agent::HybridCurriculum, true).unwrap();
         assert_eq!((ur5_pose.sr_10cm30, ur5_pose.sr_5cm10, ur5_pose.mjv), (Some(0.544), Some(0.46), 0.187));
-        let jaco7_coll = thesis_row_collisions("jaco7", false, 3, true).unwrap();
+        let jaco7_coll = thesis_row_collisions("jaco7", false, Agent::Hybrid, true).unwrap();
         assert_eq!((jaco7_coll.sr1, jaco7_coll.collision_rate), (Some(0.74), Some(0.25)));
-        let jaco6_pose_coll = thesis_row_collisions("jaco6", true, 5, false).unwrap();
+        let jaco6_pose_coll = thesis_row_collisions("jaco6", true, Agent::Pinv, false).unwrap();
         assert_eq!((jaco6_pose_coll.sr_5cm10, jaco6_pose_coll.mjv), (Some(0.369), 0.61));
-        assert!(thesis_row_collisions("panda", false, 1, false).is_none(), "no agent 1 with collisions");
-        assert!(thesis_row("planar2", false, 5, false).is_none());
+        assert!(thesis_row_collisions("panda", false, Agent::PureRl, false).is_none(), "no agent 1 with collisions");
+        assert!(thesis_row("planar2", false, Agent::Pinv, false).is_none());
     }
 
     #[test]

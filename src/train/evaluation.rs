@@ -8,6 +8,7 @@ use serde::Serialize;
 
 use super::trained::TrainedPolicy;
 use super::world::World;
+use crate::agent::Agent;
 use crate::env::Task;
 use crate::error::Result;
 use crate::eval::recording::RecordCounts;
@@ -32,16 +33,16 @@ pub struct FinalEval {
 
 impl FinalEval {
     /// The table rows: the policy, and with switching, each beside the thesis's row.
-    pub fn rows(&self, pose: bool, agent: u8) -> Vec<EvalRow> {
-        let row = |label: String, metrics: Metrics, sw: bool| EvalRow {
+    pub fn rows(&self, pose: bool, agent: Agent) -> Vec<EvalRow> {
+        let row = |metrics: Metrics, sw: bool| EvalRow {
             robot: self.robot.clone(),
-            agent: label,
+            agent: agent.row_label(sw),
             metrics,
             thesis: thesis_row_for(&self.robot, pose, metrics.collision_rate.is_some(), agent, sw),
         };
-        let mut rows = vec![row(agent.to_string(), self.policy, false)];
+        let mut rows = vec![row(self.policy, false)];
         if let Some(m) = self.switching {
-            rows.push(row(format!("{agent}/Sw"), m, true));
+            rows.push(row(m, true));
         }
         rows
     }
@@ -100,16 +101,16 @@ impl TrainedPolicy {
     ) -> Result<(FinalEval, Vec<(String, FailureBreakdown)>)> {
         let ws = &*world.workspace;
         let (starts, targets) = world.test_episodes(episodes);
-        let agent = u8::from(self.cfg.agent);
+        let agent = self.cfg.agent;
         let chain = &self.robot.chain;
         let survey = escapes.then_some((&self.params, ws, &targets[..]));
         let explain = |label: String, f: &EpisodeFinals| (label, FailureBreakdown::explain(chain, f, survey));
         let plain = self.finals_on(world, &starts, &targets, None)?;
-        let mut failures = vec![explain(agent.to_string(), &plain)];
+        let mut failures = vec![explain(agent.row_label(false), &plain)];
         let switching = match switching {
             true => {
                 let f = self.finals_on(world, &starts, &targets, Some(self.cfg.eval.switching_radius))?;
-                failures.push(explain(format!("{agent}/Sw"), &f));
+                failures.push(explain(agent.row_label(true), &f));
                 Some(self.metrics_of(&f))
             }
             false => None,
@@ -138,7 +139,7 @@ impl TrainedPolicy {
         let radius = switching.then_some(self.cfg.eval.switching_radius);
         let run = [
             ("run", self.cfg.name.clone()),
-            ("controller", format!("agent {}{}", u8::from(self.cfg.agent), if switching { "/Sw" } else { "" })),
+            ("controller", format!("agent {}", self.cfg.agent.row_label(switching))),
             ("env_steps", self.state.env_steps.to_string()),
         ]
         .map(|(k, v)| (k.to_owned(), v))

@@ -7,6 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::trained::TrainedPolicy;
+use crate::agent::Agent;
 use crate::env::{Control, EnvParams, Task};
 use crate::robot::Chain;
 
@@ -18,7 +19,7 @@ pub struct TrainedWith {
     /// FNV-1a hash (hex) of the chain: joints with kinds and limits, origins, end effector.
     pub chain: String,
     /// The agent (1–4).
-    pub agent: u8,
+    pub agent: Agent,
     /// The environment settings (task, control, period, damping, gain, episode length,
     /// reward weights, collisions, base controller …) as the run resolved them.
     pub env: serde_json::Value,
@@ -30,7 +31,7 @@ impl TrainedWith {
         TrainedWith {
             robot: p.robot.chain.name.clone(),
             chain: chain_hash(&p.robot.chain),
-            agent: u8::from(p.cfg.agent),
+            agent: p.cfg.agent,
             env: serde_json::to_value(p.params).unwrap_or_default(),
         }
     }
@@ -84,7 +85,7 @@ mod tests {
         for k in drop {
             env.as_object_mut().unwrap().remove(*k);
         }
-        TrainedWith { robot: "arm".into(), chain: "0".into(), agent: 3, env }
+        TrainedWith { robot: "arm".into(), chain: "0".into(), agent: Agent::Hybrid, env }
     }
 
     /// A record written before a setting existed matches a run that leaves it at its default,

@@ -66,7 +66,7 @@ pub fn draw_learning_curve(t: &Trainer) -> Result<PathBuf> {
     let pts = curve_points(t.metrics_path())?;
     let curve = |f: fn(&CurvePoint) -> f64| pts.iter().map(|p| (p.env_steps / 1e6, f(p))).collect::<Vec<_>>();
     let (cfg, robot) = (&t.policy.cfg, &t.policy.robot);
-    let agent = u8::from(cfg.agent);
+    let agent = cfg.agent;
     let pose = cfg.task == Task::Pose;
     let thesis = thesis_row_for(&robot.chain.name, pose, cfg.collisions, agent, false);
     let reference = |label: &str, v: Option<f32>, series: usize| {

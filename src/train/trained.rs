@@ -112,7 +112,7 @@ impl TrainedPolicy {
         let fixed = [
             ("robot", self.cfg.robot != cfg.robot),
             ("task", self.cfg.task != cfg.task),
-            ("agent", u8::from(self.cfg.agent) != u8::from(cfg.agent)),
+            ("agent", self.cfg.agent != cfg.agent),
             ("the observation layout", self.layout != layout),
             ("ppo.hidden", self.cfg.ppo.hidden != cfg.ppo.hidden),
             ("ppo.normalize_observations", self.cfg.ppo.normalize_observations != cfg.ppo.normalize_observations),
@@ -170,7 +170,7 @@ impl TrainedPolicy {
             run: &self.cfg.name,
             chain: &self.robot.chain,
             params: &self.params,
-            agent: u8::from(self.cfg.agent),
+            agent: self.cfg.agent,
             env_steps: self.state.env_steps,
             limits: &self.limits,
             normalised: self.obs_norm.is_some(),
@@ -187,7 +187,7 @@ impl TrainedPolicy {
             self.cfg.name,
             self.robot.chain.name,
             self.cfg.task,
-            u8::from(self.cfg.agent),
+            self.cfg.agent,
             self.state.env_steps,
             self.ac.obs_dim
         );

@@ -39,7 +39,7 @@ pub const CONTROL_PINV: u32 = 2;
 /// `Params::base` of plain DLS.
 pub const BASE_DLS: u32 = 0;
 /// `Params::base` of DLS with joint-limit handling (Agent 6).
-pub const BASE_JOINT_LIMIT: u32 = 1;
+pub const BASE_NULLSPACE: u32 = 1;
 /// `Params::orientation_error` of the rotation vector.
 pub const ORIENTATION_ROTATION_VECTOR: u32 = 0;
 /// `Params::orientation_error` of roll, pitch and yaw.

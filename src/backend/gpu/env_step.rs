@@ -5,7 +5,7 @@
 use bytemuck::{Pod, Zeroable};
 
 use super::constants::{
-    ACTUATOR_KINEMATIC, ACTUATOR_SERVO, BASE_DLS, BASE_JOINT_LIMIT, CONTROL_HYBRID, CONTROL_PINV, CONTROL_PURE,
+    ACTUATOR_KINEMATIC, ACTUATOR_SERVO, BASE_DLS, BASE_NULLSPACE, CONTROL_HYBRID, CONTROL_PINV, CONTROL_PURE,
     JOINT_CONTINUOUS, JOINT_FLOATS, JOINT_KIND, JOINT_LOWER, JOINT_PRISMATIC, JOINT_REVOLUTE, JOINT_UPPER,
     JOINT_VELOCITY, ORIENTATION_ROTATION_VECTOR, ORIENTATION_RPY, TASK_POSE, TASK_REACH,
 };
@@ -158,7 +158,7 @@ impl Params {
             w_coll: w.collision,
             base: match env.base {
                 Base::Dls => BASE_DLS,
-                Base::Nullspace(_) => BASE_JOINT_LIMIT,
+                Base::Nullspace(_) => BASE_NULLSPACE,
             },
             ns_gain: limits.gain,
             ns_weighting: limits.weighting,
