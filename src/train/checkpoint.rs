@@ -17,6 +17,7 @@ use serde::{Deserialize, Serialize};
 
 use super::curriculum::Curriculum;
 use super::fingerprint::TrainedWith;
+use crate::backend::layout::{Column, ColumnMut};
 use crate::backend::EnvState;
 use crate::error::{Error, Result};
 use crate::io::tensors::{write_tensors, OwnedTensor, TensorFile};
@@ -155,21 +156,17 @@ pub fn save(
             ("layout".to_owned(), "actor (W,b per layer, W row-major out×in) | log_std | critic".to_owned()),
         ]),
     )?;
-    write_tensors(
-        &tmp.join("env.safetensors"),
-        &[
-            OwnedTensor::f32("q", vec![dof, n], &env.q),
-            OwnedTensor::f32("qd", vec![dof, n], &env.qd),
-            OwnedTensor::f32("qd_pinv", vec![dof, n], &env.qd_pinv),
-            OwnedTensor::f32("target_pos", vec![3, n], &env.target_pos),
-            OwnedTensor::f32("target_quat", vec![4, n], &env.target_quat),
-            OwnedTensor::u32("t", vec![n], &env.t),
-            OwnedTensor::u32("clock", vec![n], &env.clock),
-            OwnedTensor::f32("ep_return", vec![n], &env.ep_return),
-            OwnedTensor::f32("obs", vec![n, obs.len() / n.max(1)], obs),
-        ],
-        HashMap::from([("format".to_owned(), FORMAT.to_owned())]),
-    )?;
+    // Each state field under its own name, then the observation.
+    let mut tensors: Vec<OwnedTensor> = EnvState::FIELDS
+        .iter()
+        .zip(env.columns())
+        .map(|(f, column)| match column {
+            Column::F32(v) => OwnedTensor::f32(f.name, f.shape(dof, n), v),
+            Column::U32(v) => OwnedTensor::u32(f.name, f.shape(dof, n), v),
+        })
+        .collect();
+    tensors.push(OwnedTensor::f32("obs", vec![n, obs.len() / n.max(1)], obs));
+    write_tensors(&tmp.join("env.safetensors"), &tensors, HashMap::from([("format".to_owned(), FORMAT.to_owned())]))?;
     let json = TrainerJson {
         format: FORMAT.to_owned(),
         state: state.clone(),
@@ -353,20 +350,19 @@ fn read_checkpoint(dir: &Path, j: TrainerJson, expected: &Expected) -> Result<Ch
         v: finite(&model_path, "adam.v", model.f32("adam.v", &[n_params])?)?,
     };
     let f = |name: &str, shape: &[usize]| finite(&env_path, name, env.f32(name, shape)?);
+    let mut state = EnvState::default();
+    for (field, column) in EnvState::FIELDS.iter().zip(state.columns_mut()) {
+        let shape = field.shape(dof, n);
+        match column {
+            ColumnMut::F32(v) => *v = f(field.name, &shape)?,
+            ColumnMut::U32(v) => *v = env.u32(field.name, &shape)?,
+        }
+    }
     Ok(Checkpoint {
         params: finite(&model_path, "params", model.f32("params", &[n_params])?)?,
         obs_norm: if normalized { Some(read_norm(&model, &model_path, obs_dim)?) } else { None },
         adam,
-        env: EnvState {
-            q: f("q", &[dof, n])?,
-            qd: f("qd", &[dof, n])?,
-            qd_pinv: f("qd_pinv", &[dof, n])?,
-            target_pos: f("target_pos", &[3, n])?,
-            target_quat: f("target_quat", &[4, n])?,
-            t: env.u32("t", &[n])?,
-            clock: env.u32("clock", &[n])?,
-            ep_return: f("ep_return", &[n])?,
-        },
+        env: state,
         obs: f("obs", &[n, obs_dim])?,
         state: j.state,
         precision: j.precision,

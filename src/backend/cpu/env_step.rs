@@ -74,9 +74,9 @@ impl EnvKernel {
         near: &Proximity<L>,
     ) {
         for k in 0..self.chain.dof() {
-            v.set_lanes(&v.q, k, e0, valid, q[k]);
-            v.set_lanes(&v.qd, k, e0, valid, qd[k]);
-            v.set_lanes(&v.qd_pinv, k, e0, valid, m.qd_pinv[k]);
+            v.set_lanes(&v.state.q, k, e0, valid, q[k]);
+            v.set_lanes(&v.state.qd, k, e0, valid, qd[k]);
+            v.set_lanes(&v.state.qd_pinv, k, e0, valid, m.qd_pinv[k]);
         }
         let dim = self.layout.dim();
         let mut obs = [L::splat(0.0); MAX_OBS_DIM];
@@ -92,13 +92,13 @@ impl EnvKernel {
         let tp = self.ws.pos[target];
         let tq = self.ws.quat[target];
         for k in 0..3 {
-            v.target_pos.set(k * n + e, tp[k]);
+            v.state.target_pos.set(k * n + e, tp[k]);
         }
         for k in 0..4 {
-            v.target_quat.set(k * n + e, tq[k]);
+            v.state.target_quat.set(k * n + e, tq[k]);
         }
-        v.t.set(e, 0);
-        v.ep_return.set(e, 0.0);
+        v.state.t.set(e, 0);
+        v.state.ep_return.set(e, 0.0);
         let dof = self.chain.dof();
         let mut m = measure(&self.chain, &self.params, &q[..dof], Vec3::from_array(tp), Quat::from_array(tq));
         // A new configuration: no clearance carries over.
@@ -108,12 +108,12 @@ impl EnvKernel {
 
     /// Starts env `e` at a random start and target from the reset points, keyed on its clock.
     pub unsafe fn reset_env(&self, v: &Views, e: usize) {
-        let clock = v.clock.get(e);
+        let clock = v.state.clock.get(e);
         let w = self.rng.words(e as u32, clock, Stream::Reset as u32);
         let len = v.reset_points.len() as u32;
         let start = v.reset_points[index(w[0], len) as usize] as usize;
         let target = v.reset_points[index(w[1], len) as usize] as usize;
-        v.clock.set(e, clock.wrapping_add(1));
+        v.state.clock.set(e, clock.wrapping_add(1));
         self.start_episode(v, e, start, target);
     }
 
@@ -246,8 +246,8 @@ impl EnvKernel {
     pub unsafe fn step_block<L: Lane>(&self, v: &Views, e0: usize, actions: &[Real]) {
         let (n, dof, p) = (v.n, self.chain.dof(), &self.params);
         let valid = L::WIDTH.min(n - e0);
-        let mut q: [L; MAX_DOF] = self.load_joints(v, &v.q, e0, valid);
-        let qd_pinv: [L; MAX_DOF] = self.load_joints(v, &v.qd_pinv, e0, valid);
+        let mut q: [L; MAX_DOF] = self.load_joints(v, &v.state.q, e0, valid);
+        let qd_pinv: [L; MAX_DOF] = self.load_joints(v, &v.state.qd_pinv, e0, valid);
         let q_before = q;
         let mut action = [L::splat(0.0); MAX_DOF];
         if p.control != Control::Pinv {
@@ -255,11 +255,14 @@ impl EnvKernel {
         }
         let cmd = command(p, &qd_pinv, &action, dof);
         // The servo model reads the previous step's velocity; the kinematic arm does not.
-        let mut qd: [L; MAX_DOF] =
-            if p.actuator.servo().is_some() { self.load_joints(v, &v.qd, e0, valid) } else { [L::splat(0.0); MAX_DOF] };
+        let mut qd: [L; MAX_DOF] = if p.actuator.servo().is_some() {
+            self.load_joints(v, &v.state.qd, e0, valid)
+        } else {
+            [L::splat(0.0); MAX_DOF]
+        };
         integrate(&self.chain, p.dt, &p.actuator, &mut q[..dof], &cmd[..dof], &mut qd[..dof]);
-        let [px, py, pz] = v.rows(&v.target_pos, e0, valid);
-        let [qx, qy, qz, qw] = v.rows(&v.target_quat, e0, valid);
+        let [px, py, pz] = v.rows(&v.state.target_pos, e0, valid);
+        let [qx, qy, qz, qw] = v.rows(&v.state.target_quat, e0, valid);
         let mut m = measure(&self.chain, p, &q[..dof], L::Vec3::new(px, py, pz), L::Quat::from_xyzw(qx, qy, qz, qw));
         let dist = m.dx.length();
         let speed = norm(&qd[..dof]);
@@ -275,14 +278,14 @@ impl EnvKernel {
         let dim = self.layout.dim();
         for l in 0..valid {
             let e = e0 + l;
-            let t = v.t.get(e) + 1;
-            let ret = v.ep_return.get(e) + r[l];
+            let t = v.state.t.get(e) + 1;
+            let ret = v.state.ep_return.get(e) + r[l];
             let terminated = p.collisions && collided[l];
             let truncated = !terminated && t >= p.episode_len;
             v.reward.set(e, r[l]);
             v.terminated.set(e, terminated as u8);
             v.truncated.set(e, truncated as u8);
-            v.clock.set(e, v.clock.get(e).wrapping_add(1));
+            v.state.clock.set(e, v.state.clock.get(e).wrapping_add(1));
             if terminated || truncated {
                 v.end_distance.set(e, dist[l]);
                 v.end_speed.set(e, speed[l]);
@@ -292,8 +295,8 @@ impl EnvKernel {
                 v.end_obs.chunk(e * dim, dim).copy_from_slice(v.obs.chunk(e * dim, dim));
                 self.reset_env(v, e);
             } else {
-                v.t.set(e, t);
-                v.ep_return.set(e, ret);
+                v.state.t.set(e, t);
+                v.state.ep_return.set(e, ret);
             }
         }
     }

@@ -3,21 +3,33 @@
 
 use super::lanes_io;
 use super::par_slice::ParSlice;
-use crate::backend::layout::{EnvState, StepOutputs};
+use crate::backend::layout::{state_word, with_state_fields, EnvState, StepOutputs};
 use crate::math::{Lane, Real};
+
+/// Declares [`StateViews`] from the state's table (`backend::layout`).
+macro_rules! declare_state_views {
+    ($($(#[$doc:meta])* $name:ident: $word:ident [$rows:expr] $gpu:ident),* $(,)?) => {
+        /// Parallel views of the per-environment state, a field each.
+        pub struct StateViews<'a> {
+            $($(#[$doc])* pub $name: ParSlice<'a, state_word!($word)>,)*
+        }
+
+        impl<'a> StateViews<'a> {
+            fn new(s: &'a mut EnvState) -> Self {
+                StateViews { $($name: ParSlice::new(&mut s.$name),)* }
+            }
+        }
+    };
+}
+
+with_state_fields!(declare_state_views);
 
 /// Parallel views of the state and output buffers.
 pub struct Views<'a> {
     pub n: usize,
     pub reset_points: &'a [u32],
-    pub q: ParSlice<'a, Real>,
-    pub qd: ParSlice<'a, Real>,
-    pub qd_pinv: ParSlice<'a, Real>,
-    pub target_pos: ParSlice<'a, Real>,
-    pub target_quat: ParSlice<'a, Real>,
-    pub t: ParSlice<'a, u32>,
-    pub clock: ParSlice<'a, u32>,
-    pub ep_return: ParSlice<'a, Real>,
+    /// The per-environment state.
+    pub state: StateViews<'a>,
     /// Each environment's clearance per tested pair (m, `(pairs, n_envs)`), a lower bound carried
     /// from step to step ([`crate::collision::clearance`]).
     pub clearance: ParSlice<'a, Real>,
@@ -44,14 +56,7 @@ impl<'a> Views<'a> {
         Views {
             n,
             reset_points,
-            q: ParSlice::new(&mut s.q),
-            qd: ParSlice::new(&mut s.qd),
-            qd_pinv: ParSlice::new(&mut s.qd_pinv),
-            target_pos: ParSlice::new(&mut s.target_pos),
-            target_quat: ParSlice::new(&mut s.target_quat),
-            t: ParSlice::new(&mut s.t),
-            clock: ParSlice::new(&mut s.clock),
-            ep_return: ParSlice::new(&mut s.ep_return),
+            state: StateViews::new(s),
             clearance: ParSlice::new(clearance),
             obs: ParSlice::new(&mut o.obs),
             reward: ParSlice::new(&mut o.reward),

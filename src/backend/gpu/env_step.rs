@@ -9,6 +9,7 @@ use super::constants::{
     JOINT_CONTINUOUS, JOINT_FLOATS, JOINT_KIND, JOINT_LOWER, JOINT_PRISMATIC, JOINT_REVOLUTE, JOINT_UPPER,
     JOINT_VELOCITY, ORIENTATION_ROTATION_VECTOR, ORIENTATION_RPY, TASK_POSE, TASK_REACH,
 };
+use crate::backend::layout::{with_state_fields, EnvState, Word};
 use crate::env::params::{Base, JointLimitParams, OrientationError};
 use crate::env::{Actuator, Control, EnvParams, ObsLayout, ServoModel, Task};
 use crate::math::MAX_DOF;
@@ -179,31 +180,52 @@ impl Params {
                 OrientationError::RotationVector => ORIENTATION_ROTATION_VECTOR,
                 OrientationError::Rpy => ORIENTATION_RPY,
             },
-            o_q: take(dof * n),
-            o_qd: take(dof * n),
-            o_qd_pinv: take(dof * n),
-            o_tpos: take(3 * n),
-            o_tquat: take(4 * n),
-            o_ep_return: take(n),
-            o_reward: take(n),
-            o_end_distance: take(n),
-            o_end_speed: take(n),
-            o_end_angle: take(n),
-            o_end_return: take(n),
-            o_obs: take(dim * n),
-            o_end_obs: take(dim * n),
             ..Default::default()
         };
-        let fs_len = next;
+        // The state first, each field in its buffer in the table's order, then the outputs.
         let mut p = p;
-        p.u_t = 0;
-        p.u_clock = n as u32;
-        p.u_term = 2 * n as u32;
-        p.u_trunc = 3 * n as u32;
-        p.u_end_len = 4 * n as u32;
-        (p, fs_len, 5 * n)
+        let mut next_u = 0usize;
+        for (f, o) in EnvState::FIELDS.iter().zip(p.state_offsets_mut()) {
+            let len = f.len(dof, n);
+            *o = match f.word {
+                Word::F32 => take(len),
+                Word::U32 => {
+                    next_u += len;
+                    (next_u - len) as u32
+                }
+            };
+        }
+        p.o_reward = take(n);
+        p.o_end_distance = take(n);
+        p.o_end_speed = take(n);
+        p.o_end_angle = take(n);
+        p.o_end_return = take(n);
+        p.o_obs = take(dim * n);
+        p.o_end_obs = take(dim * n);
+        let fs_len = next;
+        let u = next_u as u32;
+        (p.u_term, p.u_trunc, p.u_end_len) = (u, u + n as u32, u + 2 * n as u32);
+        (p, fs_len, next_u + 3 * n)
     }
 }
+
+/// Declares the offsets of the state's fields in `Params` from the state's table.
+macro_rules! declare_state_offsets {
+    ($($(#[$doc:meta])* $name:ident: $word:ident [$rows:expr] $gpu:ident),* $(,)?) => {
+        impl Params {
+            /// Each state field's offset in its buffer, in the order of [`EnvState::FIELDS`].
+            pub fn state_offsets(&self) -> Vec<u32> {
+                vec![$(self.$gpu),*]
+            }
+
+            fn state_offsets_mut(&mut self) -> Vec<&mut u32> {
+                vec![$(&mut self.$gpu),*]
+            }
+        }
+    };
+}
+
+with_state_fields!(declare_state_offsets);
 
 /// The chain table: per joint origin (rotation columns, translation), kind, limits, velocity;
 /// then the end-effector offset at `MAX_DOF * JOINT_FLOATS`.
@@ -275,5 +297,41 @@ mod tests {
     #[test]
     fn shader_validates() {
         super::super::mirror::validate(&shader());
+    }
+
+    #[test]
+    fn every_state_field_and_output_has_its_own_words_in_the_buffers() {
+        let chain = crate::robot::load_robot("panda").unwrap().chain;
+        let env = EnvParams::new(Task::Pose, Control::Hybrid);
+        let (n, dof, dim) = (6, chain.dof(), ObsLayout::new(chain.dof(), &env).dim());
+        let (p, fs_len, us_len) = Params::new(&chain, &env, n, 0, 1);
+        let mut fs = vec![0u32; fs_len];
+        let mut us = vec![0u32; us_len];
+        let claim = |buf: &mut Vec<u32>, what: &str, o: u32, len: usize| {
+            for w in &mut buf[o as usize..o as usize + len] {
+                assert_eq!(*w, 0, "{what} overlaps another range");
+                *w = 1;
+            }
+        };
+        for (f, o) in EnvState::FIELDS.iter().zip(p.state_offsets()) {
+            let buf = if f.word == Word::F32 { &mut fs } else { &mut us };
+            claim(buf, f.name, o, f.len(dof, n));
+        }
+        for (what, o, len) in [
+            ("reward", p.o_reward, n),
+            ("end_distance", p.o_end_distance, n),
+            ("end_speed", p.o_end_speed, n),
+            ("end_angle", p.o_end_angle, n),
+            ("end_return", p.o_end_return, n),
+            ("obs", p.o_obs, dim * n),
+            ("end_obs", p.o_end_obs, dim * n),
+        ] {
+            claim(&mut fs, what, o, len);
+        }
+        for (what, o) in [("term", p.u_term), ("trunc", p.u_trunc), ("end_len", p.u_end_len)] {
+            claim(&mut us, what, o, n);
+        }
+        assert!(fs.iter().chain(&us).all(|&w| w == 1), "every word of both buffers is someone's");
+        assert_eq!((p.o_q, p.u_t, p.u_clock), (0, 0, n as u32), "the state comes first, in the table's order");
     }
 }

@@ -17,7 +17,7 @@ use std::sync::Arc;
 
 use wgpu::util::DeviceExt;
 
-use super::layout::{EnvState, StepOutputs};
+use super::layout::{Column, ColumnMut, EnvState, StepOutputs};
 use super::EnvBackend;
 use crate::collision::SphereModel;
 use crate::env::{EnvParams, ObsLayout};
@@ -211,16 +211,13 @@ impl GpuBackend {
         let (p, n, dof, dim) = (&self.params, self.n, self.dof, self.layout.dim());
         let fsl = |o: u32, len: usize| f[o as usize..o as usize + len].to_vec();
         let usl = |o: u32, len: usize| u[o as usize..o as usize + len].to_vec();
-        self.state = EnvState {
-            q: fsl(p.o_q, dof * n),
-            qd: fsl(p.o_qd, dof * n),
-            qd_pinv: fsl(p.o_qd_pinv, dof * n),
-            target_pos: fsl(p.o_tpos, 3 * n),
-            target_quat: fsl(p.o_tquat, 4 * n),
-            t: usl(p.u_t, n),
-            clock: usl(p.u_clock, n),
-            ep_return: fsl(p.o_ep_return, n),
-        };
+        let fields = EnvState::FIELDS.iter().zip(p.state_offsets()).zip(self.state.columns_mut());
+        for ((field, o), column) in fields {
+            match column {
+                ColumnMut::F32(v) => *v = fsl(o, field.len(dof, n)),
+                ColumnMut::U32(v) => *v = usl(o, field.len(dof, n)),
+            }
+        }
         let o = &mut self.out;
         o.obs = fsl(p.o_obs, dim * n);
         o.reward = fsl(p.o_reward, n);
@@ -393,16 +390,14 @@ impl EnvBackend for GpuBackend {
         let p = &self.params;
         let mut f = vec![0.0f32; self.fs_len];
         let mut u = vec![0u32; self.us_len];
-        let mut put = |o: u32, v: &[f32]| f[o as usize..o as usize + v.len()].copy_from_slice(v);
-        put(p.o_q, &state.q);
-        put(p.o_qd, &state.qd);
-        put(p.o_qd_pinv, &state.qd_pinv);
-        put(p.o_tpos, &state.target_pos);
-        put(p.o_tquat, &state.target_quat);
-        put(p.o_ep_return, &state.ep_return);
-        put(p.o_obs, &obs);
-        u[p.u_t as usize..p.u_t as usize + self.n].copy_from_slice(&state.t);
-        u[p.u_clock as usize..p.u_clock as usize + self.n].copy_from_slice(&state.clock);
+        for (o, column) in p.state_offsets().into_iter().zip(state.columns()) {
+            let o = o as usize;
+            match column {
+                Column::F32(v) => f[o..o + v.len()].copy_from_slice(v),
+                Column::U32(v) => u[o..o + v.len()].copy_from_slice(v),
+            }
+        }
+        f[p.o_obs as usize..p.o_obs as usize + obs.len()].copy_from_slice(&obs);
         self.ctx.queue.write_buffer(&self.fs, 0, bytemuck::cast_slice(&f));
         self.ctx.queue.write_buffer(&self.us, 0, bytemuck::cast_slice(&u));
         self.read_back();
