@@ -2,8 +2,8 @@
 // hidden layers, linear heads) and Gaussian action sampling with the counter-based RNG, one
 // invocation per environment. The hidden layers use the prelude's rational_tanh, the CPU's
 // approximation, not the builtin tanh. Mirrors src/policy/mlp.rs, src/ppo/act.rs, src/rng.rs
-// and the time-limit bootstrap of src/train/rollout.rs. Rust twin: src/backend/gpu/policy.rs.
-// Compiled after rng.wgsl.
+// and the time-limit bootstrap of src/train/rollout.rs. Rust twin: src/backend/gpu/policy.rs;
+// driven by src/backend/gpu/rollout.rs. Compiled after rng.wgsl.
 
 struct PolicyParams {
     n_envs: u32, obs_dim: u32, act_dim: u32, n_layers: u32,

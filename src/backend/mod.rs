@@ -41,8 +41,8 @@ pub trait EnvBackend {
             self.step(&[]);
         }
     }
-    /// The GPU backend behind this interface, if it is one (for the lockstep rollout).
-    fn as_gpu(&mut self) -> Option<&mut gpu::GpuBackend> {
+    /// The GPU environment a lockstep rollout can step in its own pass, if this is one.
+    fn lockstep(&mut self) -> Option<&mut dyn gpu::lockstep::LockstepEnv> {
         None
     }
     /// A copy of the state and the current observations `(n_envs, obs_dim)`, for checkpoints.

@@ -1,11 +1,11 @@
 //! One rollout: T steps × N environments of the current stochastic policy into the rollout
 //! buffer, with the truncation bootstrap, the ended episodes and the last values for GAE. Where
 //! the environments run on a GPU and observations are not normalised, the lockstep rollout
-//! (policy and environment kernels in one submission, `backend::gpu::policy`) fills the buffer
+//! (policy and environment kernels in one submission, `backend::gpu::rollout`) fills the buffer
 //! from its one readback; otherwise the policy acts on the CPU step by step.
 
 use super::trained::TrainedPolicy;
-use crate::backend::gpu::policy::GpuRollout;
+use crate::backend::gpu::rollout::GpuRollout;
 use crate::backend::{EndedEpisode, EnvBackend};
 use crate::eval::policy::clip_actions;
 use crate::policy::actor_critic::{output, Caches};
@@ -84,7 +84,7 @@ impl Rollout {
         if policy.obs_norm.is_some() {
             return None;
         }
-        let gpu = env.as_gpu()?;
+        let gpu = env.lockstep()?;
         let (p, ac) = (&policy.cfg.ppo, &policy.ac);
         let clock = &mut policy.state.clock;
         let r = self

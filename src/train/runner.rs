@@ -219,7 +219,7 @@ impl Trainer {
         let (cfg, chain) = (&policy.cfg, &policy.robot.chain);
         let region = world.workspace.checked_region(&chain.name, policy.state.curriculum.region, MIN_REGION_POINTS)?;
         let (mut env, device) = world.backend(&policy, cfg.ppo.n_envs)?;
-        if env.as_gpu().is_some() && !cfg.ppo.normalize_observations {
+        if env.lockstep().is_some() && !cfg.ppo.normalize_observations {
             crate::backend::gpu::policy::check_shape(policy.layout.dim(), dof, &cfg.ppo.hidden)?;
         }
         eprintln!("environments on {device}");
