@@ -15,7 +15,7 @@ use crate::env::params::{Base, JointLimitParams, OrientationError};
 use crate::env::{Actuator, DamperParams, EnvParams, Task};
 use crate::error::{Error, Result};
 use crate::eval::episodes::N_TEST_EPISODES;
-use crate::eval::pinv::{evaluate_pinv, evaluate_planner, PinvSetup};
+use crate::eval::pinv::{evaluate_agent, evaluate_pinv, PinvSetup};
 use crate::eval::{FailureBreakdown, Metrics};
 use crate::plan::agent8::PlannerParams;
 use crate::report::eval_table::{eval_table, EvalRow};
@@ -205,7 +205,7 @@ struct EvalJson {
 #[derive(Serialize)]
 struct CheckpointJson<'a> {
     #[serde(flatten)]
-    eval: &'a crate::train::FinalEval,
+    eval: &'a crate::eval::FinalEval,
     #[serde(skip_serializing_if = "Option::is_none")]
     failures: Option<BTreeMap<String, FailureBreakdown>>,
 }
@@ -328,12 +328,11 @@ pub fn run(a: Args) -> Result<()> {
     for robot in &robots {
         setup.env = environment(&a, setup.env, &robot.chain.name);
         setup.record = a.mcap.as_ref().map(|m| (mcap_path(m, &robot.chain.name, robots.len()), a.mcap_episodes()));
-        let r = match a.agent {
-            Agent::Planner => {
-                let p = PlannerParams { restarts: a.plan_restarts, speed: a.plan_speed, ..Default::default() };
-                let (r, plans) = evaluate_planner(robot, &a.ws.spec(robot), &a.ws.cache(), &setup, &p)?;
-                let [no_goal, no_free, no_path] = plans.failures;
-                eprintln!(
+        let p = PlannerParams { restarts: a.plan_restarts, speed: a.plan_speed, ..Default::default() };
+        let (r, plans) = evaluate_agent(a.agent, robot, &a.ws.spec(robot), &a.ws.cache(), &setup, &p)?;
+        if let Some(plans) = plans {
+            let [no_goal, no_free, no_path] = plans.failures;
+            eprintln!(
                     "{}: agent 8 planned {} episodes, {:.2} ms each on average (longest path search {:.1} ms); {} by RRT-Connect; no plan: {no_goal} without an IK solution, {no_free} with none collision-free, {no_path} without a path ({:.1}%)",
                     robot.chain.name,
                     plans.episodes,
@@ -342,10 +341,7 @@ pub fn run(a: Args) -> Result<()> {
                     plans.rrt,
                     100.0 * (no_goal + no_free + no_path) as f64 / plans.episodes.max(1) as f64
                 );
-                r
-            }
-            _ => evaluate_pinv(robot, &a.ws.spec(robot), &a.ws.cache(), &setup)?,
-        };
+        }
         if let Some((path, k)) = &setup.record {
             eprintln!("{}: recorded {k} episodes to {}", robot.chain.name, path.display());
         }

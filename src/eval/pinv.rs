@@ -1,7 +1,8 @@
-//! The controllers without learning — Agent 5, the raw damped-least-squares pseudo-inverse, and
-//! Agent 6, DLS with joint-limit handling (`env.base`) — on a robot's fixed test episodes (or
-//! the validation episodes that tune Agent 6), with or without self-collisions: the evaluation
-//! `reachrl eval --agent pinv|nullspace` and `reachrl report` run.
+//! The controllers without learning — Agent 5, the raw damped-least-squares pseudo-inverse;
+//! Agent 6, DLS with joint-limit handling (`env.base`); Agent 7, that with the self-collision
+//! damper (`env.damper`); Agent 8, planned paths before the base controller — on a robot's fixed
+//! test episodes (or the validation episodes that tune them), with or without self-collisions:
+//! the evaluation `reachrl eval --agent pinv|nullspace|damper|planner` and `reachrl report` run.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -109,6 +110,20 @@ pub fn evaluate_planner(
 ) -> Result<(PinvResult, PlanSummary)> {
     let (r, summary) = evaluate_controller(robot, spec, cache, s, Some(planner))?;
     Ok((r, summary.expect("a planner's evaluation has a plan summary")))
+}
+
+/// Runs `agent`, one of the agents without learning (5–8) whose base controller and damper
+/// `s.env` holds ([`Agent::env`]): Agent 8 plans first with `planner` and says what the planning
+/// cost, the others follow their base controller.
+pub fn evaluate_agent(
+    agent: Agent,
+    robot: &Robot,
+    spec: &WorkspaceSpec,
+    cache: &Path,
+    s: &PinvSetup,
+    planner: &PlannerParams,
+) -> Result<(PinvResult, Option<PlanSummary>)> {
+    evaluate_controller(robot, spec, cache, s, (agent == Agent::Planner).then_some(planner))
 }
 
 /// What Agent 8's planning cost on an evaluation's episodes.

@@ -103,6 +103,15 @@ impl ActorCritic {
     }
 }
 
+/// Clips each row of `actions` `(n, dof)` to ±`limits` `(dof,)`.
+pub fn clip_actions(actions: &mut [f32], limits: &[f32]) {
+    for row in actions.chunks_exact_mut(limits.len()) {
+        for (a, l) in row.iter_mut().zip(limits) {
+            *a = a.clamp(-l, *l);
+        }
+    }
+}
+
 /// The output of a forward pass (the last layer's activations).
 pub fn output(cache: &MlpCache) -> &[f32] {
     cache.acts.last().map(Vec::as_slice).unwrap_or(&[])

@@ -12,15 +12,15 @@ use crate::config::TrainConfig;
 use crate::env::params::JointLimitParams;
 use crate::env::{DamperParams, EnvParams, Task};
 use crate::error::{Error, Result};
-use crate::eval::pinv::{evaluate_pinv, evaluate_planner, PinvSetup};
+use crate::eval::pinv::{evaluate_agent, evaluate_pinv, PinvSetup};
+use crate::eval::FinalEval;
 use crate::eval::Metrics;
 use crate::figure::curve::{plot_panels, Panel};
 use crate::plan::agent8::PlannerParams;
-use crate::report::thesis_tables::{agent_rows, ResultTable, Row, TrainedSteps, BEST, TABLES};
+use crate::report::thesis_tables::{agent_rows, ResultTable, Row, TrainedSteps, BEST, BEYOND, TABLES};
 use crate::robot::load_robot;
 use crate::thesis::thesis_row_for;
 use crate::train::finish::{curve_points, EVAL_FILE};
-use crate::train::FinalEval;
 use crate::workspace::cache::load_or_sample;
 use crate::workspace::plot::plot_regions;
 use crate::workspace::WorkspaceSpec;
@@ -231,10 +231,7 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                     seeds,
                 });
             }
-            // Beyond the thesis: Agent 6 on the same test episodes.
-            eprintln!("table {id}, {label}: Agent 6 on {} test episodes", setup.episodes);
-            let a6_env = env_of(Agent::Nullspace, setup.env);
-            let a6 = evaluate_pinv(&robot, &spec, &o.cache, &PinvSetup { env: a6_env, ..setup })?;
+            // Beyond the thesis, on the same test episodes.
             let evaluated = |agent: Agent, m: Metrics, source: String| Row {
                 robot: label.clone(),
                 agent: agent.label(),
@@ -245,27 +242,25 @@ pub fn build_tables(sweep: &Sweep, o: &ReportOptions) -> Result<Vec<ResultTable>
                 default: None,
                 seeds: Vec::new(),
             };
-            rows.push(evaluated(Agent::Nullspace, a6.metrics, format!("evaluated now ({})", a6.device)));
-            // Agent 7 where collisions count (it serves nowhere else), Agent 8 in every table;
-            // their controllers run on the CPU backend.
-            if collisions {
-                eprintln!("table {id}, {label}: Agent 7 on {} test episodes", beyond.episodes);
-                let env = env_of(Agent::Damper, beyond.env);
-                let a7 = evaluate_pinv(&robot, &spec, &o.cache, &PinvSetup { env, ..beyond.clone() })?;
-                rows.push(evaluated(Agent::Damper, a7.metrics, format!("evaluated now ({})", a7.device)));
+            // Agent 7 where collisions count (it serves nowhere else), Agents 6 and 8 in every
+            // table; Agent 7's and 8's controllers run on the CPU backend.
+            for agent in BEYOND.into_iter().filter(|&a| collisions || a != Agent::Damper) {
+                let on = if agent == Agent::Nullspace { &setup } else { &beyond };
+                eprintln!("table {id}, {label}: Agent {agent} on {} test episodes", on.episodes);
+                let s = PinvSetup { env: env_of(agent, on.env), ..on.clone() };
+                let (r, plans) = evaluate_agent(agent, &robot, &spec, &o.cache, &s, &PlannerParams::default())?;
+                let source = match plans {
+                    Some(p) => format!(
+                        "evaluated now ({}; {:.2} ms planning per episode, {} of {} without a plan)",
+                        r.device,
+                        1e3 * p.mean_seconds,
+                        p.failures.iter().sum::<usize>(),
+                        p.episodes
+                    ),
+                    None => format!("evaluated now ({})", r.device),
+                };
+                rows.push(evaluated(agent, r.metrics, source));
             }
-            eprintln!("table {id}, {label}: Agent 8 on {} test episodes", beyond.episodes);
-            let planner = PlannerParams::default();
-            let env = env_of(Agent::Planner, beyond.env);
-            let (a8, plans) = evaluate_planner(&robot, &spec, &o.cache, &PinvSetup { env, ..beyond }, &planner)?;
-            let source = format!(
-                "evaluated now ({}; {:.2} ms planning per episode, {} of {} without a plan)",
-                a8.device,
-                1e3 * plans.mean_seconds,
-                plans.failures.iter().sum::<usize>(),
-                plans.episodes
-            );
-            rows.push(evaluated(Agent::Planner, a8.metrics, source));
             if let Some(best) = &o.best_dir {
                 let dir = best.join(best_name(label, pose, collisions));
                 if let Ok(e) = read_eval(&dir) {

@@ -4,11 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
-use super::evaluation::FinalEval;
 use super::log::MetricsTable;
 use super::runner::Trainer;
 use crate::env::Task;
 use crate::error::Result;
+use crate::eval::FinalEval;
 use crate::figure::curve::{plot_panels, Panel, Reference, SeriesLabelPosition};
 use crate::thesis::thesis_row_for;
 

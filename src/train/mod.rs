@@ -1,11 +1,10 @@
 //! The training runner: rollout → GAE → update, the curriculum schedule, metrics logs,
-//! divergence checks and checkpoints with resume; the trained policy a run directory holds,
-//! and its evaluation, export and recordings.
+//! divergence checks and checkpoints with resume; the trained policy a run directory holds and
+//! its export (its evaluation and recordings: `eval::trained`).
 
 pub mod checkpoint;
 pub mod curriculum;
 pub mod divergence;
-pub mod evaluation;
 pub mod fingerprint;
 pub mod finish;
 pub mod log;
@@ -17,7 +16,6 @@ pub mod tensorboard;
 pub mod trained;
 pub mod world;
 
-pub use evaluation::FinalEval;
 pub use runner::{TrainOutcome, Trainer};
 pub use trained::TrainedPolicy;
 pub use world::World;

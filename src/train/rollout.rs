@@ -7,7 +7,7 @@
 use super::trained::TrainedPolicy;
 use crate::backend::gpu::rollout::GpuRollout;
 use crate::backend::{EndedEpisode, EnvBackend};
-use crate::eval::policy::clip_actions;
+use crate::policy::actor_critic::clip_actions;
 use crate::policy::actor_critic::{output, Caches};
 use crate::policy::MlpCache;
 use crate::ppo::{act, RolloutBuffer};

@@ -9,7 +9,6 @@ use serde::Serialize;
 
 use super::checkpoint;
 use super::divergence::diverged;
-use super::evaluation::FinalEval;
 use super::log::{IterationLog, MetricsLog};
 use super::progress::{Progress, RunShape};
 use super::rollout::{last_values, Rollout, RolloutStats};
@@ -18,6 +17,7 @@ use super::world::World;
 use crate::backend::EnvBackend;
 use crate::config::TrainConfig;
 use crate::error::{Error, Result};
+use crate::eval::FinalEval;
 use crate::io::atomic::remove_stale_temps;
 use crate::io::lock::{DirLock, RUN_LOCK};
 use crate::policy::matmul::Precision;

@@ -1,7 +1,7 @@
 //! A trained policy, as a run directory holds it: the run's config and robot, the actor and
 //! critic, the observation normalisation, the action limits and the observation layout, with
 //! the counters of the training that produced it. Reading one needs neither a workspace nor
-//! environments; evaluation builds its own from the policy's config (`train::evaluation`).
+//! environments; evaluation builds its own from the policy's config (`eval::trained`).
 
 use std::path::Path;
 
@@ -10,10 +10,9 @@ use super::curriculum::Curriculum;
 use crate::config::TrainConfig;
 use crate::env::{EnvParams, ObsLayout};
 use crate::error::{Error, Result};
-use crate::eval::policy::policy_actions;
 use crate::policy::matmul::Precision;
 use crate::policy::normalize::{ObsNorm, CLIP};
-use crate::policy::{ActorCritic, MlpCache};
+use crate::policy::ActorCritic;
 use crate::robot::{load_robot, Robot};
 
 /// The networks of a run and everything needed to turn observations into actions.
@@ -142,25 +141,6 @@ impl TrainedPolicy {
                 out.extend_from_slice(raw);
             }
         }
-    }
-
-    /// The deterministic controller for batches of `n` raw observations: the actor's mean after
-    /// the run's normalisation, clipped to the velocity limits, zero within `switching` (m) of
-    /// the target where given.
-    pub fn controller(&self, n: usize, switching: Option<f32>) -> impl FnMut(&[f32], &mut Vec<f32>) + '_ {
-        let (mut input, mut cache) = (Vec::new(), MlpCache::default());
-        move |obs, actions| {
-            self.network_input(obs, &mut input);
-            policy_actions(&self.ac, &input, obs, n, self.layout, &self.limits, switching, &mut cache, actions)
-        }
-    }
-
-    /// The deterministic actions the program applies for raw observations `obs`
-    /// `(n, obs_dim)`, `(n, dof)`.
-    pub fn actions(&self, obs: &[f32]) -> Vec<f32> {
-        let mut actions = Vec::new();
-        self.controller(obs.len() / self.ac.obs_dim, None)(obs, &mut actions);
-        actions
     }
 
     /// What an exported actor needs beside its weights: observation layout, action meaning,

@@ -1,20 +1,23 @@
-//! A trained policy on episodes of its run's world: the deterministic policy (with switching
-//! where asked) on given start and target points, the final evaluation on the fixed test
+//! A trained policy as an evaluation controller and on episodes of its run's world: its
+//! deterministic mean actions, clipped to the joint velocity limits, with optional switching
+//! (inside the radius a hybrid agent sends zero corrective velocity, i.e. the DLS velocity
+//! alone); the policy on given start and target points, the final evaluation on the fixed test
 //! episodes with the failure breakdown, and MCAP recordings of test episodes.
 
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::trained::TrainedPolicy;
-use super::world::World;
+use super::recording::RecordCounts;
+use super::{evaluate, EpisodeFinals, FailureBreakdown, Metrics};
 use crate::agent::Agent;
-use crate::env::Task;
+use crate::env::{ObsLayout, Task};
 use crate::error::Result;
-use crate::eval::recording::RecordCounts;
-use crate::eval::{evaluate, EpisodeFinals, FailureBreakdown, Metrics};
+use crate::policy::actor_critic::{clip_actions, output};
+use crate::policy::{ActorCritic, MlpCache};
 use crate::report::eval_table::EvalRow;
 use crate::thesis::thesis_row_for;
+use crate::train::{TrainedPolicy, World};
 
 /// Evaluation figures of a trained policy, without and with switching.
 #[derive(Clone, Debug, Serialize, serde::Deserialize)]
@@ -49,6 +52,25 @@ impl FinalEval {
 }
 
 impl TrainedPolicy {
+    /// The deterministic controller for batches of `n` raw observations: the actor's mean after
+    /// the run's normalisation, clipped to the velocity limits, zero within `switching` (m) of
+    /// the target where given.
+    pub fn controller(&self, n: usize, switching: Option<f32>) -> impl FnMut(&[f32], &mut Vec<f32>) + '_ {
+        let (mut input, mut cache) = (Vec::new(), MlpCache::default());
+        move |obs, actions| {
+            self.network_input(obs, &mut input);
+            policy_actions(&self.ac, &input, obs, n, self.layout, &self.limits, switching, &mut cache, actions)
+        }
+    }
+
+    /// The deterministic actions the program applies for raw observations `obs`
+    /// `(n, obs_dim)`, `(n, dof)`.
+    pub fn actions(&self, obs: &[f32]) -> Vec<f32> {
+        let mut actions = Vec::new();
+        self.controller(obs.len() / self.ac.obs_dim, None)(obs, &mut actions);
+        actions
+    }
+
     /// The deterministic policy's metrics on `starts`/`targets` (point indices of `world`).
     pub fn evaluate_on(
         &self,
@@ -144,7 +166,7 @@ impl TrainedPolicy {
         ]
         .map(|(k, v)| (k.to_owned(), v))
         .into();
-        crate::eval::recording::record_episodes(
+        super::recording::record_episodes(
             env.as_mut(),
             &self.robot,
             &starts,
@@ -154,5 +176,34 @@ impl TrainedPolicy {
             run,
             self.controller(episodes, radius),
         )
+    }
+}
+
+/// Deterministic actions for `n` observations `obs` (the network reads `input`: the same
+/// observations, normalised if the policy was trained so); `switching` is the radius (m) inside
+/// which the action is zero.
+#[allow(clippy::too_many_arguments)]
+pub fn policy_actions(
+    ac: &ActorCritic,
+    input: &[f32],
+    obs: &[f32],
+    n: usize,
+    layout: ObsLayout,
+    limits: &[f32],
+    switching: Option<f32>,
+    cache: &mut MlpCache,
+    actions: &mut Vec<f32>,
+) {
+    ac.forward_actor(input, n, cache);
+    actions.clear();
+    actions.extend_from_slice(output(cache));
+    clip_actions(actions, limits);
+    if let Some(radius) = switching {
+        let (d, dim) = (layout.dof, layout.dim());
+        for e in 0..n {
+            if layout.distance(&obs[e * dim..(e + 1) * dim]) < radius {
+                actions[e * d..(e + 1) * d].iter_mut().for_each(|a| *a = 0.0);
+            }
+        }
     }
 }
