@@ -1,19 +1,18 @@
-//! [`F32x8`]: 8 environments per AVX2 register, for processors without AVX-512 (AVX2 + FMA).
-//!
-//! Sound and fast only inside the `#[target_feature(enable = "avx2,fma")]` functions the CPU
-//! backend calls after detecting both (see [`super::simd`]).
+//! `F32x8`: 8 environments per AVX2 register, for processors without AVX-512 (AVX2 + FMA), and
+//! [`Avx2`], the token that proves the instructions and runs work on these lanes (see
+//! [`super::simd`]).
 
 use std::arch::x86_64::*;
 use std::ops::{BitAnd, Neg, Not};
 
-use super::lane::Lane;
+use super::lane::{Lane, OnLanes};
 use super::lane_geometry::{Frame, Q4, V3};
 use super::simd::simd_lane;
 use super::Real;
 
 simd_lane! {
     /// 8 `f32` lanes in a `__m256`.
-    F32x8(__m256), 8 lanes, mask M8;
+    pub(super) F32x8(__m256), 8 lanes, mask M8;
     add _mm256_add_ps, sub _mm256_sub_ps, mul _mm256_mul_ps, div _mm256_div_ps, set1 _mm256_set1_ps,
     loadu _mm256_loadu_ps, storeu _mm256_storeu_ps, fmadd _mm256_fmadd_ps, fnmadd _mm256_fnmadd_ps,
     sqrt _mm256_sqrt_ps, min _mm256_min_ps, max _mm256_max_ps;
@@ -84,4 +83,35 @@ impl Neg for F32x8 {
     fn neg(self) -> Self {
         F32x8(unsafe { _mm256_xor_ps(self.0, _mm256_set1_ps(-0.0)) })
     }
+}
+
+/// Proof that this processor has AVX2 and FMA: only [`Avx2::detect`] makes one.
+#[derive(Clone, Copy, Debug)]
+pub struct Avx2(());
+
+impl Avx2 {
+    /// Environments per register.
+    pub const WIDTH: usize = 8;
+
+    /// The token, where the processor has the instructions.
+    pub fn detect() -> Option<Avx2> {
+        crate::host::Features::here().avx2_fma.then_some(Avx2(()))
+    }
+
+    /// Runs `op` on 8-lane AVX2 registers, compiled with the instructions.
+    ///
+    /// # Safety
+    /// `op`'s own contract (the token vouches for the instructions).
+    #[inline]
+    pub unsafe fn run<O: OnLanes>(self, op: &O, e0: usize) {
+        // SAFETY: the token exists only where the processor has AVX2 and FMA; the rest is the
+        // caller's.
+        unsafe { on_avx2(op, e0) }
+    }
+}
+
+#[target_feature(enable = "avx2,fma")]
+unsafe fn on_avx2<O: OnLanes>(op: &O, e0: usize) {
+    // SAFETY: forwarded from the caller.
+    unsafe { op.on::<F32x8>(e0) }
 }

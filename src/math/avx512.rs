@@ -1,19 +1,17 @@
-//! [`F32x16`]: 16 environments per AVX-512 register (AVX-512F).
-//!
-//! Sound and fast only inside the `#[target_feature(enable = "avx512f")]` functions the CPU
-//! backend calls after `host::Features::here().avx512f` (see [`super::simd`]).
+//! `F32x16`: 16 environments per AVX-512 register (AVX-512F), and [`Avx512`], the token that
+//! proves the instructions and runs work on these lanes (see [`super::simd`]).
 
 use std::arch::x86_64::*;
 use std::ops::Neg;
 
-use super::lane::Lane;
+use super::lane::{Lane, OnLanes};
 use super::lane_geometry::{Frame, Q4, V3};
 use super::simd::simd_lane;
 use super::Real;
 
 simd_lane! {
     /// 16 `f32` lanes in a `__m512`; masks are one bit per lane.
-    F32x16(__m512), 16 lanes, mask u16;
+    pub(super) F32x16(__m512), 16 lanes, mask u16;
     add _mm512_add_ps, sub _mm512_sub_ps, mul _mm512_mul_ps, div _mm512_div_ps, set1 _mm512_set1_ps,
     loadu _mm512_loadu_ps, storeu _mm512_storeu_ps, fmadd _mm512_fmadd_ps, fnmadd _mm512_fnmadd_ps,
     sqrt _mm512_sqrt_ps, min _mm512_min_ps, max _mm512_max_ps;
@@ -64,4 +62,35 @@ impl Neg for F32x16 {
         let sign = unsafe { _mm512_set1_epi32(i32::MIN) };
         F32x16(unsafe { _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(self.0), sign)) })
     }
+}
+
+/// Proof that this processor has AVX-512F: only [`Avx512::detect`] makes one.
+#[derive(Clone, Copy, Debug)]
+pub struct Avx512(());
+
+impl Avx512 {
+    /// Environments per register.
+    pub const WIDTH: usize = 16;
+
+    /// The token, where the processor has the instructions.
+    pub fn detect() -> Option<Avx512> {
+        crate::host::Features::here().avx512f.then_some(Avx512(()))
+    }
+
+    /// Runs `op` on 16-lane AVX-512 registers, compiled with the instructions.
+    ///
+    /// # Safety
+    /// `op`'s own contract (the token vouches for the instructions).
+    #[inline]
+    pub unsafe fn run<O: OnLanes>(self, op: &O, e0: usize) {
+        // SAFETY: the token exists only where the processor has AVX-512F; the rest is the
+        // caller's.
+        unsafe { on_avx512(op, e0) }
+    }
+}
+
+#[target_feature(enable = "avx512f")]
+unsafe fn on_avx512<O: OnLanes>(op: &O, e0: usize) {
+    // SAFETY: forwarded from the caller.
+    unsafe { op.on::<F32x16>(e0) }
 }

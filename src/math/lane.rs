@@ -7,13 +7,14 @@
 //!
 //! - `f32` is one environment with glam's vector types and std's `sin_cos`/`exp`/`atan2`: the
 //!   reference, and the same arithmetic as before lanes existed (bit for bit);
-//! - `avx512::F32x16` and `avx2::F32x8` (crate-private) are 16 and 8 environments, with fused
+//! - AVX-512's `F32x16` and AVX2's `F32x8` (private to `math`, run through the tokens
+//!   [`super::avx512::Avx512`] and [`super::avx2::Avx2`]) are 16 and 8 environments, with fused
 //!   multiply-adds and the polynomial approximations of [`super::approx`]; they agree with the
 //!   reference to f32 rounding (the parity tests in `tests/env_simd.rs` state the tolerance).
 //!
 //! Lane-generic functions are `#[inline(always)]` and take no closures: the SIMD instantiations
-//! must be compiled inside the `#[target_feature]` function that dispatches to them
-//! (`backend::cpu::kernel`); a function left out of line (a closure is one, unless inlined) is
+//! must be compiled inside the `#[target_feature]` function that dispatches to them (the
+//! tokens' `run`); a function left out of line (a closure is one, unless inlined) is
 //! compiled for the baseline target and calls every intrinsic it uses.
 
 use std::fmt::Debug;
@@ -21,6 +22,17 @@ use std::ops::{Add, BitAnd, Div, Mul, Neg, Not, Sub};
 
 use super::geometry::{Quaternion, Transform, Vector3};
 use super::{approx, Real};
+
+/// Work written once for any lane type: the CPU backend's per-block functions. `f32` runs it
+/// anywhere; the SIMD lane types run it only through their instruction set's token
+/// (`avx2::Avx2::run`, `avx512::Avx512::run`).
+pub trait OnLanes {
+    /// Does the work starting at environment `e0`, on lanes `L`.
+    ///
+    /// # Safety
+    /// What the implementor documents.
+    unsafe fn on<L: Lane>(&self, e0: usize);
+}
 
 /// Most environments one lane value holds (the widest implementation).
 pub const MAX_LANES: usize = 16;

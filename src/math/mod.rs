@@ -6,12 +6,13 @@
 //!
 //! The per-environment functions of [`crate::kinematics`] and [`crate::env`] are generic over a
 //! [`Lane`]: `f32` (one environment, glam's vector types: the reference) or a SIMD type holding
-//! one quantity of 8 or 16 environments (`avx2::F32x8`, `avx512::F32x16`), so the CPU backend
-//! runs the same code path at the processor's vector width.
+//! one quantity of 8 or 16 environments (AVX2's `F32x8`, AVX-512's `F32x16`, run through the
+//! tokens `avx2::Avx2` and `avx512::Avx512`), so the CPU backend runs the same code path at the
+//! processor's vector width.
 
 pub mod approx;
-// Crate-private: their values are sound only inside the CPU backend's `#[target_feature]`
-// functions, so nothing outside the crate may construct one.
+// Their lane types are private to `math`; outside it, work runs on them only through the
+// instruction set's token (`Avx2`, `Avx512`), which detection alone makes.
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod avx2;
 #[cfg(target_arch = "x86_64")]

@@ -4,15 +4,16 @@
 //! adds the methods that differ in shape (masks, rounding, comparisons, selection).
 //!
 //! Every generated method wraps `std::arch` intrinsics: sound only where the processor has the
-//! instruction set, and fast only where inlined into a function compiled with it. The CPU
-//! backend constructs lane values nowhere but inside the `#[target_feature]` functions it calls
-//! after detecting the instructions (`backend::cpu::kernel`).
+//! instruction set, and fast only where inlined into a function compiled with it. So the lane
+//! types are private to `math`: outside it, code runs on them only through their instruction
+//! set's token (`avx2::Avx2`, `avx512::Avx512`), which only detection makes, and whose `run`
+//! calls the work inside a `#[target_feature]` function.
 
 /// Defines a lane type over a SIMD register (see the module docs).
 macro_rules! simd_lane {
     (
         $(#[$doc:meta])*
-        $ty:ident($reg:ty), $width:literal lanes, mask $mask:ty;
+        $vis:vis $ty:ident($reg:ty), $width:literal lanes, mask $mask:ty;
         add $add:ident, sub $sub:ident, mul $mul:ident, div $div:ident, set1 $set1:ident, loadu $loadu:ident,
         storeu $storeu:ident, fmadd $fmadd:ident, fnmadd $fnmadd:ident, sqrt $sqrt:ident, min $min:ident,
         max $max:ident;
@@ -21,7 +22,7 @@ macro_rules! simd_lane {
         $(#[$doc])*
         #[derive(Clone, Copy, Debug)]
         #[repr(transparent)]
-        pub struct $ty($reg);
+        $vis struct $ty($reg);
 
         simd_lane!(@binary $ty, Add, add, $add);
         simd_lane!(@binary $ty, Sub, sub, $sub);

@@ -2,15 +2,16 @@
 //! processor has, and the loop that hands the blocks of a batch to the threads.
 //!
 //! A [`BlockOp`] is written once, generic over the lane type; [`Kernel::run`] instantiates it for
-//! `f32` (the reference and fallback), AVX2 (8 lanes) or AVX-512 (16 lanes) inside a
-//! `#[target_feature]` function, so the SIMD instantiations are compiled with those instructions
-//! while the rest of the program keeps the baseline target.
+//! `f32` (the reference and fallback), or through the detected token of AVX2 (8 lanes) or
+//! AVX-512 (16 lanes) inside its `#[target_feature]` function, so the SIMD instantiations are
+//! compiled with those instructions while the rest of the program keeps the baseline target.
 
 use rayon::prelude::*;
 
+use crate::math::lane::OnLanes;
 use crate::math::Lane;
 #[cfg(target_arch = "x86_64")]
-use crate::math::{avx2::F32x8, avx512::F32x16};
+use crate::math::{avx2::Avx2, avx512::Avx512};
 
 /// Environments a thread-pool task should at least get with lanes of `width`: some 20 µs of work
 /// (an environment-step costs ~0.3 µs on `f32` lanes, under 0.1 µs on SIMD lanes). Below two
@@ -67,9 +68,9 @@ impl Kernel {
         match self {
             Kernel::Scalar => <f32 as Lane>::WIDTH,
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2 => F32x8::WIDTH,
+            Kernel::Avx2 => Avx2::WIDTH,
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512 => F32x16::WIDTH,
+            Kernel::Avx512 => Avx512::WIDTH,
         }
     }
 
@@ -78,9 +79,9 @@ impl Kernel {
         match self {
             Kernel::Scalar => true,
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2 => crate::host::Features::here().avx2_fma,
+            Kernel::Avx2 => Avx2::detect().is_some(),
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512 => crate::host::Features::here().avx512f,
+            Kernel::Avx512 => Avx512::detect().is_some(),
         }
     }
 
@@ -118,6 +119,11 @@ impl Kernel {
         Kernel::from_env().unwrap_or_else(|e| panic!("{e}"))
     }
 
+    /// Stops the program: [`Kernel::run`] asked for instructions this processor lacks.
+    fn lacking(self) -> ! {
+        panic!("this processor lacks the {} instructions", self.name())
+    }
+
     /// Runs `op` on every block of [`Kernel::lanes`] environments among `n`, on `pool`'s
     /// threads or, for small batches or one thread, on the calling one.
     ///
@@ -127,41 +133,30 @@ impl Kernel {
     /// # Panics
     /// If this processor lacks the kernel's instructions.
     pub(super) unsafe fn run<O: BlockOp>(self, pool: &rayon::ThreadPool, n: usize, op: &O) {
-        assert!(self.available(), "this processor lacks the {} instructions", self.name());
         match self {
-            // SAFETY (all arms): blocks are disjoint; the target features were detected.
-            Kernel::Scalar => for_each_block(pool, n, 1, |e0| unsafe { op.run::<f32>(e0) }),
+            // SAFETY (all arms): blocks are disjoint.
+            Kernel::Scalar => for_each_block(pool, n, 1, |e0| unsafe { op.on::<f32>(e0) }),
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2 => for_each_block(pool, n, F32x8::WIDTH, |e0| unsafe { on_avx2(op, e0) }),
+            Kernel::Avx2 => {
+                let t = Avx2::detect().unwrap_or_else(|| self.lacking());
+                for_each_block(pool, n, Avx2::WIDTH, |e0| unsafe { t.run(op, e0) })
+            }
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512 => for_each_block(pool, n, F32x16::WIDTH, |e0| unsafe { on_avx512(op, e0) }),
+            Kernel::Avx512 => {
+                let t = Avx512::detect().unwrap_or_else(|| self.lacking());
+                for_each_block(pool, n, Avx512::WIDTH, |e0| unsafe { t.run(op, e0) })
+            }
         }
     }
 }
 
-/// Work on one block of environments, generic over the lane type.
-pub(super) trait BlockOp: Sync {
-    /// Processes environments `e0..min(e0 + L::WIDTH, n)`. Implementations are
-    /// `#[inline(always)]`, down to every lane-generic function they call.
-    ///
-    /// # Safety
-    /// No other task processes these environments concurrently.
-    unsafe fn run<L: Lane>(&self, e0: usize);
-}
+/// Work on one block of environments, generic over the lane type: its [`OnLanes::on`]
+/// processes environments `e0..min(e0 + L::WIDTH, n)`, `#[inline(always)]` down to every
+/// lane-generic function it calls, and is unsafe to call while another task processes these
+/// environments.
+pub(super) trait BlockOp: OnLanes + Sync {}
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn on_avx2<O: BlockOp>(op: &O, e0: usize) {
-    // SAFETY: forwarded from the caller.
-    unsafe { op.run::<F32x8>(e0) }
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-unsafe fn on_avx512<O: BlockOp>(op: &O, e0: usize) {
-    // SAFETY: forwarded from the caller.
-    unsafe { op.run::<F32x16>(e0) }
-}
+impl<O: OnLanes + Sync> BlockOp for O {}
 
 /// Calls `f(e0)` for the first environment of every block of `width` among `n`: in parallel on
 /// `pool` when there is more than one task's worth of work, else here.

@@ -2,10 +2,11 @@
 //! `fk+jacobian+dls` row of `reachrl bench`, which separates the kinematics from the rest of the
 //! environment step.
 
-use super::kernel::{BlockOp, Kernel};
+use super::kernel::Kernel;
 use super::lanes_io;
 use super::par_slice::ParSlice;
 use crate::env::{measure, EnvParams};
+use crate::math::lane::OnLanes;
 use crate::math::{Lane, Quaternion, Real, Vector3, MAX_DOF};
 use crate::robot::Chain;
 
@@ -26,9 +27,9 @@ struct MeasureOp<'a> {
     qd_pinv: ParSlice<'a, Real>,
 }
 
-impl BlockOp for MeasureOp<'_> {
+impl OnLanes for MeasureOp<'_> {
     #[inline(always)]
-    unsafe fn run<L: Lane>(&self, e0: usize) {
+    unsafe fn on<L: Lane>(&self, e0: usize) {
         let (n, dof) = (self.n, self.chain.dof());
         let valid = L::WIDTH.min(n - e0);
         let mut q = [L::splat(0.0); MAX_DOF];

@@ -18,13 +18,14 @@ use super::EnvBackend;
 use crate::collision::clearance::PairLevers;
 use crate::collision::SphereModel;
 use crate::env::{EnvParams, ObsLayout};
+use crate::math::lane::OnLanes;
 use crate::math::{Lane, Real};
 use crate::rng::KeyedRng;
 use crate::robot::Chain;
 use crate::workspace::Workspace;
 use env_step::EnvKernel;
+use kernel::for_each_block;
 pub use kernel::Kernel;
-use kernel::{for_each_block, BlockOp};
 pub use measure_batch::measure_batch;
 use views::Views;
 
@@ -50,9 +51,9 @@ struct StepOp<'a> {
     actions: &'a [Real],
 }
 
-impl BlockOp for StepOp<'_> {
+impl OnLanes for StepOp<'_> {
     #[inline(always)]
-    unsafe fn run<L: Lane>(&self, e0: usize) {
+    unsafe fn on<L: Lane>(&self, e0: usize) {
         // SAFETY: forwarded from the caller.
         unsafe { self.kernel.step_block::<L>(self.views, e0, self.actions) }
     }
