@@ -32,9 +32,16 @@ pub struct Features {
     /// AVX-512 BF16.
     pub avx512bf16: bool,
     /// AMX-TILE and AMX-BF16 (the units; the operating system's permission to use them is asked
-    /// for by the AMX kernel).
+    /// for by the AMX kernel), unless hidden by [`HIDE_AMX_VAR`].
     pub amx_bf16: bool,
+    /// Whether [`HIDE_AMX_VAR`] hid AMX units the processor has.
+    pub amx_hidden: bool,
 }
+
+/// The environment variable that hides the AMX tiles (`REACHRL_NO_AMX=1`), to measure the
+/// AVX-512 BF16 kernel on a processor that has both. The other override, of the CPU backend's
+/// lanes, is `backend::cpu::Kernel`'s `REACHRL_CPU_KERNEL`.
+pub const HIDE_AMX_VAR: &str = "REACHRL_NO_AMX";
 
 impl Features {
     /// This processor's, detected on the first call.
@@ -45,13 +52,16 @@ impl Features {
 
     #[cfg(target_arch = "x86_64")]
     fn detect() -> Features {
+        let hide = std::env::var_os(HIDE_AMX_VAR).is_some_and(|v| v != "0");
+        let amx = cpu_has_amx_bf16();
         Features {
             avx2_fma: is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma"),
             avx512f: is_x86_feature_detected!("avx512f"),
             avx512bw: is_x86_feature_detected!("avx512bw"),
             avx512vl: is_x86_feature_detected!("avx512vl"),
             avx512bf16: is_x86_feature_detected!("avx512bf16"),
-            amx_bf16: cpu_has_amx_bf16(),
+            amx_bf16: amx && !hide,
+            amx_hidden: amx && hide,
         }
     }
 
@@ -70,10 +80,11 @@ impl Features {
             (self.amx_bf16, "AMX-BF16"),
         ];
         let list = |has: bool| all.iter().filter(|(h, _)| *h == has).map(|(_, n)| *n).collect::<Vec<_>>().join(", ");
+        let hidden = if self.amx_hidden { format!(" (AMX hidden by {HIDE_AMX_VAR})") } else { String::new() };
         match (list(true), list(false)) {
             (has, lacks) if lacks.is_empty() => has,
-            (has, lacks) if has.is_empty() => format!("none of {lacks}"),
-            (has, lacks) => format!("{has}; no {lacks}"),
+            (has, lacks) if has.is_empty() => format!("none of {lacks}{hidden}"),
+            (has, lacks) => format!("{has}; no {lacks}{hidden}"),
         }
     }
 }
@@ -115,6 +126,11 @@ mod tests {
         assert_eq!(avx2.describe(), "AVX2+FMA; no AVX-512 F, AVX-512 BW/VL, AVX-512 BF16, AMX-BF16");
         let all = Features { avx512f: true, avx512bw: true, avx512vl: true, avx512bf16: true, amx_bf16: true, ..avx2 };
         assert_eq!(all.describe(), "AVX2+FMA, AVX-512 F, AVX-512 BW/VL, AVX-512 BF16, AMX-BF16");
+        let hidden = Features { amx_bf16: false, amx_hidden: true, ..all };
+        assert_eq!(
+            hidden.describe(),
+            "AVX2+FMA, AVX-512 F, AVX-512 BW/VL, AVX-512 BF16; no AMX-BF16 (AMX hidden by REACHRL_NO_AMX)"
+        );
         #[cfg(target_arch = "x86_64")]
         assert_eq!(Features::here().avx2_fma, is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma"));
         ran_on(true, &format!("on {}: {}", cpu_model(), Features::here().describe()));

@@ -101,19 +101,14 @@ impl Kernel {
         }
     }
 
-    /// Whether it can run on this processor. `REACHRL_NO_AMX=1` hides the AMX tiles (to
-    /// measure the AVX-512 BF16 kernel on a processor that has both).
+    /// Whether it can run on this processor (`host::HIDE_AMX_VAR` hides the AMX tiles).
     pub fn available(self) -> bool {
         match self {
             Kernel::Fp32 | Kernel::Bf16Software => true,
             #[cfg(target_arch = "x86_64")]
             Kernel::Avx512Bf16 => super::pack::bf16_packers_available(),
             #[cfg(target_arch = "x86_64")]
-            Kernel::Amx => {
-                static HIDDEN: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-                !*HIDDEN.get_or_init(|| std::env::var_os("REACHRL_NO_AMX").is_some_and(|v| v != "0"))
-                    && super::amx::available()
-            }
+            Kernel::Amx => super::amx::available(),
             #[cfg(not(target_arch = "x86_64"))]
             _ => false,
         }
