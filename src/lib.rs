@@ -10,8 +10,10 @@
 //!   [`math`]'s lanes) → [`backend`] (batches of environments on the CPU's vector units or a GPU).
 //! - **Learning:** [`train`] runs the loop: rollouts of the [`policy`] networks on the backend
 //!   (on a GPU backend the lockstep rollout, read back once), then [`ppo`]'s returns and update
-//!   on the CPU; the curriculum, checkpoints and logs around them.
-//! - **Measurement:** [`eval`] (fixed test episodes, Agents 5–8 and trained policies) →
+//!   on the CPU; the curriculum and logs around them. It writes a run directory, which [`run`]
+//!   reads and writes: its checkpoints and the trained policy they hold.
+//! - **Measurement:** [`eval`] (fixed test episodes, Agents 5–8 and the trained policies of
+//!   [`run`]) →
 //!   [`report`] (tables, figures), [`export`] (ONNX), [`sweep`] (48 runs and the thesis's
 //!   tables), [`thesis`] (the thesis's own figures, printed beside them), [`ik`] and [`plan`]
 //!   (inverse kinematics and Agent 8's plans).
@@ -45,6 +47,7 @@ pub mod ppo;
 pub mod report;
 pub mod rng;
 pub mod robot;
+pub mod run;
 pub mod sweep;
 pub mod thesis;
 pub mod train;

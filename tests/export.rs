@@ -6,7 +6,8 @@ use std::process::Command;
 
 use reachrl::config::TrainConfig;
 use reachrl::rng::KeyedRng;
-use reachrl::train::{TrainedPolicy, Trainer};
+use reachrl::run::TrainedPolicy;
+use reachrl::train::Trainer;
 use tract_onnx::prelude::*;
 
 const CONFIG: &str = r#"

@@ -247,18 +247,18 @@ fn finished_runs_extend_and_seed_new_runs() {
     assert!(!out.status.success() && log.contains("more than the 1200 steps"), "{log}");
 
     // Iterations 2 and 3 have checkpoints; 1 has none.
-    let at = |it: u64| reachrl::train::TrainedPolicy::load_at(&run, Some(it));
+    let at = |it: u64| reachrl::run::TrainedPolicy::load_at(&run, Some(it));
     assert_eq!(at(2).unwrap().state.env_steps, 800);
     let e = at(1).err().expect("no checkpoint of iteration 1").to_string();
     assert!(e.contains("--iteration") && e.contains("2, 3"), "{e}");
 
-    let mut cfg = reachrl::train::trained::read_config(&run).unwrap();
+    let mut cfg = reachrl::run::policy::read_config(&run).unwrap();
     cfg.name = "seeded".into();
     let mut t = Trainer::create(cfg, &dir.path().join("runs"), Some(&dir.path().join("cache"))).unwrap();
     t.init_from(&run).unwrap();
     assert_eq!(t.policy.ac.params, at(3).unwrap().ac.params);
     assert_eq!(t.policy.state.env_steps, 0);
-    let mut other = reachrl::train::trained::read_config(&run).unwrap();
+    let mut other = reachrl::run::policy::read_config(&run).unwrap();
     other.name = "wider".into();
     other.ppo.hidden = vec![32, 16];
     let mut w = Trainer::create(other, &dir.path().join("runs"), Some(&dir.path().join("cache"))).unwrap();
@@ -273,14 +273,14 @@ fn eval_set_changes_the_environment_but_not_the_policy() {
     let dir = tempfile::tempdir().unwrap();
     assert!(train_tiny(dir.path(), &[]).status.success());
     let run = dir.path().join("runs/tiny");
-    let t = reachrl::train::TrainedPolicy::load(&run).unwrap();
+    let t = reachrl::run::TrainedPolicy::load(&run).unwrap();
     let set = |key: &str, value: toml::Value| vec![reachrl::config::overrides::Assignment::new(key, value)];
     let changed =
-        reachrl::train::TrainedPolicy::load(&run).unwrap().with_overrides(&set("env.episode_len", 7.into())).unwrap();
+        reachrl::run::TrainedPolicy::load(&run).unwrap().with_overrides(&set("env.episode_len", 7.into())).unwrap();
     assert_eq!(changed.params.episode_len, 7);
     assert_eq!(changed.cfg.env.episode_len, 7);
     assert_eq!(changed.ac.params, t.ac.params, "the networks stay the trained ones");
-    let refused = reachrl::train::TrainedPolicy::load(&run)
+    let refused = reachrl::run::TrainedPolicy::load(&run)
         .unwrap()
         .with_overrides(&set("env.observe_positions", true.into()))
         .err()

@@ -10,7 +10,7 @@ use reachrl::backend::{make_backend, BackendSpec, EnvBackend};
 use reachrl::config::TrainConfig;
 use reachrl::env::ObsLayout;
 use reachrl::robot::load_robot;
-use reachrl::train::world::World;
+use reachrl::run::world::World;
 
 use crate::arrays::{array, rows, to_py, transposed};
 
@@ -67,7 +67,7 @@ impl Env {
         Ok(Env {
             backend,
             layout: ObsLayout::new(robot.chain.dof(), &params),
-            limits: reachrl::train::trained::action_limits(&robot.chain, &params),
+            limits: reachrl::run::policy::action_limits(&robot.chain, &params),
             dof: robot.chain.dof(),
             cfg,
             world,

@@ -9,7 +9,7 @@ use pyo3::types::PyDict;
 use reachrl::ik::solve::IkTarget;
 use reachrl::plan::agent8::{plan_from, PlanFailure, PlannerParams};
 use reachrl::robot::{load_robot, Robot};
-use reachrl::train::World;
+use reachrl::run::World;
 
 use crate::arrays::{array, to_py};
 use crate::controller::{state_rows, States};

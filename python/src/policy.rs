@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use reachrl::eval::controller::Controller;
-use reachrl::train::trained::TrainedPolicy;
+use reachrl::run::policy::TrainedPolicy;
 
 use crate::arrays::{array, rows, to_py};
 use crate::controller::{controller_for, observe_batch, States};

@@ -19,8 +19,8 @@ use crate::eval::pinv::{evaluate_agent, evaluate_pinv, PinvSetup};
 use crate::eval::{FailureBreakdown, Metrics};
 use crate::plan::agent8::PlannerParams;
 use crate::report::eval_table::{eval_table, EvalRow};
+use crate::run::{TrainedPolicy, World};
 use crate::thesis::thesis_row_for;
-use crate::train::{TrainedPolicy, World};
 
 /// Arguments of `reachrl eval`.
 #[derive(Debug, clap::Args)]

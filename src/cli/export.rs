@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use crate::error::Result;
-use crate::train::TrainedPolicy;
+use crate::run::TrainedPolicy;
 
 /// Arguments of `reachrl export`.
 #[derive(Debug, clap::Args)]

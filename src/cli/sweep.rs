@@ -396,7 +396,7 @@ fn ship(a: ShipArgs) -> Result<()> {
             value: dir.display().to_string(),
             valid: "a run directory".into(),
         })?;
-        if !crate::train::finish::is_finished(dir) {
+        if !crate::run::is_finished(dir) {
             return Err(Error::InvalidValue {
                 what: "--run".into(),
                 value: dir.display().to_string(),
@@ -415,7 +415,7 @@ fn ship(a: ShipArgs) -> Result<()> {
     let (mut shipped, mut waiting) = (0, Vec::new());
     for run in &runs {
         let dir = runs_dir.join(&run.config.name);
-        if !crate::train::finish::is_finished(&dir) {
+        if !crate::run::is_finished(&dir) {
             waiting.push(run.config.name.as_str());
             continue;
         }

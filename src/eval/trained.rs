@@ -16,8 +16,8 @@ use crate::error::Result;
 use crate::policy::actor_critic::{clip_actions, output};
 use crate::policy::{ActorCritic, MlpCache};
 use crate::report::eval_table::EvalRow;
+use crate::run::{TrainedPolicy, World};
 use crate::thesis::thesis_row_for;
-use crate::train::{TrainedPolicy, World};
 
 /// Evaluation figures of a trained policy, without and with switching.
 #[derive(Clone, Debug, Serialize, serde::Deserialize)]

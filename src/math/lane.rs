@@ -8,7 +8,7 @@
 //! - `f32` is one environment with glam's vector types and std's `sin_cos`/`exp`/`atan2`: the
 //!   reference, and the same arithmetic as before lanes existed (bit for bit);
 //! - AVX-512's `F32x16` and AVX2's `F32x8` (private to `math`, run through the tokens
-//!   [`super::avx512::Avx512`] and [`super::avx2::Avx2`]) are 16 and 8 environments, with fused
+//!   `avx512::Avx512` and `avx2::Avx2`) are 16 and 8 environments, with fused
 //!   multiply-adds and the polynomial approximations of [`super::approx`]; they agree with the
 //!   reference to f32 rounding (the parity tests in `tests/env_simd.rs` state the tolerance).
 //!

@@ -16,7 +16,8 @@ use serde::Serialize;
 
 use super::spec::SweepRun;
 use crate::error::Result;
-use crate::train::finish::{draw_learning_curve, finish, is_finished};
+use crate::run::is_finished;
+use crate::train::finish::{draw_learning_curve, finish};
 use crate::train::progress::Progress;
 use crate::train::Trainer;
 

@@ -14,7 +14,7 @@ use crate::error::{Error, Result};
 use crate::io::atomic::{remove_stale_temps, temp_path};
 use crate::io::lock::{DirLock, RUN_LOCK};
 use crate::io::write_atomic;
-use crate::train::checkpoint::ship_policy;
+use crate::run::checkpoint::ship_policy;
 
 /// The files of a run copied as they are.
 pub const SHIPPED_FILES: [&str; 4] = ["config.toml", "eval.json", "metrics.csv", "learning_curve.png"];

@@ -10,15 +10,8 @@ use crate::env::Task;
 use crate::error::Result;
 use crate::eval::FinalEval;
 use crate::figure::curve::{plot_panels, Panel, Reference, SeriesLabelPosition};
+use crate::run::EVAL_FILE;
 use crate::thesis::thesis_row_for;
-
-/// The final evaluation's file in a run directory.
-pub const EVAL_FILE: &str = "eval.json";
-
-/// Whether the run in `run_dir` has finished (its final evaluation is written).
-pub fn is_finished(run_dir: &Path) -> bool {
-    run_dir.join(EVAL_FILE).is_file()
-}
 
 /// One parsed row of `metrics.csv`, the columns the learning curves draw (NaN where a value is
 /// missing, as when no episode ended in the iteration).

@@ -4,7 +4,6 @@
 //! (policy and environment kernels in one submission, `backend::gpu::rollout`) fills the buffer
 //! from its one readback; otherwise the policy acts on the CPU step by step.
 
-use super::trained::TrainedPolicy;
 use crate::backend::gpu::rollout::GpuRollout;
 use crate::backend::{EndedEpisode, EnvBackend};
 use crate::policy::actor_critic::clip_actions;
@@ -12,6 +11,7 @@ use crate::policy::actor_critic::{output, Caches};
 use crate::policy::MlpCache;
 use crate::ppo::{act, RolloutBuffer};
 use crate::rng::KeyedRng;
+use crate::run::TrainedPolicy;
 
 /// The rollout buffer, and the GPU rollout's kernels once the first lockstep rollout built them.
 pub struct Rollout {

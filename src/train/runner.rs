@@ -7,13 +7,10 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::checkpoint;
 use super::divergence::diverged;
 use super::log::{IterationLog, MetricsLog};
 use super::progress::{Progress, RunShape};
 use super::rollout::{last_values, Rollout, RolloutStats};
-use super::trained::{read_config, TrainedPolicy};
-use super::world::World;
 use crate::backend::EnvBackend;
 use crate::config::TrainConfig;
 use crate::error::{Error, Result};
@@ -25,6 +22,9 @@ use crate::policy::Adam;
 use crate::ppo::{update, RolloutBuffer, Updater};
 use crate::rng::{index, KeyedRng, Stream};
 use crate::robot::load_robot;
+use crate::run::checkpoint;
+use crate::run::policy::{read_config, TrainedPolicy};
+use crate::run::World;
 use crate::workspace::sample::MIN_REGION_POINTS;
 
 /// A training run in memory.
@@ -327,7 +327,7 @@ impl Trainer {
             &env,
             &obs,
             &p.state,
-            &super::fingerprint::TrainedWith::of(p),
+            &crate::run::fingerprint::TrainedWith::of(p),
         )
     }
 

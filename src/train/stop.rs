@@ -5,9 +5,9 @@
 
 use std::sync::atomic::{AtomicI32, Ordering};
 
-use super::checkpoint::latest_name;
 use super::runner::Trainer;
 use crate::error::Error;
+use crate::run::checkpoint::latest_name;
 
 /// The signal that asked for a stop (0: none).
 static REQUESTED: AtomicI32 = AtomicI32::new(0);

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use reachrl::config::TrainConfig;
-use reachrl::train::checkpoint::{load, load_params, Expected};
+use reachrl::run::checkpoint::{load, load_params, Expected};
 use reachrl::train::Trainer;
 
 use super::{fuzz, Target};

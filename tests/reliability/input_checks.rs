@@ -250,7 +250,7 @@ fn resuming_a_shipped_policy_says_it_is_not_resumable() {
     let shipped = dir.path().join("shipped");
     std::fs::create_dir_all(&shipped).unwrap();
     std::fs::copy(run.join("config.toml"), shipped.join("config.toml")).unwrap();
-    reachrl::train::checkpoint::ship_policy(&run, &shipped).unwrap();
+    reachrl::run::checkpoint::ship_policy(&run, &shipped).unwrap();
     let e = reachrl::train::Trainer::resume(&shipped, Some(&cache(dir.path()))).err().expect("refused").to_string();
     assert!(e.contains("shipped policy") && !e.contains("env.safetensors"), "{e}");
 }

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use reachrl::train::TrainedPolicy;
+use reachrl::run::TrainedPolicy;
 
 use super::common::{cache, planar_variant, reachrl, trained, within, Tiny, LIMIT};
 

@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use super::trained::TrainedPolicy;
+use super::policy::TrainedPolicy;
 use crate::backend::{make_backend, BackendSpec, EnvBackend};
 use crate::collision::{CollisionModel, SphereModel};
 use crate::config::TrainConfig;

@@ -15,7 +15,6 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::curriculum::Curriculum;
 use super::fingerprint::TrainedWith;
 use crate::backend::layout::{Column, ColumnMut};
 use crate::backend::EnvState;
@@ -25,6 +24,7 @@ use crate::io::write_atomic;
 use crate::policy::matmul::Precision;
 use crate::policy::normalize::ObsNorm;
 use crate::policy::{ActorCritic, Adam};
+use crate::train::curriculum::Curriculum;
 use crate::workspace::regions::N_REGIONS;
 
 /// The trainer's own counters.

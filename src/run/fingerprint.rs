@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::trained::TrainedPolicy;
+use super::policy::TrainedPolicy;
 use crate::agent::Agent;
 use crate::env::{Control, EnvParams, Task};
 use crate::robot::Chain;

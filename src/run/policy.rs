@@ -6,7 +6,6 @@
 use std::path::Path;
 
 use super::checkpoint::{self, TrainerState};
-use super::curriculum::Curriculum;
 use crate::config::TrainConfig;
 use crate::env::{EnvParams, ObsLayout};
 use crate::error::{Error, Result};
@@ -14,6 +13,7 @@ use crate::policy::matmul::Precision;
 use crate::policy::normalize::{ObsNorm, CLIP};
 use crate::policy::ActorCritic;
 use crate::robot::{load_robot, Robot};
+use crate::train::curriculum::Curriculum;
 
 /// The networks of a run and everything needed to turn observations into actions.
 pub struct TrainedPolicy {
