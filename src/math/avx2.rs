@@ -7,7 +7,7 @@ use std::ops::{BitAnd, Neg, Not};
 
 use super::lane::{Lane, OnLanes};
 use super::lane_geometry::{Frame, Q4, V3};
-use super::simd::simd_lane;
+use super::simd::{lane_token, simd_lane};
 use super::Real;
 
 simd_lane! {
@@ -85,33 +85,7 @@ impl Neg for F32x8 {
     }
 }
 
-/// Proof that this processor has AVX2 and FMA: only [`Avx2::detect`] makes one.
-#[derive(Clone, Copy, Debug)]
-pub struct Avx2(());
-
-impl Avx2 {
-    /// Environments per register.
-    pub const WIDTH: usize = 8;
-
-    /// The token, where the processor has the instructions.
-    pub fn detect() -> Option<Avx2> {
-        crate::host::Features::here().avx2_fma.then_some(Avx2(()))
-    }
-
-    /// Runs `op` on 8-lane AVX2 registers, compiled with the instructions.
-    ///
-    /// # Safety
-    /// `op`'s own contract (the token vouches for the instructions).
-    #[inline]
-    pub unsafe fn run<O: OnLanes>(self, op: &O, e0: usize) {
-        // SAFETY: the token exists only where the processor has AVX2 and FMA; the rest is the
-        // caller's.
-        unsafe { on_avx2(op, e0) }
-    }
-}
-
-#[target_feature(enable = "avx2,fma")]
-unsafe fn on_avx2<O: OnLanes>(op: &O, e0: usize) {
-    // SAFETY: forwarded from the caller.
-    unsafe { op.on::<F32x8>(e0) }
+lane_token! {
+    /// Proof that this processor has AVX2 and FMA: only [`Avx2::detect`] makes one.
+    Avx2 runs F32x8 with "avx2,fma" where avx2_fma
 }

@@ -6,7 +6,7 @@ use std::ops::Neg;
 
 use super::lane::{Lane, OnLanes};
 use super::lane_geometry::{Frame, Q4, V3};
-use super::simd::simd_lane;
+use super::simd::{lane_token, simd_lane};
 use super::Real;
 
 simd_lane! {
@@ -64,33 +64,7 @@ impl Neg for F32x16 {
     }
 }
 
-/// Proof that this processor has AVX-512F: only [`Avx512::detect`] makes one.
-#[derive(Clone, Copy, Debug)]
-pub struct Avx512(());
-
-impl Avx512 {
-    /// Environments per register.
-    pub const WIDTH: usize = 16;
-
-    /// The token, where the processor has the instructions.
-    pub fn detect() -> Option<Avx512> {
-        crate::host::Features::here().avx512f.then_some(Avx512(()))
-    }
-
-    /// Runs `op` on 16-lane AVX-512 registers, compiled with the instructions.
-    ///
-    /// # Safety
-    /// `op`'s own contract (the token vouches for the instructions).
-    #[inline]
-    pub unsafe fn run<O: OnLanes>(self, op: &O, e0: usize) {
-        // SAFETY: the token exists only where the processor has AVX-512F; the rest is the
-        // caller's.
-        unsafe { on_avx512(op, e0) }
-    }
-}
-
-#[target_feature(enable = "avx512f")]
-unsafe fn on_avx512<O: OnLanes>(op: &O, e0: usize) {
-    // SAFETY: forwarded from the caller.
-    unsafe { op.on::<F32x16>(e0) }
+lane_token! {
+    /// Proof that this processor has AVX-512F: only [`Avx512::detect`] makes one.
+    Avx512 runs F32x16 with "avx512f" where avx512f
 }

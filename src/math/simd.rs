@@ -87,6 +87,45 @@ macro_rules! simd_lane {
 
 pub(crate) use simd_lane;
 
+/// Defines an instruction set's token (see the module docs): made only by `detect`, where
+/// `host::Features` has `$feature`, and running work on `$lane` inside a function compiled with
+/// `$enable`.
+macro_rules! lane_token {
+    ($(#[$doc:meta])* $token:ident runs $lane:ident with $enable:literal where $feature:ident) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug)]
+        pub struct $token(());
+
+        impl $token {
+            /// Environments per register.
+            pub const WIDTH: usize = <$lane as Lane>::WIDTH;
+
+            /// The token, where the processor has the instructions.
+            pub fn detect() -> Option<$token> {
+                crate::host::Features::here().$feature.then_some($token(()))
+            }
+
+            /// Runs `op` on these lanes, compiled with the instructions.
+            ///
+            /// # Safety
+            /// `op`'s own contract (the token vouches for the instructions).
+            #[inline]
+            pub unsafe fn run<O: OnLanes>(self, op: &O, e0: usize) {
+                #[target_feature(enable = $enable)]
+                unsafe fn on<O: OnLanes>(op: &O, e0: usize) {
+                    // SAFETY: forwarded from the caller.
+                    unsafe { op.on::<$lane>(e0) }
+                }
+                // SAFETY: the token exists only where the processor has the instructions; the
+                // rest is the caller's.
+                unsafe { on(op, e0) }
+            }
+        }
+    };
+}
+
+pub(crate) use lane_token;
+
 #[cfg(test)]
 mod tests {
     use crate::math::avx2::F32x8;
