@@ -65,20 +65,20 @@ fn resumed_run_ends_with_the_same_weights_in(precision: Precision) {
     let out = a.run(None, false).unwrap();
     assert!(out.finished && out.iterations_run == 4);
     // The permissive thresholds make the curriculum advance at each check (every 400 steps).
-    assert_eq!(a.policy.state.curriculum.region, 4, "{:?}", a.policy.state.curriculum.history);
+    assert_eq!(a.curriculum.region, 4, "{:?}", a.curriculum.history);
 
     let split = tempfile::tempdir().unwrap();
     let mut b = Trainer::create(config(), split.path(), Some(&cache_dir)).unwrap();
     assert_eq!(b.run(Some(2), false).unwrap().iterations_run, 2);
     drop(b);
     let mut b = Trainer::resume(&split.path().join("resume"), Some(&cache_dir)).unwrap();
-    assert_eq!(b.policy.state.iteration, 2);
+    assert_eq!(b.policy.trained.iteration, 2);
     assert_eq!((b.policy.cfg.precision, b.policy.ac.kernel), (Some(precision), precision.kernel()));
     let out = b.run(None, false).unwrap();
     assert!(out.finished && out.iterations_run == 2);
 
     assert!(a.policy.ac.params == b.policy.ac.params, "{precision:?}: weights differ after resume");
-    assert_eq!(a.policy.state, b.policy.state);
+    assert_eq!(a.state(), b.state());
     let rows = |d: &Path| std::fs::read_to_string(d.join("resume/metrics.csv")).unwrap().lines().count();
     assert_eq!(rows(straight.path()), 5);
     assert_eq!(rows(split.path()), 5, "resume keeps one row per iteration");
@@ -248,7 +248,7 @@ fn finished_runs_extend_and_seed_new_runs() {
 
     // Iterations 2 and 3 have checkpoints; 1 has none.
     let at = |it: u64| reachrl::run::TrainedPolicy::load_at(&run, Some(it));
-    assert_eq!(at(2).unwrap().state.env_steps, 800);
+    assert_eq!(at(2).unwrap().trained.env_steps, 800);
     let e = at(1).err().expect("no checkpoint of iteration 1").to_string();
     assert!(e.contains("--iteration") && e.contains("2, 3"), "{e}");
 
@@ -257,7 +257,7 @@ fn finished_runs_extend_and_seed_new_runs() {
     let mut t = Trainer::create(cfg, &dir.path().join("runs"), Some(&dir.path().join("cache"))).unwrap();
     t.init_from(&run).unwrap();
     assert_eq!(t.policy.ac.params, at(3).unwrap().ac.params);
-    assert_eq!(t.policy.state.env_steps, 0);
+    assert_eq!(t.policy.trained.env_steps, 0);
     let mut other = reachrl::run::policy::read_config(&run).unwrap();
     other.name = "wider".into();
     other.ppo.hidden = vec![32, 16];

@@ -145,7 +145,7 @@ pub fn run(a: Args) -> Result<()> {
         "{} iterations in {:.1} s ({} steps so far)",
         outcome.iterations_run,
         outcome.wall_s,
-        crate::figure::number::thousands(t.policy.state.env_steps)
+        crate::figure::number::thousands(t.policy.trained.env_steps)
     );
     let png = draw_learning_curve(&t)?;
     eprintln!("drew {}", png.display());

@@ -140,7 +140,7 @@ impl TrainedPolicy {
         let eval = FinalEval {
             robot: chain.name.clone(),
             run: self.cfg.name.clone(),
-            env_steps: self.state.env_steps,
+            env_steps: self.trained.env_steps,
             policy: self.metrics_of(&plain),
             switching,
         };
@@ -162,7 +162,7 @@ impl TrainedPolicy {
         let run = [
             ("run", self.cfg.name.clone()),
             ("controller", format!("agent {}", self.cfg.agent.row_label(switching))),
-            ("env_steps", self.state.env_steps.to_string()),
+            ("env_steps", self.trained.env_steps.to_string()),
         ]
         .map(|(k, v)| (k.to_owned(), v))
         .into();

@@ -27,7 +27,18 @@ use crate::policy::{ActorCritic, Adam};
 use crate::train::curriculum::Curriculum;
 use crate::workspace::regions::N_REGIONS;
 
-/// The trainer's own counters.
+/// How far a policy has trained: the part of [`TrainerState`] that describes the policy, which
+/// evaluation, recordings and export report.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Trained {
+    /// Iterations completed.
+    pub iteration: u64,
+    /// Environment steps taken.
+    pub env_steps: u64,
+}
+
+/// The trainer's counters as `trainer.json` records them: how far the policy has trained, and
+/// the training loop's own noise clock and curriculum.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrainerState {
     /// Iterations completed.
@@ -38,6 +49,13 @@ pub struct TrainerState {
     pub clock: u32,
     /// The curriculum schedule.
     pub curriculum: Curriculum,
+}
+
+impl TrainerState {
+    /// How far the policy has trained.
+    pub fn trained(&self) -> Trained {
+        Trained { iteration: self.iteration, env_steps: self.env_steps }
+    }
 }
 
 /// `trainer.json`.

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use super::checkpoint::{self, TrainerState};
+use super::checkpoint::{self, Trained};
 use crate::config::TrainConfig;
 use crate::env::{EnvParams, ObsLayout};
 use crate::error::{Error, Result};
@@ -13,7 +13,6 @@ use crate::policy::matmul::Precision;
 use crate::policy::normalize::{ObsNorm, CLIP};
 use crate::policy::ActorCritic;
 use crate::robot::{load_robot, Robot};
-use crate::train::curriculum::Curriculum;
 
 /// The networks of a run and everything needed to turn observations into actions.
 pub struct TrainedPolicy {
@@ -31,8 +30,8 @@ pub struct TrainedPolicy {
     pub obs_norm: Option<ObsNorm>,
     /// Velocity limit of each joint: the actions' bounds.
     pub limits: Vec<f32>,
-    /// Counters and curriculum of the training so far.
-    pub state: TrainerState,
+    /// How far it has trained.
+    pub trained: Trained,
 }
 
 /// The resolved config a run directory holds; runs stored before the precision was a choice
@@ -63,11 +62,10 @@ impl TrainedPolicy {
         let layout = ObsLayout::new(dof, &params);
         let ac = ActorCritic::new(layout.dim(), dof, &cfg.ppo.hidden, cfg.ppo.log_std_init, cfg.seed)
             .with_precision(cfg.precision.unwrap_or(Precision::Fp32));
-        let curriculum = Curriculum::new(cfg.agent.curriculum(), &cfg.curriculum, cfg.collisions);
         TrainedPolicy {
             obs_norm: cfg.ppo.normalize_observations.then(|| ObsNorm::new(layout.dim(), CLIP)),
             limits: action_limits(&robot.chain, &params),
-            state: TrainerState { iteration: 0, env_steps: 0, clock: 0, curriculum },
+            trained: Trained::default(),
             cfg,
             robot,
             params,
@@ -90,8 +88,8 @@ impl TrainedPolicy {
         let (params, norm, state, dir) = checkpoint::load_params(run_dir, iteration, &checkpoint::Expected::of(&p))?;
         p.ac.params = params;
         p.obs_norm = norm;
-        p.state = state;
-        eprintln!("opened {} at iteration {} ({})", p.cfg.name, p.state.iteration, dir.display());
+        p.trained = state.trained();
+        eprintln!("opened {} at iteration {} ({})", p.cfg.name, p.trained.iteration, dir.display());
         Ok(p)
     }
 
@@ -151,7 +149,7 @@ impl TrainedPolicy {
             chain: &self.robot.chain,
             params: &self.params,
             agent: self.cfg.agent,
-            env_steps: self.state.env_steps,
+            env_steps: self.trained.env_steps,
             limits: &self.limits,
             normalised: self.obs_norm.is_some(),
             switching_radius: self.cfg.agent.hybrid().then_some(self.cfg.eval.switching_radius),
@@ -168,7 +166,7 @@ impl TrainedPolicy {
             self.robot.chain.name,
             self.cfg.task,
             self.cfg.agent,
-            self.state.env_steps,
+            self.trained.env_steps,
             self.ac.obs_dim
         );
         crate::export::onnx::actor_onnx(&self.ac, self.obs_norm.as_ref(), &self.limits, &doc, &self.actor_metadata())

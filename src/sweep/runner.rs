@@ -115,7 +115,7 @@ fn run_one(run: &SweepRun, o: &RunOptions, bar: &ProgressBar) -> Result<RunStatu
         cfg.validate(Path::new("the sweep's --steps/--threads"))?;
         Trainer::create(cfg, &o.runs_dir, o.cache_dir.as_ref())?
     };
-    let resumed_from = resumable.then_some(t.policy.state.iteration);
+    let resumed_from = resumable.then_some(t.policy.trained.iteration);
     // A terminal shows the worker's bar; a log (Slurm, nohup) gets one line per iteration.
     let progress = if !o.progress {
         Progress::Silent

@@ -68,25 +68,35 @@ impl Rollout {
         Rollout { buf: RolloutBuffer::new(p.n_steps, p.n_envs, policy.ac.obs_dim, policy.ac.act_dim), gpu: None }
     }
 
-    /// Collects one rollout of `policy` on `env`, advancing the environments, the noise clock
+    /// Collects one rollout of `policy` on `env`, advancing the environments, the noise `clock`
     /// and (where the run normalises) the observation statistics.
-    pub fn collect(&mut self, env: &mut dyn EnvBackend, policy: &mut TrainedPolicy, rng: &KeyedRng) -> Collected {
-        if let Some(c) = self.collect_on_gpu(env, policy) {
+    pub fn collect(
+        &mut self,
+        env: &mut dyn EnvBackend,
+        policy: &mut TrainedPolicy,
+        rng: &KeyedRng,
+        clock: &mut u32,
+    ) -> Collected {
+        if let Some(c) = self.collect_on_gpu(env, policy, clock) {
             return c;
         }
-        Collected { ends: self.collect_on_cpu(env, policy, rng), last_values: None }
+        Collected { ends: self.collect_on_cpu(env, policy, rng, clock), last_values: None }
     }
 
     /// The lockstep rollout, where the environments run on a GPU and observations are not
     /// normalised: T steps of policy and environment kernels in one submission, one readback.
     /// `None` for the per-step path.
-    fn collect_on_gpu(&mut self, env: &mut dyn EnvBackend, policy: &mut TrainedPolicy) -> Option<Collected> {
+    fn collect_on_gpu(
+        &mut self,
+        env: &mut dyn EnvBackend,
+        policy: &TrainedPolicy,
+        clock: &mut u32,
+    ) -> Option<Collected> {
         if policy.obs_norm.is_some() {
             return None;
         }
         let gpu = env.lockstep()?;
         let (p, ac) = (&policy.cfg.ppo, &policy.ac);
-        let clock = &mut policy.state.clock;
         let r = self
             .gpu
             .get_or_insert_with(|| GpuRollout::new(gpu, ac, p.n_steps, p.gamma, policy.cfg.seed, &policy.limits))
@@ -109,6 +119,7 @@ impl Rollout {
         env: &mut dyn EnvBackend,
         policy: &mut TrainedPolicy,
         rng: &KeyedRng,
+        clock: &mut u32,
     ) -> Vec<EndedEpisode> {
         let n = policy.cfg.ppo.n_envs;
         let dim = policy.ac.obs_dim;
@@ -126,8 +137,7 @@ impl Rollout {
                 norm.update(&env.outputs().obs, n);
             }
             policy.network_input(&env.outputs().obs, &mut obs);
-            let clock = policy.state.clock;
-            act(&policy.ac, &obs, n, rng, clock, &mut caches, &mut actions, &mut log_probs, &mut values);
+            act(&policy.ac, &obs, n, rng, *clock, &mut caches, &mut actions, &mut log_probs, &mut values);
             clipped.clone_from(&actions);
             clip_actions(&mut clipped, &policy.limits);
             env.step(&clipped);
@@ -155,7 +165,7 @@ impl Rollout {
                 }
             }
             self.buf.record_step(&obs, &actions, &log_probs, &values, &rewards, &dones);
-            policy.state.clock = policy.state.clock.wrapping_add(1);
+            *clock = clock.wrapping_add(1);
         }
         ends
     }

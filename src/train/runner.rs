@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use super::curriculum::Curriculum;
 use super::divergence::diverged;
 use super::log::{IterationLog, MetricsLog};
 use super::progress::{Progress, RunShape};
@@ -22,15 +23,19 @@ use crate::policy::Adam;
 use crate::ppo::{update, RolloutBuffer, Updater};
 use crate::rng::{index, KeyedRng, Stream};
 use crate::robot::load_robot;
-use crate::run::checkpoint;
+use crate::run::checkpoint::{self, TrainerState};
 use crate::run::policy::{read_config, TrainedPolicy};
 use crate::run::World;
 use crate::workspace::sample::MIN_REGION_POINTS;
 
 /// A training run in memory.
 pub struct Trainer {
-    /// The policy being trained, with the run's config, robot and counters.
+    /// The policy being trained, with the run's config and robot and how far it has trained.
     pub policy: TrainedPolicy,
+    /// The curriculum schedule.
+    pub curriculum: Curriculum,
+    /// Vector steps taken: the `step` of the action-noise key.
+    pub clock: u32,
     /// Where it writes.
     pub run_dir: PathBuf,
     world: World,
@@ -142,16 +147,16 @@ impl Trainer {
         p.ac.params = ck.params;
         t.adam = ck.adam;
         t.env.restore(ck.env, ck.obs);
-        p.state = ck.state;
+        p.trained = ck.state.trained();
+        (t.clock, t.curriculum) = (ck.state.clock, ck.state.curriculum);
         p.obs_norm = ck.obs_norm;
-        let region =
-            t.world.workspace.checked_region(&p.robot.chain.name, p.state.curriculum.region, MIN_REGION_POINTS)?;
+        let region = t.world.workspace.checked_region(&p.robot.chain.name, t.curriculum.region, MIN_REGION_POINTS)?;
         t.env.set_reset_points(&region);
         eprintln!(
             "resumed {} at iteration {} ({} steps) from {}",
             p.cfg.name,
-            p.state.iteration,
-            p.state.env_steps,
+            p.trained.iteration,
+            p.trained.env_steps,
             ck.dir.display()
         );
         Ok(t)
@@ -185,7 +190,8 @@ impl Trainer {
         }
         p.ac.params = src.ac.params;
         p.obs_norm = src.obs_norm;
-        let note = format!("{} (iteration {}, {} steps)\n", dir.display(), src.state.iteration, src.state.env_steps);
+        let note =
+            format!("{} (iteration {}, {} steps)\n", dir.display(), src.trained.iteration, src.trained.env_steps);
         crate::io::write_atomic(&self.run_dir.join("initialised_from"), note.as_bytes())?;
         Ok(())
     }
@@ -194,7 +200,7 @@ impl Trainer {
     /// on, `train --resume DIR --steps N`); the run's config.toml records the new total.
     pub fn extend(run_dir: &Path, cache: Option<&PathBuf>, steps: u64) -> Result<Self> {
         let mut t = Self::resume(run_dir, cache)?;
-        let done = t.policy.state.env_steps;
+        let done = t.policy.trained.env_steps;
         if steps <= done {
             return Err(Error::InvalidValue {
                 what: "--steps".into(),
@@ -215,9 +221,10 @@ impl Trainer {
         let dof = robot.chain.dof();
         cfg.check_memory(crate::env::ObsLayout::new(dof, &cfg.env_params()).dim(), dof)?;
         let world = World::load(&cfg, &robot, cache)?;
+        let curriculum = Curriculum::new(cfg.agent.curriculum(), &cfg.curriculum, cfg.collisions);
         let policy = TrainedPolicy::new(cfg, robot);
         let (cfg, chain) = (&policy.cfg, &policy.robot.chain);
-        let region = world.workspace.checked_region(&chain.name, policy.state.curriculum.region, MIN_REGION_POINTS)?;
+        let region = world.workspace.checked_region(&chain.name, curriculum.region, MIN_REGION_POINTS)?;
         let (mut env, device) = world.backend(&policy, cfg.ppo.n_envs)?;
         if env.lockstep().is_some() && !cfg.ppo.normalize_observations {
             crate::backend::gpu::policy::check_shape(policy.layout.dim(), dof, &cfg.ppo.hidden)?;
@@ -239,6 +246,8 @@ impl Trainer {
             adam,
             updater,
             policy,
+            curriculum,
+            clock: 0,
             _lock: None,
         })
     }
@@ -277,10 +286,10 @@ impl Trainer {
         let total = self.total_iterations();
         let shape = self.shape();
         let every = u64::from(self.policy.cfg.checkpoint.every);
-        progress.start(&shape, self.policy.state.iteration, self.policy.state.env_steps);
+        progress.start(&shape, self.policy.trained.iteration, self.policy.trained.env_steps);
         let mut ran = 0u64;
         let mut stopped_by = None;
-        while self.policy.state.iteration < total && max_iterations.is_none_or(|m| ran < u64::from(m)) {
+        while self.policy.trained.iteration < total && max_iterations.is_none_or(|m| ran < u64::from(m)) {
             if let Some(signal) = super::stop::requested() {
                 stopped_by = Some(signal);
                 break;
@@ -292,24 +301,26 @@ impl Trainer {
             if let Some(what) = diverged(&row.loss, &self.policy.ac, &self.adam) {
                 return Err(Error::Diverged {
                     run: self.policy.cfg.name.clone(),
-                    iteration: self.policy.state.iteration,
+                    iteration: self.policy.trained.iteration,
                     what,
                     kept: checkpoint::latest_name(&self.run_dir).unwrap_or_else(|| "none yet".into()),
                 });
             }
-            if self.policy.state.curriculum.due(self.policy.state.env_steps) {
+            if self.curriculum.due(self.policy.trained.env_steps) {
                 self.curriculum_check()?;
             }
-            if self.policy.state.iteration.is_multiple_of(every) || self.policy.state.iteration == total {
+            let done = self.policy.trained.iteration;
+            if done.is_multiple_of(every) || done == total {
                 self.checkpoint()?;
             }
         }
-        if ran > 0 && !self.policy.state.iteration.is_multiple_of(every) && self.policy.state.iteration != total {
+        let done = self.policy.trained.iteration;
+        if ran > 0 && !done.is_multiple_of(every) && done != total {
             self.checkpoint()?;
         }
         Ok(TrainOutcome {
             iterations_run: ran,
-            finished: self.policy.state.iteration >= total,
+            finished: done >= total,
             wall_s: start.elapsed().as_secs_f64(),
             stopped_by,
         })
@@ -326,7 +337,7 @@ impl Trainer {
             p.obs_norm.as_ref(),
             &env,
             &obs,
-            &p.state,
+            &self.state(),
             &crate::run::fingerprint::TrainedWith::of(p),
         )
     }
@@ -334,7 +345,7 @@ impl Trainer {
     /// One iteration: rollout, returns, update.
     fn iteration(&mut self) -> IterationLog {
         let t0 = Instant::now();
-        let c = self.rollout.collect(self.env.as_mut(), &mut self.policy, &self.rng);
+        let c = self.rollout.collect(self.env.as_mut(), &mut self.policy, &self.rng, &mut self.clock);
         let last_values = c.last_values.unwrap_or_else(|| last_values(self.env.as_ref(), &self.policy));
         let t1 = Instant::now();
         let policy = &mut self.policy;
@@ -348,20 +359,20 @@ impl Trainer {
             &self.rng,
             // The minibatch draw is keyed on the iteration's low 32 bits, wrapping like the
             // clock does.
-            policy.state.iteration as u32,
+            policy.trained.iteration as u32,
             &self.pool,
         );
         let t2 = Instant::now();
-        let state = &mut policy.state;
-        state.iteration += 1;
+        let trained = &mut policy.trained;
+        trained.iteration += 1;
         let steps = policy.cfg.rollout_len() as u64;
-        state.env_steps += steps;
+        trained.env_steps += steps;
         let s = RolloutStats::of(&c.ends, policy.params.episode_len);
         IterationLog {
-            iteration: state.iteration,
-            env_steps: state.env_steps,
+            iteration: trained.iteration,
+            env_steps: trained.env_steps,
             sps: steps as f64 / (t2 - t0).as_secs_f64(),
-            region: state.curriculum.region,
+            region: self.curriculum.region,
             episodes: c.ends.len(),
             episode_return: s.ret,
             episode_length: s.len,
@@ -378,17 +389,17 @@ impl Trainer {
     /// Collects one rollout with the current policy, without updating it (inspection and
     /// backend parity tests); the environments and counters advance as in training.
     pub fn sample_rollout(&mut self) -> &RolloutBuffer {
-        self.rollout.collect(self.env.as_mut(), &mut self.policy, &self.rng);
+        self.rollout.collect(self.env.as_mut(), &mut self.policy, &self.rng, &mut self.clock);
         &self.rollout.buf
     }
 
     /// The curriculum's evaluation of the current region, moving the reset points on where it
     /// advances.
     fn curriculum_check(&mut self) -> Result<()> {
-        let (p, ws) = (&mut self.policy, &self.world.workspace);
+        let (p, ws, cur) = (&self.policy, &self.world.workspace, &mut self.curriculum);
         let c = &p.cfg.curriculum;
-        let region = ws.region_indices(p.state.curriculum.region);
-        let key = Stream::CurriculumEval as u32 + p.state.curriculum.history.len() as u32;
+        let region = ws.region_indices(cur.region);
+        let key = Stream::CurriculumEval as u32 + cur.history.len() as u32;
         let len = region.len() as u32;
         let (starts, targets): (Vec<u32>, Vec<u32>) = (0..c.eval_episodes as u32)
             .map(|i| {
@@ -397,20 +408,31 @@ impl Trainer {
             })
             .unzip();
         let m = p.evaluate_on(&self.world, &starts, &targets, None)?;
-        let moved = p.state.curriculum.check(p.state.env_steps, &p.cfg.curriculum, p.cfg.collisions, m.mae_cm, m.mjv);
+        let moved = cur.check(p.trained.env_steps, &p.cfg.curriculum, p.cfg.collisions, m.mae_cm, m.mjv);
         if moved {
-            let next = ws.checked_region(&p.robot.chain.name, p.state.curriculum.region, MIN_REGION_POINTS)?;
+            let next = ws.checked_region(&p.robot.chain.name, cur.region, MIN_REGION_POINTS)?;
             self.env.set_reset_points(&next);
         }
         eprintln!(
             "curriculum at {} steps: region {} MAE {:.2} cm MJV {:.3} → {}",
-            p.state.env_steps,
-            p.state.curriculum.region - moved as usize,
+            p.trained.env_steps,
+            cur.region - moved as usize,
             m.mae_cm,
             m.mjv,
-            if moved { format!("region {}", p.state.curriculum.region) } else { "stay".into() }
+            if moved { format!("region {}", cur.region) } else { "stay".into() }
         );
         Ok(())
+    }
+
+    /// The counters as a checkpoint records them.
+    pub fn state(&self) -> TrainerState {
+        let t = self.policy.trained;
+        TrainerState {
+            iteration: t.iteration,
+            env_steps: t.env_steps,
+            clock: self.clock,
+            curriculum: self.curriculum.clone(),
+        }
     }
 
     /// The final evaluation: the fixed test episodes, without and (hybrid agents) with switching.

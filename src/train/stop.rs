@@ -64,7 +64,7 @@ pub fn stopped(t: &Trainer, signal: &'static str) -> Error {
     let message = format!(
         "{}: stopped by {signal} at iteration {} of {} (checkpoint {kept}); continue with: reachrl train --resume {}",
         t.policy.cfg.name,
-        t.policy.state.iteration,
+        t.policy.trained.iteration,
         t.total_iterations(),
         t.run_dir.display()
     );

@@ -42,7 +42,7 @@ fn the_checkpoint_of_iteration_one_million_survives_pruning() {
     assert!(run.join("checkpoints/it-1000000/trainer.json").is_file(), "the newest checkpoint was pruned");
     assert!(!run.join("checkpoints/it-999998").exists(), "the oldest goes");
     let t = Trainer::resume(&run, Some(&cache)).unwrap();
-    assert_eq!(t.policy.state.iteration, 1_000_000);
+    assert_eq!(t.policy.trained.iteration, 1_000_000);
 }
 
 #[test]
@@ -53,10 +53,10 @@ fn an_unreadable_latest_falls_back_to_the_newest_intact_checkpoint() {
     for damage in ["it-000007\n", "\u{0}garbage"] {
         std::fs::write(run.join("checkpoints/latest"), damage).unwrap();
         let t = Trainer::resume(&run, Some(&cache)).unwrap_or_else(|e| panic!("latest = {damage:?}: {e}"));
-        assert_eq!(t.policy.state.iteration, 2);
+        assert_eq!(t.policy.trained.iteration, 2);
     }
     std::fs::remove_dir_all(run.join("checkpoints/it-000002")).unwrap();
     std::fs::write(run.join("checkpoints/latest"), "it-000002\n").unwrap();
     let t = Trainer::resume(&run, Some(&cache)).unwrap();
-    assert_eq!(t.policy.state.iteration, 1, "the newest that is left");
+    assert_eq!(t.policy.trained.iteration, 1, "the newest that is left");
 }

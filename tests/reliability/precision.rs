@@ -23,7 +23,7 @@ fn a_bf16_run_resumes_again_and_again_in_bf16() {
         let mut t = Trainer::resume(&run, Some(&cache(dir.path()))).expect("resumes in bf16");
         assert_eq!((t.policy.cfg.precision, t.policy.ac.kernel), (Some(Precision::Bf16), kernel));
         t.run(Some(1), false).unwrap();
-        assert_eq!(t.policy.state.iteration, iteration);
+        assert_eq!(t.policy.trained.iteration, iteration);
         let latest = std::fs::read_to_string(run.join("checkpoints/latest")).unwrap();
         let json = std::fs::read_to_string(run.join("checkpoints").join(latest.trim()).join("trainer.json")).unwrap();
         assert!(json.contains(r#""precision": "bf16""#) || json.contains(r#""precision":"bf16""#), "{json}");
