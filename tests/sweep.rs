@@ -35,6 +35,23 @@ fn thesis_sweep_has_the_48_runs() {
     assert!(sweep.select(Some("panda-reach")).is_empty());
 }
 
+/// The collision hybrids on Agent 7's base: agent 3 with collisions on for every arm and task,
+/// each on Agent 6's base with Agent 7's damper, as its `[base]` table sets them.
+#[test]
+fn agent7_base_sweep_trains_agent3_on_the_damper() {
+    let sweep = Sweep::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/sweep_agent7_base.toml")).unwrap();
+    let names: Vec<&str> = sweep.runs.iter().map(|r| r.config.name.as_str()).collect();
+    assert_eq!(names.len(), 8);
+    assert_eq!((names[0], names[7]), ("panda-reach-a3-coll", "ur5-pose-a3-coll"));
+    for r in &sweep.runs {
+        let env = r.config.env_params();
+        assert!(r.config.collisions && r.config.agent == reachrl::agent::Agent::Hybrid, "{}", r.config.name);
+        assert!(matches!(env.base, reachrl::env::params::Base::Nullspace(_)), "{}: {:?}", r.config.name, env.base);
+        assert_eq!(env.damper, reachrl::env::DamperParams::AGENT7, "{}", r.config.name);
+        assert_eq!(r.config.total_steps(), 18_000_000);
+    }
+}
+
 /// `sweep run --set` reaches every run's config after the file's `[base]`; keys the sweep sets
 /// per run and misspelt keys are refused, naming the key.
 #[test]
