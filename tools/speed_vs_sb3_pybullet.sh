@@ -19,7 +19,7 @@ mkdir -p "$out"
 
 for r in $(seq 1 "$rounds"); do
     "$bin" bench --ppo --precision fp32 --envs 100 --threads 2 --tasks reach --json "$out/reachrl-$r.json" >/dev/null
-    "$py" "$here/sb3_pybullet.py" --actuator "$actuator" --steps 200000 --json "$out/sb3-$actuator-$r.json" 2>/dev/null
+    "$py" "$here/sb3_pybullet.py" --actuator "$actuator" --steps 200000 --json "$out/sb3-$actuator-$r.json"
 done
 
 "$py" - "$out" "$actuator" "$rounds" <<'EOF'
