@@ -16,20 +16,23 @@ the joint angles, the DLS velocity and the position error; the reward −100·|e
 1000-step episodes between uniform random joint vectors (the target is the end effector's
 position at the second).
 
-PPO has the thesis's settings (`configs/panda_reach_agent3.toml`): 100 environments × 1000
-steps, minibatch 2048, 10 epochs, learning rate 3e-4, γ 0.95, GAE λ 0.95, clip 0.2, separate
-tanh actor and critic of three 128-unit layers, initial log-std 0; torch on `--threads`.
-The figure is the wall time of `learn` alone (environment set-up excluded).
+PPO takes the `[ppo]` table of a resolved training config (`--config`, by default the shipped
+Panda reach agent 3 run's, the thesis's settings: 100 environments × 1000 steps, minibatch 2048,
+10 epochs, learning rate 3e-4, Adam ε 1e-5, γ 0.95, GAE λ 0.95, clip 0.2, separate tanh actor
+and critic of three 128-unit layers, initial log-std 0), mapped to SB3's keywords as
+`python/examples/train_sb3.py` maps them; torch on `--threads`. The figure is the wall time of
+`learn` alone (environment set-up excluded).
 
 Needs: pybullet, numpy, torch, gymnasium, stable-baselines3 (measurement only; the program
 never runs Python).
-Usage: python3 tools/sb3_pybullet.py [--actuator kinematic|servo] [--steps 200000] [--envs 100]
-       [--threads 2] [--seed 0] [--json FILE]
+Usage: python3 tools/sb3_pybullet.py [--actuator kinematic|servo] [--steps 200000]
+       [--config results/sweep/panda-reach-a3/config.toml] [--threads 2] [--seed 0] [--json FILE]
 """
 
 import argparse
 import json
 import time
+import tomllib
 
 import gymnasium as gym
 import numpy as np
@@ -46,6 +49,7 @@ SUBSTEPS = 20
 DAMPING = 0.05
 GAIN = 1.0
 EPISODE = 1000
+SHIPPED_RUN_CONFIG = "results/sweep/panda-reach-a3/config.toml"
 
 
 class PandaReachBullet(gym.Env):
@@ -115,11 +119,22 @@ class PandaReachBullet(gym.Env):
         return obs, reward, False, self.t >= EPISODE, {}
 
 
+def sb3_settings(ppo, torch):
+    """SB3 PPO keywords for a config's `[ppo]` table, as `python/examples/train_sb3.py` maps them."""
+    return dict(n_steps=ppo["n_steps"], batch_size=ppo["batch_size"], n_epochs=ppo["epochs"],
+                learning_rate=ppo["learning_rate"], gamma=ppo["gamma"], gae_lambda=ppo["gae_lambda"],
+                clip_range=ppo["clip_range"], vf_coef=ppo["vf_coef"], ent_coef=ppo["ent_coef"],
+                max_grad_norm=ppo["max_grad_norm"],
+                policy_kwargs=dict(net_arch=dict(pi=list(ppo["hidden"]), vf=list(ppo["hidden"])),
+                                   activation_fn=torch.nn.Tanh, log_std_init=ppo["log_std_init"],
+                                   optimizer_kwargs=dict(eps=ppo["adam_eps"])))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--actuator", choices=["kinematic", "servo"], default="kinematic")
     ap.add_argument("--steps", type=int, default=200_000, help="environment steps to train")
-    ap.add_argument("--envs", type=int, default=100)
+    ap.add_argument("--config", default=SHIPPED_RUN_CONFIG, help="a resolved training config (a run's config.toml)")
     ap.add_argument("--threads", type=int, default=2, help="torch threads")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", help="also write the figures to this JSON file")
@@ -130,25 +145,10 @@ def main():
     from stable_baselines3.common.vec_env import DummyVecEnv
 
     torch.set_num_threads(args.threads)
-    venv = DummyVecEnv([lambda k=k: PandaReachBullet(args.seed * 1000 + k, args.actuator) for k in range(args.envs)])
-    model = PPO(
-        "MlpPolicy",
-        venv,
-        n_steps=EPISODE,
-        batch_size=2048,
-        n_epochs=10,
-        learning_rate=3e-4,
-        gamma=0.95,
-        gae_lambda=0.95,
-        clip_range=0.2,
-        ent_coef=0.0,
-        vf_coef=0.5,
-        max_grad_norm=0.5,
-        policy_kwargs=dict(net_arch=dict(pi=[128, 128, 128], vf=[128, 128, 128]), activation_fn=torch.nn.Tanh, log_std_init=0.0),
-        seed=args.seed,
-        device="cpu",
-        verbose=0,
-    )
+    with open(args.config, "rb") as f:
+        ppo = tomllib.load(f)["ppo"]
+    venv = DummyVecEnv([lambda k=k: PandaReachBullet(args.seed * 1000 + k, args.actuator) for k in range(ppo["n_envs"])])
+    model = PPO("MlpPolicy", venv, seed=args.seed, device="cpu", verbose=0, **sb3_settings(ppo, torch))
     t0 = time.perf_counter()
     model.learn(total_timesteps=args.steps)
     wall = time.perf_counter() - t0
