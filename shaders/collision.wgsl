@@ -6,7 +6,8 @@
 
 struct CollisionParams {
     n: u32, dof: u32, links: u32, spheres: u32,
-    groups: u32, pairs: u32, n_links: u32, n_pairs: u32,
+    chunks: u32, groups: u32, pairs: u32, n_links: u32,
+    n_pairs: u32, _pad0: u32, _pad1: u32, _pad2: u32,
 };
 
 @group(0) @binding(0) var<uniform> cp: CollisionParams;
@@ -22,7 +23,7 @@ fn check(@builtin(global_invocation_id) gid: vec3<u32>) {
     let e = gid.x;
     if (e >= cp.n) { return; }
     for (var i = 0u; i < cp.dof; i++) { sq[i] = qs[e * cp.dof + i]; }
-    let st = SphereTable(cp.links, cp.spheres, cp.groups, cp.pairs, cp.n_links, cp.n_pairs);
+    let st = SphereTable(cp.links, cp.spheres, cp.chunks, cp.groups, cp.pairs, cp.n_links, cp.n_pairs);
     link_frames(cp.dof, st);
     out[e] = sphere_scan(st, 3.0e38, false);
 }
@@ -34,7 +35,7 @@ fn distances(@builtin(global_invocation_id) gid: vec3<u32>) {
     let e = gid.x / cp.n_pairs;
     let p = gid.x % cp.n_pairs;
     for (var i = 0u; i < cp.dof; i++) { sq[i] = qs[e * cp.dof + i]; }
-    let st = SphereTable(cp.links, cp.spheres, cp.groups, cp.pairs, cp.n_links, cp.n_pairs);
+    let st = SphereTable(cp.links, cp.spheres, cp.chunks, cp.groups, cp.pairs, cp.n_links, cp.n_pairs);
     link_frames(cp.dof, st);
     let o = gid.x * PAIR_DISTANCE_FLOATS;
     out[o] = pair_scan(st, p, 3.0e38, false);

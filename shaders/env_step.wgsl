@@ -1,6 +1,7 @@
 // The batched environment step on the GPU: one invocation per environment runs the same
 // per-environment functions as the CPU reference (src/env/, src/kinematics/, src/rng.rs),
-// line by line: command → integrate → FK → Jacobian → DLS → reward → auto-reset → observation.
+// line by line: command → integrate → FK → Jacobian → DLS → self-collision test and damper → reward
+// → auto-reset → observation.
 // Its Rust twin, src/backend/gpu/env_step.rs, owns the bind-group layout and the Params mirror.
 // Compiled after rng.wgsl, frames.wgsl and spheres.wgsl.
 
@@ -19,7 +20,8 @@ struct Params {
     base: u32, ns_gain: f32, ns_weighting: f32, ns_handover: f32, // base: BASE_*
     action_bound: f32, far_error_distance: f32, far_error_divisor: f32, actuator: u32, // actuator: ACTUATOR_*
     servo_displacement: f32, servo_displacement_carry: f32, servo_readback: f32, servo_readback_carry: f32,
-    with_positions: u32, orientation_error: u32, _pad1: u32, _pad2: u32, // orientation_error: ORIENTATION_*
+    with_positions: u32, orientation_error: u32, damper_influence: f32, damper_safety: f32, // orientation_error: ORIENTATION_*
+    damper_slope: f32, c_chunks: u32, _pad1: u32, _pad2: u32,
 };
 
 @group(0) @binding(0) var<uniform> p: Params;
@@ -323,6 +325,85 @@ fn integrate() {
     }
 }
 
+// ---- env/damper.rs ----
+// Agent 7's self-collision velocity damper on qd_pinv, with the link frames (`poses`) and joint
+// frames (jpos, jaxis) at q: each tested pair nearer than the influence distance (the first
+// DAMPER_MAX_CONSTRAINED in pair order) may close no faster than slope·(d − d_s); qd_pinv takes
+// the least-norm change that meets each violated bound, DAMPER_SWEEPS passes over the pairs.
+var<private> damper_g: array<array<f32, MAX_DOF>, DAMPER_MAX_CONSTRAINED>;
+var<private> damper_least: array<f32, DAMPER_MAX_CONSTRAINED>;
+var<private> damper_g2: array<f32, DAMPER_MAX_CONSTRAINED>;
+
+// Link `k` (0: the first) of tested pair `pair`.
+fn pair_link(st: SphereTable, pair: u32, k: u32) -> u32 {
+    return u32(chain[st.groups + u32(chain[st.pairs + PAIR_FLOATS * pair + k]) * GROUP_FLOATS]);
+}
+
+// Whether joint j moves link `link`.
+fn moves_link(st: SphereTable, link: u32, j: u32) -> bool {
+    let after = chain[st.links + link * LINK_FLOATS];
+    return after >= 0.0 && f32(j) <= after;
+}
+
+// The velocity of the world point x per unit rate of joint j.
+fn point_velocity(j: u32, x: vec3<f32>) -> vec3<f32> {
+    if (joint_kind(j) == JOINT_PRISMATIC) { return jaxis[j]; }
+    return cross(jaxis[j], x - jpos[j]);
+}
+
+fn damp(st: SphereTable, test: bool) -> bool {
+    var collided = false;
+    var n = 0u;
+    for (var pair = 0u; pair < st.n_pairs; pair++) {
+        let d = pair_scan(st, pair, p.damper_influence, false);
+        collided = collided || (test && scan_overlap);
+        if (!(d < p.damper_influence) || n == DAMPER_MAX_CONSTRAINED) { continue; }
+        // ∂d/∂q = n · (J_b(w_b) − J_a(w_a)) (collision/distance.rs PairDistance::gradient).
+        let normal = closest_normal();
+        let wa = closest_witness(0u);
+        let wb = closest_witness(1u);
+        let la = pair_link(st, pair, 0u);
+        let lb = pair_link(st, pair, 1u);
+        var g2 = 0.0;
+        for (var j = 0u; j < p.dof; j++) {
+            var g = 0.0;
+            if (moves_link(st, lb, j)) { g += dot(normal, point_velocity(j, wb)); }
+            if (moves_link(st, la, j)) { g -= dot(normal, point_velocity(j, wa)); }
+            damper_g[n][j] = g;
+            g2 += g * g;
+        }
+        damper_least[n] = -p.damper_slope * (d - p.damper_safety);
+        damper_g2[n] = g2;
+        n++;
+    }
+    for (var sweep = 0u; sweep < DAMPER_SWEEPS; sweep++) {
+        for (var c = 0u; c < n; c++) {
+            var rate = 0.0;
+            for (var j = 0u; j < p.dof; j++) { rate += damper_g[c][j] * qd_pinv[j]; }
+            if (rate < damper_least[c] && damper_g2[c] > DAMPER_MIN_GRADIENT2) {
+                let step = (damper_least[c] - rate) / damper_g2[c];
+                for (var j = 0u; j < p.dof; j++) { qd_pinv[j] += step * damper_g[c][j]; }
+            }
+        }
+    }
+    return collided;
+}
+
+// The sphere model's part of a step at q, after measure(): whether q self-collides (with
+// `test`, where the task tests collisions; else false), and the damper on qd_pinv where it is on
+// (backend/cpu/env_step.rs sphere_pass).
+fn sphere_pass(test: bool) -> bool {
+    let tests = test && p.collisions != 0u;
+    let damps = p.damper_influence > 0.0;
+    if (!tests && !damps) { return false; }
+    for (var k = 0u; k < p.dof; k++) { sq[k] = q[k]; }
+    let st = SphereTable(p.c_links, p.c_spheres, p.c_chunks, p.c_groups, p.c_pairs, p.n_links, p.n_pairs);
+    link_frames(p.dof, st);
+    // With the damper on, its scan of every pair decides the overlap too.
+    if (damps) { return damp(st, tests); }
+    return sphere_scan(st, 0.0, true) < 0.0;
+}
+
 // ---- env/reward.rs ----
 fn reward(dist: f32, speed: f32, beta: f32, collided: bool) -> f32 {
     var r = exp(-p.w_pos * dist * dist) - p.w_vel * speed / (1.0 + dist);
@@ -389,6 +470,7 @@ fn start_episode(e: u32, start: u32, tgt: u32) {
     us[p.u_t + e] = 0u;
     fs[p.o_ep_return + e] = 0.0;
     let m = measure(target_pos(e), target_quat(e));
+    sphere_pass(false);
     publish(e, m);
 }
 
@@ -418,13 +500,7 @@ fn step(@builtin(global_invocation_id) gid: vec3<u32>) {
     var s2 = 0.0;
     for (var k = 0u; k < p.dof; k++) { s2 += qd[k] * qd[k]; }
     let speed = sqrt(s2);
-    var collided = false;
-    if (p.collisions != 0u) {
-        for (var k = 0u; k < p.dof; k++) { sq[k] = q[k]; }
-        let st = SphereTable(p.c_links, p.c_spheres, p.c_groups, p.c_pairs, p.n_links, p.n_pairs);
-        link_frames(p.dof, st);
-        collided = sphere_scan(st, 0.0, true) < 0.0;
-    }
+    let collided = sphere_pass(true);
     let r = reward(dist, speed, m.beta, collided);
     let t = us[p.u_t + e] + 1u;
     let ret = fs[p.o_ep_return + e] + r;

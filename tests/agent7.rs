@@ -49,16 +49,15 @@ fn agent_7_avoids_the_collisions_of_agents_5_and_6_on_the_panda() {
     assert!(free7.sr_5cm > free6.sr_5cm - 0.02, "collisions off: agent 7 {} vs agent 6 {}", free7.sr_5cm, free6.sr_5cm);
 }
 
-/// The WGSL environment step has no damper: asking a GPU backend for it is an error naming the
-/// CPU backend, and `auto` runs it on the CPU.
+/// The damper reads the sphere model: every backend refuses it without one, naming what would
+/// be valid (the WGSL twin of the damper is checked in `tests/gpu_parity.rs`).
 #[test]
-fn the_damper_runs_on_the_cpu_backend_only() {
+fn the_damper_needs_a_sphere_model_on_every_backend() {
     use reachrl::backend::BackendKind;
     let params = EnvParams { damper: DamperParams::AGENT7, ..EnvParams::new(Task::Reach, Control::Pinv) };
-    let err = common::planar_backend(BackendKind::GpuSoftware, params, true).unwrap_err();
-    assert!(err.contains("--backend cpu") && err.contains("damper"), "{err}");
-    let device = common::planar_backend(BackendKind::Auto, params, true).unwrap();
-    assert!(device.starts_with("cpu"), "{device}");
-    let err = common::planar_backend(BackendKind::Cpu, params, false).unwrap_err();
-    assert!(err.contains("collision model"), "{err}");
+    for kind in [BackendKind::Cpu, BackendKind::GpuSoftware, BackendKind::Auto] {
+        let err = common::planar_backend(kind, params, false).unwrap_err();
+        assert!(err.contains("damper") && err.contains("collision model"), "{kind:?}: {err}");
+    }
+    assert!(common::planar_backend(BackendKind::Cpu, params, true).unwrap().starts_with("cpu"));
 }

@@ -144,6 +144,79 @@ fn gpu_collision_aware_steps_match_cpu() {
     }
 }
 
+/// Agent 7 (Agent 6 with the self-collision damper) and agent 3 on its base, collisions on:
+/// the WGSL damper corrects the base velocity as the CPU's does, through auto-resets. The damper
+/// must act in these episodes (the trajectories without it differ by far more than the backends
+/// do).
+#[test]
+fn gpu_damper_steps_match_cpu() {
+    use reachrl::collision::CollisionModel;
+    use reachrl::env::DamperParams;
+    let Some(ctx) = context() else { return };
+    let limits = Base::Nullspace(JointLimitParams::default());
+    for (robot, task, control) in [
+        ("ur5", Task::Reach, Control::Pinv),
+        ("panda", Task::Reach, Control::Hybrid),
+        ("jaco6", Task::Pose, Control::Hybrid),
+    ] {
+        let r = load_robot(robot).unwrap();
+        let model = Arc::new(CollisionModel::for_robot(&r, std::path::Path::new("/nonexistent")).unwrap().spheres);
+        let z = r.config.z_range();
+        let mut spec = WorkspaceSpec::new([z[0] as f32, z[1] as f32]);
+        spec.samples = 20_000;
+        let ws = Arc::new(Workspace::sample(&r.chain, &spec, Some(&model)));
+        let params = |damper| EnvParams {
+            base: limits,
+            damper,
+            collisions: true,
+            episode_len: 60,
+            ..EnvParams::new(task, control)
+        };
+        let n = 64;
+        let backends = |damper| {
+            let p = params(damper);
+            let cpu = CpuBackend::new(r.chain.clone(), p, ws.clone(), n, 7, 2).with_collisions(model.clone());
+            let gpu = GpuBackend::new(ctx.clone(), &r.chain, p, &ws, Some(&model), n, 7);
+            (cpu, gpu)
+        };
+        let (mut cpu, mut gpu) = backends(DamperParams::AGENT7);
+        let (mut undamped, _) = backends(DamperParams::OFF);
+        for b in [&mut cpu as &mut dyn EnvBackend, &mut gpu, &mut undamped] {
+            b.reset();
+        }
+        let rng = KeyedRng { seed: 4 };
+        let dof = r.chain.dof();
+        let (mut worst_q, mut worst_obs, mut worst_r, mut mismatches, mut effect) = (0.0f32, 0.0f32, 0.0f32, 0, 0.0f32);
+        for t in 0..150 {
+            let actions: Vec<f32> = if control == Control::Pinv {
+                Vec::new()
+            } else {
+                (0..n * dof).map(|i| 0.5 * rng.normals(i as u32, t / 25, 0)[0]).collect()
+            };
+            cpu.step(&actions);
+            gpu.step(&actions);
+            undamped.step(&actions);
+            let (c, g) = (cpu.outputs(), gpu.outputs());
+            mismatches += c.terminated.iter().zip(&g.terminated).filter(|(a, b)| a != b).count();
+            if mismatches == 0 {
+                worst_q = worst_q.max(max_abs(&cpu.state().q, &gpu.state().q));
+                worst_obs = worst_obs.max(max_abs(&c.obs, &g.obs));
+                worst_r = worst_r.max(max_abs(&c.reward, &g.reward));
+                effect = effect.max(max_abs(&cpu.state().q, &undamped.state().q));
+            }
+        }
+        eprintln!(
+            "{robot} {task:?} {control:?} on Agent 7: max |Δq| {worst_q:.2e} rad, max |Δobs| {worst_obs:.2e}, \
+             max |Δreward| {worst_r:.2e}, {mismatches} flag mismatches; the damper moves q by up to {effect:.2e}"
+        );
+        assert!(effect > 1e-2, "{robot}: the damper should act in these episodes ({effect})");
+        assert!(mismatches <= 1, "{robot}: {mismatches} termination flags differ");
+        assert!(worst_q < 1e-3, "{robot}: joint positions diverge by {worst_q}");
+        assert!(worst_obs < 5e-3, "{robot}: observations diverge by {worst_obs}");
+        assert!(worst_r < 1e-3, "{robot}: rewards diverge by {worst_r}");
+    }
+}
+
 #[test]
 fn gpu_ik_matches_cpu() {
     use reachrl::ik::{ik_params, solve, IkOptions, IkTarget};

@@ -69,13 +69,7 @@ pub struct BackendSpec<'a> {
 
 /// What `params` asks for that only the CPU environment step has, as (what, what the GPU lacks).
 fn cpu_only(params: &EnvParams) -> Option<(&'static str, &'static str)> {
-    if params.damper.on() {
-        Some(("the damper (Agent 7)", "damper"))
-    } else if params.proximity.on() {
-        Some(("env.proximity (self-collision distances)", "distance observations or penalty"))
-    } else {
-        None
-    }
+    params.proximity.on().then_some(("env.proximity (self-collision distances)", "distance observations or penalty"))
 }
 
 /// Builds the environments of `spec`; returns them with a description of the device.

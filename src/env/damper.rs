@@ -4,8 +4,8 @@
 //! pushed apart below it. With `ḋ = g·q̇` (`g` the pair's distance gradient,
 //! [`crate::collision::distance`]), the base controller's velocity is corrected by the
 //! least-norm change that meets each violated bound, cycling over the nearest pairs
-//! ([`SWEEPS`] times; a single pair is met exactly). It runs in the CPU environment step; the
-//! GPU backend refuses it (`crate::backend::select`).
+//! ([`SWEEPS`] times; a single pair is met exactly). It runs in the CPU environment step and in
+//! the WGSL one (`shaders/env_step.wgsl` `damp`, the same steps in the same order).
 
 use serde::{Deserialize, Serialize};
 
@@ -23,7 +23,7 @@ pub const MAX_CONSTRAINED: usize = 16;
 
 /// A gradient shorter than this (m/rad, squared) leaves its pair unconstrained: no joint moves
 /// the pair's distance.
-const MIN_GRADIENT2: Real = 1e-8;
+pub const MIN_GRADIENT2: Real = 1e-8;
 
 /// The damper's parameters (`[env] damper`; `reachrl eval --agent damper`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -77,7 +77,8 @@ impl GpuBackend {
             Some(m) => {
                 let (table, st) = collision::chain_with_spheres(chain, m);
                 (p.n_links, p.n_pairs) = (st.n_links, st.n_pairs);
-                (p.c_links, p.c_spheres, p.c_groups, p.c_pairs) = (st.links, st.spheres, st.groups, st.pairs);
+                (p.c_links, p.c_spheres, p.c_chunks, p.c_groups, p.c_pairs) =
+                    (st.links, st.spheres, st.chunks, st.groups, st.pairs);
                 table
             }
             None => chain_table(chain),

@@ -7,7 +7,7 @@ use std::sync::Arc;
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
-use super::constants::{GROUP_FLOATS, LINK_FLOATS, MAX_LINKS, PAIR_FLOATS, SPHERE_FLOATS};
+use super::constants::{CHUNK_FLOATS, GROUP_FLOATS, LINK_FLOATS, MAX_LINKS, PAIR_FLOATS, SPHERE_FLOATS};
 use super::device::GpuContext;
 use super::env_step::chain_table;
 use crate::collision::distance::PAIR_DISTANCE_FLOATS;
@@ -33,6 +33,7 @@ pub fn shader() -> String {
 pub struct SphereTable {
     pub links: u32,
     pub spheres: u32,
+    pub chunks: u32,
     pub groups: u32,
     pub pairs: u32,
     pub n_links: u32,
@@ -57,11 +58,23 @@ pub fn chain_with_spheres(chain: &Chain, model: &SphereModel) -> (Vec<f32>, Sphe
         let row: [f32; SPHERE_FLOATS] = [s.center[0], s.center[1], s.center[2], s.radius];
         t.extend(row);
     }
+    // A group's spheres are its chunks' in order.
+    let chunks = t.len() as u32;
+    for (g, [k0, k1]) in model.groups.iter().zip(&model.group_chunks) {
+        let mut first = g.first;
+        for c in &model.chunks[*k0 as usize..*k1 as usize] {
+            let b = c.bound;
+            let row: [f32; CHUNK_FLOATS] =
+                [first as f32, c.count as f32, 0.0, 0.0, b.center[0], b.center[1], b.center[2], b.radius];
+            t.extend(row);
+            first += c.count;
+        }
+    }
     let groups = t.len() as u32;
-    for g in &model.groups {
-        let (b, first, count) = (g.bound, g.first as f32, g.count as f32);
+    for (g, [k0, k1]) in model.groups.iter().zip(&model.group_chunks) {
+        let b = g.bound;
         let row: [f32; GROUP_FLOATS] =
-            [g.link as f32, first, count, 0.0, b.center[0], b.center[1], b.center[2], b.radius];
+            [g.link as f32, *k0 as f32, (k1 - k0) as f32, 0.0, b.center[0], b.center[1], b.center[2], b.radius];
         t.extend(row);
     }
     let pairs = t.len() as u32;
@@ -72,6 +85,7 @@ pub fn chain_with_spheres(chain: &Chain, model: &SphereModel) -> (Vec<f32>, Sphe
     let table = SphereTable {
         links,
         spheres,
+        chunks,
         groups,
         pairs,
         n_links: chain.links.len() as u32,
@@ -80,7 +94,7 @@ pub fn chain_with_spheres(chain: &Chain, model: &SphereModel) -> (Vec<f32>, Sphe
     (t, table)
 }
 
-/// Mirror of the WGSL `CollisionParams` uniform (32 bytes): the configuration count and
+/// Mirror of the WGSL `CollisionParams` uniform (48 bytes): the configuration count and
 /// dof, then the collision table's `SphereTable` fields (checked against the shader by
 /// `super::mirror`).
 ///
@@ -93,17 +107,22 @@ pub struct CollisionParams {
     pub dof: u32,
     pub links: u32,
     pub spheres: u32,
+    pub chunks: u32,
     pub groups: u32,
     pub pairs: u32,
     pub n_links: u32,
     pub n_pairs: u32,
+    pub _pad0: u32,
+    pub _pad1: u32,
+    pub _pad2: u32,
 }
 
 impl CollisionParams {
     /// `n` configurations of `dof` joints against the collision table at `t`.
     pub fn new(n: usize, dof: usize, t: SphereTable) -> Self {
-        let SphereTable { links, spheres, groups, pairs, n_links, n_pairs } = t;
-        CollisionParams { n: n as u32, dof: dof as u32, links, spheres, groups, pairs, n_links, n_pairs }
+        let SphereTable { links, spheres, chunks, groups, pairs, n_links, n_pairs } = t;
+        let (n, dof) = (n as u32, dof as u32);
+        CollisionParams { n, dof, links, spheres, chunks, groups, pairs, n_links, n_pairs, ..Default::default() }
     }
 }
 

@@ -67,7 +67,9 @@ pub const MAX_LINKS: usize = crate::collision::spheres::MAX_LINKS;
 pub const LINK_FLOATS: usize = 13;
 /// Floats per sphere: centre, radius.
 pub const SPHERE_FLOATS: usize = 4;
-/// Floats per sphere group: link, first sphere, count, 0, bounding centre, bounding radius.
+/// Floats per sphere chunk: first sphere, count, 0, 0, bounding centre, bounding radius.
+pub const CHUNK_FLOATS: usize = 8;
+/// Floats per sphere group: link, first chunk, chunk count, 0, bounding centre, bounding radius.
 pub const GROUP_FLOATS: usize = 8;
 /// Floats per tested pair: two group indices.
 pub const PAIR_FLOATS: usize = 2;

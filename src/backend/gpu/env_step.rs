@@ -35,7 +35,7 @@ pub fn joint_code(kind: JointKind) -> u32 {
     }
 }
 
-/// Mirror of the WGSL `Params` uniform: 56 four-byte fields, 224 bytes, no implicit padding
+/// Mirror of the WGSL `Params` uniform: 60 four-byte fields, 240 bytes, no implicit padding
 /// (checked against the shader by `super::mirror`).
 ///
 /// Its fields are the shader's, under the same names.
@@ -101,6 +101,10 @@ pub struct Params {
     pub servo_readback_carry: f32,
     pub with_positions: u32,
     pub orientation_error: u32,
+    pub damper_influence: f32,
+    pub damper_safety: f32,
+    pub damper_slope: f32,
+    pub c_chunks: u32,
     pub _pad1: u32,
     pub _pad2: u32,
 }
@@ -180,6 +184,9 @@ impl Params {
                 OrientationError::RotationVector => ORIENTATION_ROTATION_VECTOR,
                 OrientationError::Rpy => ORIENTATION_RPY,
             },
+            damper_influence: env.damper.influence,
+            damper_safety: env.damper.safety,
+            damper_slope: if env.damper.on() { env.damper.slope() } else { 0.0 },
             ..Default::default()
         };
         // The state first, each field in its buffer in the table's order, then the outputs.

@@ -145,6 +145,10 @@ fn env_step_params() {
             servo_readback_carry,
             with_positions,
             orientation_error,
+            damper_influence,
+            damper_safety,
+            damper_slope,
+            c_chunks,
             _pad1,
             _pad2,
         }
@@ -191,7 +195,10 @@ fn policy_params() {
 
 #[test]
 fn collision_params_and_sphere_table() {
-    assert_mirror!(collision::shader(), CollisionParams { n, dof, links, spheres, groups, pairs, n_links, n_pairs });
-    assert_mirror!(collision::shader(), SphereTable { links, spheres, groups, pairs, n_links, n_pairs });
-    assert_mirror!(env_step::shader(), SphereTable { links, spheres, groups, pairs, n_links, n_pairs });
+    assert_mirror!(
+        collision::shader(),
+        CollisionParams { n, dof, links, spheres, chunks, groups, pairs, n_links, n_pairs, _pad0, _pad1, _pad2 }
+    );
+    assert_mirror!(collision::shader(), SphereTable { links, spheres, chunks, groups, pairs, n_links, n_pairs });
+    assert_mirror!(env_step::shader(), SphereTable { links, spheres, chunks, groups, pairs, n_links, n_pairs });
 }

@@ -1,5 +1,6 @@
 //! The WGSL prelude: every constant the kernels share with the Rust side — array sizes, random
-//! stream ids, the codes and strides of the uploaded tables, the uniforms' enumerations — and the
+//! stream ids, the codes and strides of the uploaded tables, the uniforms' enumerations, the
+//! damper's limits — and the
 //! policy's rational tanh, written out from the Rust definitions and put in front of every
 //! kernel source, so each has one definition. The `.wgsl` files use these names and declare none
 //! of them.
@@ -11,9 +12,10 @@ use super::constants::{
     JOINT_CONTINUOUS, JOINT_FLOATS, JOINT_KIND, JOINT_LOWER, JOINT_PRISMATIC, JOINT_REVOLUTE, JOINT_UPPER,
     JOINT_VELOCITY, ORIENTATION_ROTATION_VECTOR, ORIENTATION_RPY, TASK_POSE, TASK_REACH,
 };
-use super::constants::{GROUP_FLOATS, LINK_FLOATS, MAX_LINKS, PAIR_FLOATS, SPHERE_FLOATS};
+use super::constants::{CHUNK_FLOATS, GROUP_FLOATS, LINK_FLOATS, MAX_LINKS, PAIR_FLOATS, SPHERE_FLOATS};
 use super::constants::{MAX_LAYERS, MAX_WIDTH};
 use crate::collision::distance::PAIR_DISTANCE_FLOATS;
+use crate::env::damper;
 use crate::math::{MAX_DOF, PI};
 use crate::policy::activation::{TANH_CLAMP, TANH_DENOMINATOR, TANH_NUMERATOR};
 use crate::policy::gaussian::HALF_LN_2PI;
@@ -41,9 +43,12 @@ pub fn prelude() -> String {
         ("JOINT_VELOCITY", JOINT_VELOCITY),
         ("LINK_FLOATS", LINK_FLOATS),
         ("SPHERE_FLOATS", SPHERE_FLOATS),
+        ("CHUNK_FLOATS", CHUNK_FLOATS),
         ("GROUP_FLOATS", GROUP_FLOATS),
         ("PAIR_FLOATS", PAIR_FLOATS),
         ("PAIR_DISTANCE_FLOATS", PAIR_DISTANCE_FLOATS),
+        ("DAMPER_SWEEPS", damper::SWEEPS),
+        ("DAMPER_MAX_CONSTRAINED", damper::MAX_CONSTRAINED),
     ];
     let codes = [
         ("STREAM_RESET", Stream::Reset as u32),
@@ -78,8 +83,14 @@ pub fn prelude() -> String {
 }
 
 /// The real constants.
-fn reals() -> [(&'static str, f32); 4] {
-    [("PI", PI), ("MIN_POSITIVE", f32::MIN_POSITIVE), ("HALF_LN_2PI", HALF_LN_2PI), ("TANH_CLAMP", TANH_CLAMP)]
+fn reals() -> [(&'static str, f32); 5] {
+    [
+        ("PI", PI),
+        ("MIN_POSITIVE", f32::MIN_POSITIVE),
+        ("HALF_LN_2PI", HALF_LN_2PI),
+        ("TANH_CLAMP", TANH_CLAMP),
+        ("DAMPER_MIN_GRADIENT2", damper::MIN_GRADIENT2),
+    ]
 }
 
 /// A WGSL literal of exactly `x`: the shortest decimal of `x` widened to f64, which the
