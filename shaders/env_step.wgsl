@@ -1,7 +1,7 @@
 // The batched environment step on the GPU: one invocation per environment runs the same
 // per-environment functions as the CPU reference (src/env/, src/kinematics/, src/rng.rs),
-// line by line: command → integrate → FK → Jacobian → DLS → self-collision test and damper → reward
-// → auto-reset → observation.
+// line by line: command → integrate → FK → Jacobian → DLS → self-collision test, damper and
+// distances → reward → auto-reset → observation.
 // Its Rust twin, src/backend/gpu/env_step.rs, owns the bind-group layout and the Params mirror.
 // Compiled after rng.wgsl, frames.wgsl and spheres.wgsl.
 
@@ -21,7 +21,8 @@ struct Params {
     action_bound: f32, far_error_distance: f32, far_error_divisor: f32, actuator: u32, // actuator: ACTUATOR_*
     servo_displacement: f32, servo_displacement_carry: f32, servo_readback: f32, servo_readback_carry: f32,
     with_positions: u32, orientation_error: u32, damper_influence: f32, damper_safety: f32, // orientation_error: ORIENTATION_*
-    damper_slope: f32, c_chunks: u32, _pad1: u32, _pad2: u32,
+    damper_slope: f32, c_chunks: u32, prox_on: u32, prox_observe: u32,
+    prox_gradient: u32, prox_penalty: f32, prox_range: f32, _pad1: u32,
 };
 
 @group(0) @binding(0) var<uniform> p: Params;
@@ -325,14 +326,9 @@ fn integrate() {
     }
 }
 
-// ---- env/damper.rs ----
-// Agent 7's self-collision velocity damper on qd_pinv, with the link frames (`poses`) and joint
-// frames (jpos, jaxis) at q: each tested pair nearer than the influence distance (the first
-// DAMPER_MAX_CONSTRAINED in pair order) may close no faster than slope·(d − d_s); qd_pinv takes
-// the least-norm change that meets each violated bound, DAMPER_SWEEPS passes over the pairs.
-var<private> damper_g: array<array<f32, MAX_DOF>, DAMPER_MAX_CONSTRAINED>;
-var<private> damper_least: array<f32, DAMPER_MAX_CONSTRAINED>;
-var<private> damper_g2: array<f32, DAMPER_MAX_CONSTRAINED>;
+// ---- collision/distance.rs: a pair's distance gradient ----
+// ∂d/∂q (first dof entries) of the last pair_scan's closest sphere pair, on tested pair `pair`.
+var<private> pair_grad: array<f32, MAX_DOF>;
 
 // Link `k` (0: the first) of tested pair `pair`.
 fn pair_link(st: SphereTable, pair: u32, k: u32) -> u32 {
@@ -351,31 +347,43 @@ fn point_velocity(j: u32, x: vec3<f32>) -> vec3<f32> {
     return cross(jaxis[j], x - jpos[j]);
 }
 
-fn damp(st: SphereTable, test: bool) -> bool {
-    var collided = false;
-    var n = 0u;
-    for (var pair = 0u; pair < st.n_pairs; pair++) {
-        let d = pair_scan(st, pair, p.damper_influence, false);
-        collided = collided || (test && scan_overlap);
-        if (!(d < p.damper_influence) || n == DAMPER_MAX_CONSTRAINED) { continue; }
-        // ∂d/∂q = n · (J_b(w_b) − J_a(w_a)) (collision/distance.rs PairDistance::gradient).
-        let normal = closest_normal();
-        let wa = closest_witness(0u);
-        let wb = closest_witness(1u);
-        let la = pair_link(st, pair, 0u);
-        let lb = pair_link(st, pair, 1u);
-        var g2 = 0.0;
-        for (var j = 0u; j < p.dof; j++) {
-            var g = 0.0;
-            if (moves_link(st, lb, j)) { g += dot(normal, point_velocity(j, wb)); }
-            if (moves_link(st, la, j)) { g -= dot(normal, point_velocity(j, wa)); }
-            damper_g[n][j] = g;
-            g2 += g * g;
-        }
-        damper_least[n] = -p.damper_slope * (d - p.damper_safety);
-        damper_g2[n] = g2;
-        n++;
+// pair_grad = n · (J_b(w_b) − J_a(w_a)) with the joint frames (jpos, jaxis) at q (PairDistance::
+// gradient); returns its squared norm.
+fn pair_gradient(st: SphereTable, pair: u32) -> f32 {
+    let normal = closest_normal();
+    let wa = closest_witness(0u);
+    let wb = closest_witness(1u);
+    let la = pair_link(st, pair, 0u);
+    let lb = pair_link(st, pair, 1u);
+    var g2 = 0.0;
+    for (var j = 0u; j < p.dof; j++) {
+        var g = 0.0;
+        if (moves_link(st, lb, j)) { g += dot(normal, point_velocity(j, wb)); }
+        if (moves_link(st, la, j)) { g -= dot(normal, point_velocity(j, wa)); }
+        pair_grad[j] = g;
+        g2 += g * g;
     }
+    return g2;
+}
+
+// ---- env/damper.rs ----
+// Agent 7's self-collision velocity damper on qd_pinv: each tested pair nearer than the
+// influence distance (the first DAMPER_MAX_CONSTRAINED in pair order) may close no faster than
+// slope·(d − d_s); qd_pinv takes the least-norm change that meets each violated bound,
+// DAMPER_SWEEPS passes over the pairs. sphere_pass records the pairs.
+var<private> damper_g: array<array<f32, MAX_DOF>, DAMPER_MAX_CONSTRAINED>;
+var<private> damper_least: array<f32, DAMPER_MAX_CONSTRAINED>;
+var<private> damper_g2: array<f32, DAMPER_MAX_CONSTRAINED>;
+
+// Records pair_grad (squared norm g2) of a pair at distance d as bound n.
+fn damper_record(n: u32, d: f32, g2: f32) {
+    for (var j = 0u; j < p.dof; j++) { damper_g[n][j] = pair_grad[j]; }
+    damper_least[n] = -p.damper_slope * (d - p.damper_safety);
+    damper_g2[n] = g2;
+}
+
+// Meets the first n recorded bounds.
+fn damp(n: u32) {
     for (var sweep = 0u; sweep < DAMPER_SWEEPS; sweep++) {
         for (var c = 0u; c < n; c++) {
             var rate = 0.0;
@@ -386,22 +394,63 @@ fn damp(st: SphereTable, test: bool) -> bool {
             }
         }
     }
-    return collided;
+}
+
+// ---- env/proximity.rs ----
+// The smallest tested-pair distances at q, ascending, each min(d, R)/R (1: R or farther), and
+// the smallest one's gradient while it is below R (else 0); sphere_pass fills them.
+var<private> near_d: array<f32, PROX_MAX_NEAREST>;
+var<private> near_g: array<f32, MAX_DOF>;
+
+// Inserts tested pair `pair` at distance d (its closest sphere pair the last pair_scan's).
+fn proximity_insert(st: SphereTable, pair: u32, d: f32) {
+    var x = min(d, p.prox_range) / p.prox_range;
+    // Ties go to the first pair in the model's order.
+    if (x < near_d[0] && p.prox_gradient != 0u) {
+        _ = pair_gradient(st, pair);
+        for (var j = 0u; j < p.dof; j++) { near_g[j] = pair_grad[j]; }
+    }
+    for (var k = 0u; k < PROX_MAX_NEAREST; k++) {
+        if (x < near_d[k]) {
+            let was = near_d[k];
+            near_d[k] = x;
+            x = was;
+        }
+    }
 }
 
 // The sphere model's part of a step at q, after measure(): whether q self-collides (with
-// `test`, where the task tests collisions; else false), and the damper on qd_pinv where it is on
-// (backend/cpu/env_step.rs sphere_pass).
+// `test`, where the task tests collisions; else false), the damper on qd_pinv where it is on,
+// and the distances where they are asked for (backend/cpu/env_step.rs sphere_pass).
 fn sphere_pass(test: bool) -> bool {
     let tests = test && p.collisions != 0u;
     let damps = p.damper_influence > 0.0;
-    if (!tests && !damps) { return false; }
+    let measures = p.prox_on != 0u;
+    for (var k = 0u; k < PROX_MAX_NEAREST; k++) { near_d[k] = 1.0; }
+    for (var j = 0u; j < MAX_DOF; j++) { near_g[j] = 0.0; }
+    if (!tests && !damps && !measures) { return false; }
     for (var k = 0u; k < p.dof; k++) { sq[k] = q[k]; }
     let st = SphereTable(p.c_links, p.c_spheres, p.c_chunks, p.c_groups, p.c_pairs, p.n_links, p.n_pairs);
     link_frames(p.dof, st);
-    // With the damper on, its scan of every pair decides the overlap too.
-    if (damps) { return damp(st, tests); }
-    return sphere_scan(st, 0.0, true) < 0.0;
+    if (!damps && !measures) { return sphere_scan(st, 0.0, true) < 0.0; }
+    // One scan of every pair below the farthest distance asked for answers the test too.
+    var below = 0.0;
+    if (damps) { below = p.damper_influence; }
+    if (measures) { below = max(below, p.prox_range); }
+    var collided = false;
+    var n = 0u;
+    for (var pair = 0u; pair < st.n_pairs; pair++) {
+        let d = pair_scan(st, pair, below, false);
+        collided = collided || (tests && scan_overlap);
+        if (!(d < below)) { continue; }
+        if (damps && d < p.damper_influence && n < DAMPER_MAX_CONSTRAINED) {
+            damper_record(n, d, pair_gradient(st, pair));
+            n++;
+        }
+        if (measures) { proximity_insert(st, pair, d); }
+    }
+    if (damps) { damp(n); }
+    return collided;
 }
 
 // ---- env/reward.rs ----
@@ -409,6 +458,7 @@ fn reward(dist: f32, speed: f32, beta: f32, collided: bool) -> f32 {
     var r = exp(-p.w_pos * dist * dist) - p.w_vel * speed / (1.0 + dist);
     if (p.collisions != 0u && collided) { r -= p.w_coll; }
     if (p.task == TASK_POSE) { r += exp(-p.w_ori * beta * beta); }
+    if (p.prox_penalty > 0.0) { r += -p.prox_penalty * (1.0 - clamp(near_d[0], 0.0, 1.0)); }
     return r;
 }
 
@@ -436,6 +486,12 @@ fn write_obs(base: u32, m: Measure) {
         let goal = m.ee + m.dx;
         fs[o] = m.ee.x; fs[o + 1u] = m.ee.y; fs[o + 2u] = m.ee.z;
         fs[o + 3u] = goal.x; fs[o + 4u] = goal.y; fs[o + 5u] = goal.z;
+        o += 6u;
+    }
+    for (var k = 0u; k < p.prox_observe; k++) { fs[o + k] = near_d[k]; }
+    o += p.prox_observe;
+    if (p.prox_gradient != 0u) {
+        for (var i = 0u; i < n; i++) { fs[o + i] = near_g[i]; }
     }
 }
 

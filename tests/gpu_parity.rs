@@ -217,6 +217,63 @@ fn gpu_damper_steps_match_cpu() {
     }
 }
 
+/// Hybrids observing their self-collision distances (`[env] proximity`: the 3 smallest, the
+/// smallest's gradient, the distance-shaped penalty), collisions on, driven toward themselves,
+/// alone and on Agent 7's base: the WGSL step observes and rewards what the CPU's does.
+#[test]
+fn gpu_distance_observations_match_cpu() {
+    use reachrl::collision::CollisionModel;
+    use reachrl::env::{DamperParams, ProximityParams};
+    let Some(ctx) = context() else { return };
+    let near = ProximityParams { observe: 3, gradient: true, penalty: 2.0, range: 0.1 };
+    let limits = Base::Nullspace(JointLimitParams::default());
+    for (robot, base, damper) in [("panda", Base::Dls, DamperParams::OFF), ("ur5", limits, DamperParams::AGENT7)] {
+        let r = load_robot(robot).unwrap();
+        let model = Arc::new(CollisionModel::for_robot(&r, std::path::Path::new("/nonexistent")).unwrap().spheres);
+        let mut spec = WorkspaceSpec::new([-0.1, 0.9]);
+        spec.samples = 20_000;
+        let ws = Arc::new(Workspace::sample(&r.chain, &spec, Some(&model)));
+        let p = EnvParams {
+            base,
+            damper,
+            proximity: near,
+            collisions: true,
+            episode_len: 60,
+            ..EnvParams::new(Task::Reach, Control::Hybrid)
+        };
+        let n = 64;
+        let mut cpu = CpuBackend::new(r.chain.clone(), p, ws.clone(), n, 5, 2).with_collisions(model.clone());
+        let mut gpu = GpuBackend::new(ctx.clone(), &r.chain, p, &ws, Some(&model), n, 5);
+        cpu.reset();
+        gpu.reset();
+        let layout = reachrl::env::ObsLayout::new(r.chain.dof(), &p);
+        let d_near = layout.slices().into_iter().find(|s| s.name == "d_near").unwrap();
+        let rng = KeyedRng { seed: 6 };
+        let dof = r.chain.dof();
+        let (mut worst_obs, mut worst_r, mut mismatches, mut closest) = (0.0f32, 0.0f32, 0, 1.0f32);
+        for t in 0..120 {
+            let actions: Vec<f32> = (0..n * dof).map(|i| 1.5 * rng.normals(i as u32, t / 30, 0)[0]).collect();
+            cpu.step(&actions);
+            gpu.step(&actions);
+            let (c, g) = (cpu.outputs(), gpu.outputs());
+            mismatches += c.terminated.iter().zip(&g.terminated).filter(|(a, b)| a != b).count();
+            if mismatches == 0 {
+                worst_obs = worst_obs.max(max_abs(&c.obs, &g.obs));
+                worst_r = worst_r.max(max_abs(&c.reward, &g.reward));
+                closest = c.obs.chunks(layout.dim()).map(|row| row[d_near.start]).fold(closest, f32::min);
+            }
+        }
+        eprintln!(
+            "{robot} with distances: max |Δobs| {worst_obs:.2e}, max |Δreward| {worst_r:.2e}, {mismatches} flag \
+             mismatches; smallest observed d/R {closest:.3}"
+        );
+        assert!(closest < 0.5, "{robot}: the episodes should come near contact ({closest})");
+        assert!(mismatches <= 1, "{robot}: {mismatches} termination flags differ");
+        assert!(worst_obs < 5e-3, "{robot}: observations diverge by {worst_obs}");
+        assert!(worst_r < 1e-3, "{robot}: rewards diverge by {worst_r}");
+    }
+}
+
 #[test]
 fn gpu_ik_matches_cpu() {
     use reachrl::ik::{ik_params, solve, IkOptions, IkTarget};

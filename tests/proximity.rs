@@ -1,5 +1,5 @@
 //! Self-collision distances for learned agents (`[env] proximity`): what the environment step
-//! observes and rewards against what a fresh test of every pair gives, and where they run.
+//! observes and rewards against what a fresh test of every pair gives, and what they need.
 
 use std::sync::Arc;
 
@@ -126,18 +126,18 @@ fn the_observed_gradient_matches_finite_differences() {
     assert!(checked >= 10, "only {checked} configurations matched their finite differences");
 }
 
-/// The WGSL environment step has no distances: the GPU backends refuse them naming the CPU
-/// backend, `auto` runs them on the CPU, and every backend needs the sphere model.
+/// The distances read the sphere model: every backend refuses them without one, naming what
+/// would be valid, and so does the deployed controller (their WGSL twin is checked in
+/// `tests/gpu_parity.rs`).
 #[test]
-fn distances_run_on_the_cpu_backend_and_need_a_sphere_model() {
+fn distances_need_a_sphere_model_on_every_backend() {
     let robot = load_robot(concat!(env!("CARGO_MANIFEST_DIR"), "/robots/planar2")).unwrap();
     let params = EnvParams { proximity: NEAR, ..EnvParams::new(Task::Reach, Control::Hybrid) };
-    let err = common::planar_backend(BackendKind::GpuSoftware, params, true).unwrap_err();
-    assert!(err.contains("--backend cpu") && err.contains("env.proximity"), "{err}");
-    let device = common::planar_backend(BackendKind::Auto, params, true).unwrap();
-    assert!(device.starts_with("cpu"), "{device}");
-    let err = common::planar_backend(BackendKind::Cpu, params, false).unwrap_err();
-    assert!(err.contains("env.proximity") && err.contains("collision model"), "{err}");
+    for kind in [BackendKind::Cpu, BackendKind::GpuSoftware, BackendKind::Auto] {
+        let err = common::planar_backend(kind, params, false).unwrap_err();
+        assert!(err.contains("env.proximity") && err.contains("collision model"), "{kind:?}: {err}");
+    }
+    assert!(common::planar_backend(BackendKind::Cpu, params, true).unwrap().starts_with("cpu"));
     assert!(Controller::new(robot.chain.clone(), params, None).is_err());
 }
 

@@ -67,11 +67,6 @@ pub struct BackendSpec<'a> {
     pub threads: usize,
 }
 
-/// What `params` asks for that only the CPU environment step has, as (what, what the GPU lacks).
-fn cpu_only(params: &EnvParams) -> Option<(&'static str, &'static str)> {
-    params.proximity.on().then_some(("env.proximity (self-collision distances)", "distance observations or penalty"))
-}
-
 /// Builds the environments of `spec`; returns them with a description of the device.
 pub fn make_backend(spec: BackendSpec<'_>) -> Result<(Box<dyn EnvBackend>, String)> {
     let BackendSpec { kind, chain, params, workspace: ws, collision, n_envs: n, seed, threads } = spec;
@@ -91,13 +86,6 @@ pub fn make_backend(spec: BackendSpec<'_>) -> Result<(Box<dyn EnvBackend>, Strin
         });
     }
     let gpu = |choice| -> Result<(Box<dyn EnvBackend>, String)> {
-        if let Some((what, lacks)) = cpu_only(&params) {
-            return Err(Error::InvalidValue {
-                what: what.into(),
-                value: format!("--backend {}", kind.name()),
-                valid: format!("the CPU backend (--backend cpu): the WGSL environment step has no {lacks}"),
-            });
-        }
         let ctx = context(choice)?;
         let name = format!("gpu: {}", ctx.adapter);
         Ok((Box::new(GpuBackend::new(ctx, chain, params, &ws, collision.as_deref(), n, seed)), name))
@@ -117,7 +105,6 @@ pub fn make_backend(spec: BackendSpec<'_>) -> Result<(Box<dyn EnvBackend>, Strin
         BackendKind::Cpu => Ok(cpu()),
         BackendKind::Gpu => gpu(AdapterChoice::Hardware),
         BackendKind::GpuSoftware => gpu(AdapterChoice::Software),
-        BackendKind::Auto if cpu_only(&params).is_some() => Ok(cpu()),
         BackendKind::Auto => gpu(AdapterChoice::Hardware).or_else(|_| Ok(cpu())),
     }
 }

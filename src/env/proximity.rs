@@ -8,7 +8,8 @@
 //! Exact distances are needed only below `R`: the environment step measures every pair whose
 //! carried clearance ([`crate::collision::clearance`]) does not already place it beyond `R`, so
 //! what the policy reads is what a fresh test of every pair gives. The deployed controller
-//! ([`crate::eval::controller`]) computes the same from the configuration alone. CPU backend only.
+//! ([`crate::eval::controller`]) computes the same from the configuration alone. The WGSL
+//! environment step (`shaders/env_step.wgsl` `sphere_pass`) measures every pair below `R`.
 
 use serde::{Deserialize, Serialize};
 

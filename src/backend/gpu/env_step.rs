@@ -35,7 +35,7 @@ pub fn joint_code(kind: JointKind) -> u32 {
     }
 }
 
-/// Mirror of the WGSL `Params` uniform: 60 four-byte fields, 240 bytes, no implicit padding
+/// Mirror of the WGSL `Params` uniform: 64 four-byte fields, 256 bytes, no implicit padding
 /// (checked against the shader by `super::mirror`).
 ///
 /// Its fields are the shader's, under the same names.
@@ -105,8 +105,12 @@ pub struct Params {
     pub damper_safety: f32,
     pub damper_slope: f32,
     pub c_chunks: u32,
+    pub prox_on: u32,
+    pub prox_observe: u32,
+    pub prox_gradient: u32,
+    pub prox_penalty: f32,
+    pub prox_range: f32,
     pub _pad1: u32,
-    pub _pad2: u32,
 }
 
 impl Params {
@@ -187,6 +191,11 @@ impl Params {
             damper_influence: env.damper.influence,
             damper_safety: env.damper.safety,
             damper_slope: if env.damper.on() { env.damper.slope() } else { 0.0 },
+            prox_on: env.proximity.on() as u32,
+            prox_observe: env.proximity.observe,
+            prox_gradient: env.proximity.gradient as u32,
+            prox_penalty: env.proximity.penalty,
+            prox_range: env.proximity.range,
             ..Default::default()
         };
         // The state first, each field in its buffer in the table's order, then the outputs.

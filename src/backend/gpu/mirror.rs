@@ -149,8 +149,12 @@ fn env_step_params() {
             damper_safety,
             damper_slope,
             c_chunks,
+            prox_on,
+            prox_observe,
+            prox_gradient,
+            prox_penalty,
+            prox_range,
             _pad1,
-            _pad2,
         }
     );
 }

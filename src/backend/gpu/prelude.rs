@@ -1,6 +1,6 @@
 //! The WGSL prelude: every constant the kernels share with the Rust side — array sizes, random
 //! stream ids, the codes and strides of the uploaded tables, the uniforms' enumerations, the
-//! damper's limits — and the
+//! damper's and the distances' limits — and the
 //! policy's rational tanh, written out from the Rust definitions and put in front of every
 //! kernel source, so each has one definition. The `.wgsl` files use these names and declare none
 //! of them.
@@ -16,6 +16,7 @@ use super::constants::{CHUNK_FLOATS, GROUP_FLOATS, LINK_FLOATS, MAX_LINKS, PAIR_
 use super::constants::{MAX_LAYERS, MAX_WIDTH};
 use crate::collision::distance::PAIR_DISTANCE_FLOATS;
 use crate::env::damper;
+use crate::env::proximity::MAX_NEAREST;
 use crate::math::{MAX_DOF, PI};
 use crate::policy::activation::{TANH_CLAMP, TANH_DENOMINATOR, TANH_NUMERATOR};
 use crate::policy::gaussian::HALF_LN_2PI;
@@ -49,6 +50,7 @@ pub fn prelude() -> String {
         ("PAIR_DISTANCE_FLOATS", PAIR_DISTANCE_FLOATS),
         ("DAMPER_SWEEPS", damper::SWEEPS),
         ("DAMPER_MAX_CONSTRAINED", damper::MAX_CONSTRAINED),
+        ("PROX_MAX_NEAREST", MAX_NEAREST),
     ];
     let codes = [
         ("STREAM_RESET", Stream::Reset as u32),
