@@ -2,6 +2,7 @@
 
 use std::sync::{Arc, OnceLock};
 
+use super::gpu::collision::loop_limit_warning;
 use super::gpu::{AdapterChoice, GpuBackend, GpuContext};
 use super::{CpuBackend, EnvBackend};
 use crate::collision::SphereModel;
@@ -87,6 +88,9 @@ pub fn make_backend(spec: BackendSpec<'_>) -> Result<(Box<dyn EnvBackend>, Strin
     }
     let gpu = |choice| -> Result<(Box<dyn EnvBackend>, String)> {
         let ctx = context(choice)?;
+        if let Some(warning) = collision.as_deref().filter(|_| ctx.software).and_then(loop_limit_warning) {
+            eprintln!("warning: {warning}");
+        }
         let name = format!("gpu: {}", ctx.adapter);
         Ok((Box::new(GpuBackend::new(ctx, chain, params, &ws, collision.as_deref(), n, seed)), name))
     };

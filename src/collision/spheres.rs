@@ -388,6 +388,23 @@ impl SphereModel {
         self.scan(&self.pairs[p..p + 1], frames, Real::INFINITY, false).0
     }
 
+    /// The loop iterations of one scan of every tested pair when no bound culls anything: per
+    /// pair, its first group's chunks, their chunk pairs, each chunk pair's spheres of the first
+    /// chunk and its sphere pairs. A kernel whose loops are capped must allow for this.
+    pub fn scan_iterations_bound(&self) -> usize {
+        let chunks = |g: u32| {
+            let [k0, k1] = self.group_chunks[g as usize];
+            &self.chunks[k0 as usize..k1 as usize]
+        };
+        let pair = |&[a, b]: &[u32; 2]| {
+            let (ca, cb) = (chunks(a), chunks(b));
+            let per_chunk_pair: usize =
+                ca.iter().flat_map(|x| cb.iter().map(move |y| (x.count * (1 + y.count)) as usize)).sum();
+            ca.len() * (1 + cb.len()) + per_chunk_pair
+        };
+        self.pairs.iter().map(pair).sum()
+    }
+
     /// The closest sphere pair of tested link pair `p` at `frames` if its signed distance is
     /// below `below` (+∞: always, for a pair with spheres on both links).
     pub fn closest_spheres_at(&self, p: usize, frames: &[Iso], below: Real) -> Option<ClosestSpheres> {
@@ -459,6 +476,14 @@ mod tests {
         let ball = |x: f32| vec![Sphere { center: [x, 0.0, 0.0], radius: 0.05 }];
         let none = SphereModel::new(vec![(tool, ball(0.0)), (l1, ball(0.05))], &[]);
         assert!(none.pairs.is_empty() && min_distance(c, &none, &[0.0, 3.1]).is_infinite());
+    }
+
+    /// One pair of one-sphere links: one chunk of the first group, one chunk pair, one sphere
+    /// of its first chunk, one sphere pair.
+    #[test]
+    fn the_scan_bound_of_the_planar_pair_by_hand() {
+        let (_, model, _) = planar_pair();
+        assert_eq!(model.scan_iterations_bound(), 4);
     }
 
     /// The pruned scan against every sphere pair of every tested pair, on random models and

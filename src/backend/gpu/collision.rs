@@ -40,6 +40,22 @@ pub struct SphereTable {
     pub n_pairs: u32,
 }
 
+/// Loop iterations Mesa's llvmpipe runs in one invocation before it ends every loop of that
+/// invocation, without an error.
+pub const SOFTWARE_LOOP_LIMIT: usize = 65_535;
+
+/// A warning for a software adapter, when the environment step's sphere scans with `model` (two
+/// in a step that resets an episode) could pass [`SOFTWARE_LOOP_LIMIT`] if no bound culled
+/// anything; `None` when they cannot.
+pub fn loop_limit_warning(model: &SphereModel) -> Option<String> {
+    let worst = 2 * model.scan_iterations_bound();
+    (worst > SOFTWARE_LOOP_LIMIT).then(|| {
+        format!(
+            "software GPU adapter: a step's sphere scans with this robot's model may take up to {worst} loop iterations if no bound culls any, and llvmpipe ends a kernel's loops after {SOFTWARE_LOOP_LIMIT} without an error; the bounds cull most of them, but an environment deep in contact could be computed wrong. --backend cpu has no such limit"
+        )
+    })
+}
+
 /// The chain table followed by the collision table of `model` (see `shaders/spheres.wgsl`).
 pub fn chain_with_spheres(chain: &Chain, model: &SphereModel) -> (Vec<f32>, SphereTable) {
     let mut t = chain_table(chain);
@@ -204,5 +220,21 @@ mod tests {
     #[test]
     fn shader_validates() {
         super::super::mirror::validate(&shader());
+    }
+
+    fn shipped(arm: &str) -> SphereModel {
+        let robot = crate::robot::load_robot(arm).unwrap();
+        crate::collision::CollisionModel::for_robot(&robot, std::path::Path::new("/nonexistent")).unwrap().spheres
+    }
+
+    /// The UR5's 662 spheres in 87 chunks could pass llvmpipe's loop limit unculled (135,768
+    /// iterations per scan); the Panda's 321 in 42 chunks cannot in two scans (20,184 each).
+    #[test]
+    fn software_adapters_are_warned_of_models_that_could_pass_the_loop_limit() {
+        let (ur5, panda) = (shipped("ur5"), shipped("panda"));
+        assert!(2 * ur5.scan_iterations_bound() > SOFTWARE_LOOP_LIMIT);
+        assert!(2 * panda.scan_iterations_bound() <= SOFTWARE_LOOP_LIMIT);
+        assert!(loop_limit_warning(&ur5).is_some_and(|w| w.contains("--backend cpu")));
+        assert_eq!(loop_limit_warning(&panda), None);
     }
 }

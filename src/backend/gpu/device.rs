@@ -22,6 +22,8 @@ pub struct GpuContext {
     pub queue: wgpu::Queue,
     /// Adapter name, type and backend, for logs.
     pub adapter: String,
+    /// Whether the adapter is a software rasteriser on the CPU (e.g. llvmpipe).
+    pub software: bool,
 }
 
 fn is_hardware(t: wgpu::DeviceType) -> bool {
@@ -62,12 +64,13 @@ impl GpuContext {
         };
         let adapter = adapters.into_iter().nth(i).expect("index from the same list");
         let name = describe(&adapter);
+        let software = adapter.get_info().device_type == wgpu::DeviceType::Cpu;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("reachrl"),
             required_limits: wgpu::Limits::default(),
             ..Default::default()
         }))
         .map_err(|e| Error::Gpu { message: format!("opening {name}: {e}") })?;
-        Ok(GpuContext { device, queue, adapter: name })
+        Ok(GpuContext { device, queue, adapter: name, software })
     }
 }
