@@ -426,8 +426,6 @@ fn sphere_pass(test: bool) -> bool {
     let tests = test && p.collisions != 0u;
     let damps = p.damper_influence > 0.0;
     let measures = p.prox_on != 0u;
-    for (var k = 0u; k < PROX_MAX_NEAREST; k++) { near_d[k] = 1.0; }
-    for (var j = 0u; j < MAX_DOF; j++) { near_g[j] = 0.0; }
     if (!tests && !damps && !measures) { return false; }
     for (var k = 0u; k < p.dof; k++) { sq[k] = q[k]; }
     let st = SphereTable(p.c_links, p.c_spheres, p.c_chunks, p.c_groups, p.c_pairs, p.n_links, p.n_pairs);
@@ -437,6 +435,10 @@ fn sphere_pass(test: bool) -> bool {
     var below = 0.0;
     if (damps) { below = p.damper_influence; }
     if (measures) { below = max(below, p.prox_range); }
+    if (measures) {
+        for (var k = 0u; k < PROX_MAX_NEAREST; k++) { near_d[k] = 1.0; }
+        for (var j = 0u; j < p.dof; j++) { near_g[j] = 0.0; }
+    }
     var collided = false;
     var n = 0u;
     for (var pair = 0u; pair < st.n_pairs; pair++) {

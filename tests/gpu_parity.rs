@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use reachrl::backend::gpu::{AdapterChoice, GpuBackend, GpuContext};
 use reachrl::backend::{CpuBackend, EnvBackend};
+use reachrl::collision::{CollisionModel, SphereModel};
 use reachrl::env::params::{Base, JointLimitParams};
 use reachrl::env::{Control, EnvParams, Task};
 use reachrl::rng::KeyedRng;
@@ -25,6 +26,19 @@ fn context() -> Option<Arc<GpuContext>> {
         }
         Err(e) => panic!("CI must provide a GPU adapter: {e}"),
     }
+}
+
+/// 20,000 workspace points of `chain` with end-effector heights in `z`, collision-free under
+/// `model` where one is given.
+fn workspace(chain: &reachrl::robot::Chain, z: [f32; 2], model: Option<&SphereModel>) -> Arc<Workspace> {
+    let mut spec = WorkspaceSpec::new(z);
+    spec.samples = 20_000;
+    Arc::new(Workspace::sample(chain, &spec, model))
+}
+
+/// The robot's stored sphere model.
+fn sphere_model(r: &reachrl::robot::Robot) -> Arc<SphereModel> {
+    Arc::new(CollisionModel::for_robot(r, std::path::Path::new("/nonexistent")).unwrap().spheres)
 }
 
 fn max_abs(a: &[f32], b: &[f32]) -> f32 {
@@ -52,9 +66,7 @@ fn gpu_rollout_matches_cpu() {
     ] {
         let r = load_robot(robot).unwrap();
         let z = r.config.z_range();
-        let mut spec = WorkspaceSpec::new([z[0] as f32, z[1] as f32]);
-        spec.samples = 20_000;
-        let ws = Arc::new(Workspace::sample(&r.chain, &spec, None));
+        let ws = workspace(&r.chain, [z[0] as f32, z[1] as f32], None);
         let mut p = EnvParams::new(task, control);
         p.episode_len = 60;
         p.base = base;
@@ -102,14 +114,11 @@ fn gpu_rollout_matches_cpu() {
 
 #[test]
 fn gpu_collision_aware_steps_match_cpu() {
-    use reachrl::collision::CollisionModel;
     let Some(ctx) = context() else { return };
     for robot in ["panda", "ur5"] {
         let r = load_robot(robot).unwrap();
-        let model = Arc::new(CollisionModel::for_robot(&r, std::path::Path::new("/nonexistent")).unwrap().spheres);
-        let mut spec = WorkspaceSpec::new([-0.1, 0.9]);
-        spec.samples = 20_000;
-        let ws = Arc::new(Workspace::sample(&r.chain, &spec, Some(&model)));
+        let model = sphere_model(&r);
+        let ws = workspace(&r.chain, [-0.1, 0.9], Some(&model));
         let mut p = EnvParams::new(Task::Reach, Control::Pure);
         p.collisions = true;
         p.episode_len = 100;
@@ -150,7 +159,6 @@ fn gpu_collision_aware_steps_match_cpu() {
 /// do).
 #[test]
 fn gpu_damper_steps_match_cpu() {
-    use reachrl::collision::CollisionModel;
     use reachrl::env::DamperParams;
     let Some(ctx) = context() else { return };
     let limits = Base::Nullspace(JointLimitParams::default());
@@ -160,11 +168,9 @@ fn gpu_damper_steps_match_cpu() {
         ("jaco6", Task::Pose, Control::Hybrid),
     ] {
         let r = load_robot(robot).unwrap();
-        let model = Arc::new(CollisionModel::for_robot(&r, std::path::Path::new("/nonexistent")).unwrap().spheres);
+        let model = sphere_model(&r);
         let z = r.config.z_range();
-        let mut spec = WorkspaceSpec::new([z[0] as f32, z[1] as f32]);
-        spec.samples = 20_000;
-        let ws = Arc::new(Workspace::sample(&r.chain, &spec, Some(&model)));
+        let ws = workspace(&r.chain, [z[0] as f32, z[1] as f32], Some(&model));
         let params = |damper| EnvParams {
             base: limits,
             damper,
@@ -222,17 +228,14 @@ fn gpu_damper_steps_match_cpu() {
 /// alone and on Agent 7's base: the WGSL step observes and rewards what the CPU's does.
 #[test]
 fn gpu_distance_observations_match_cpu() {
-    use reachrl::collision::CollisionModel;
     use reachrl::env::{DamperParams, ProximityParams};
     let Some(ctx) = context() else { return };
     let near = ProximityParams { observe: 3, gradient: true, penalty: 2.0, range: 0.1 };
     let limits = Base::Nullspace(JointLimitParams::default());
     for (robot, base, damper) in [("panda", Base::Dls, DamperParams::OFF), ("ur5", limits, DamperParams::AGENT7)] {
         let r = load_robot(robot).unwrap();
-        let model = Arc::new(CollisionModel::for_robot(&r, std::path::Path::new("/nonexistent")).unwrap().spheres);
-        let mut spec = WorkspaceSpec::new([-0.1, 0.9]);
-        spec.samples = 20_000;
-        let ws = Arc::new(Workspace::sample(&r.chain, &spec, Some(&model)));
+        let model = sphere_model(&r);
+        let ws = workspace(&r.chain, [-0.1, 0.9], Some(&model));
         let p = EnvParams {
             base,
             damper,
@@ -279,9 +282,7 @@ fn gpu_ik_matches_cpu() {
     use reachrl::ik::{ik_params, solve, IkOptions, IkTarget};
     let Some(ctx) = context() else { return };
     let r = load_robot("jaco7").unwrap();
-    let mut spec = WorkspaceSpec::new([-0.1, 0.9]);
-    spec.samples = 20_000;
-    let ws = Arc::new(Workspace::sample(&r.chain, &spec, None));
+    let ws = workspace(&r.chain, [-0.1, 0.9], None);
     let n = 128;
     let targets: Vec<IkTarget> =
         (0..n).map(|i| IkTarget { pos: ws.pos[i * 13], quat: Some(ws.quat[i * 13]) }).collect();
@@ -341,7 +342,6 @@ fn lockstep_gpu_rollout_matches_the_cpu_rollout() {
 fn gpu_collision_test_matches_cpu() {
     use reachrl::backend::gpu::collision::min_distances;
     use reachrl::collision::spheres::min_distance;
-    use reachrl::collision::CollisionModel;
     let Some(ctx) = context() else { return };
     for name in ["panda", "jaco6"] {
         let robot = load_robot(name).unwrap();
@@ -371,7 +371,6 @@ fn gpu_collision_test_matches_cpu() {
 fn gpu_pair_distances_match_cpu() {
     use reachrl::backend::gpu::collision::pair_distances;
     use reachrl::collision::distance::{batch_pair_distances, PAIR_DISTANCE_FLOATS};
-    use reachrl::collision::CollisionModel;
     let Some(ctx) = context() else { return };
     for name in ["panda", "jaco6", "ur5"] {
         let robot = load_robot(name).unwrap();
