@@ -234,18 +234,19 @@ pub mod trained_number {
 pub mod base_name {
     use super::*;
 
-    /// Writes `"dls"` or `"nullspace"`.
+    /// Writes `"dls"`, `"nullspace"` or `"planner"`.
     pub fn serialize<S: Serializer>(a: &Agent, s: S) -> Result<S::Ok, S::Error> {
         s.serialize_str(if *a == Agent::Pinv { "dls" } else { a.name() })
     }
 
-    /// Reads `"dls"` or `"nullspace"`.
+    /// Reads `"dls"`, `"nullspace"` or `"planner"`.
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Agent, D::Error> {
         match String::deserialize(d)?.as_str() {
             "dls" => Ok(Agent::Pinv),
             "nullspace" => Ok(Agent::Nullspace),
+            "planner" => Ok(Agent::Planner),
             other => Err(serde::de::Error::custom(format!(
-                "base = \"{other}\": valid bases are \"dls\" (Agent 5) and \"nullspace\" (Agent 6)"
+                "base = \"{other}\": valid bases are \"dls\" (Agent 5), \"nullspace\" (Agent 6) and \"planner\" (Agent 8's planned path, then Agent 6)"
             ))),
         }
     }

@@ -52,6 +52,20 @@ fn agent7_base_sweep_trains_agent3_on_the_damper() {
     }
 }
 
+#[test]
+fn agent8_base_sweep_trains_agent3_on_the_planner() {
+    let sweep = Sweep::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/sweep_agent8_base.toml")).unwrap();
+    assert_eq!(sweep.runs.len(), 8);
+    for r in &sweep.runs {
+        let env = r.config.env_params();
+        assert!(r.config.collisions && r.config.agent == reachrl::agent::Agent::Hybrid, "{}", r.config.name);
+        assert_eq!(r.config.env.base, reachrl::agent::Agent::Planner, "{}", r.config.name);
+        assert!(matches!(env.base, reachrl::env::params::Base::Nullspace(_)), "{}: {:?}", r.config.name, env.base);
+        assert_eq!(env.damper, reachrl::env::DamperParams::AGENT7, "{}", r.config.name);
+        assert_eq!(r.config.total_steps(), 18_000_000);
+    }
+}
+
 /// `sweep run --set` reaches every run's config after the file's `[base]`; keys the sweep sets
 /// per run and misspelt keys are refused, naming the key.
 #[test]

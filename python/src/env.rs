@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use reachrl::backend::{make_backend, BackendSpec, EnvBackend};
+use reachrl::backend::EnvBackend;
 use reachrl::config::TrainConfig;
 use reachrl::env::ObsLayout;
 use reachrl::robot::load_robot;
@@ -53,17 +53,7 @@ impl Env {
         let robot = load_robot(&cfg.robot).map_err(to_py)?;
         let world = World::load(&cfg, &robot, cache_dir.as_ref()).map_err(to_py)?;
         let params = cfg.env_params();
-        let (backend, device) = make_backend(BackendSpec {
-            kind: cfg.backend,
-            chain: &robot.chain,
-            params,
-            workspace: world.workspace.clone(),
-            collision: world.collision.clone(),
-            n_envs: num_envs,
-            seed: cfg.seed,
-            threads: cfg.threads,
-        })
-        .map_err(to_py)?;
+        let (backend, device) = world.environments(&cfg, &robot.chain, params, num_envs).map_err(to_py)?;
         Ok(Env {
             backend,
             layout: ObsLayout::new(robot.chain.dof(), &params),

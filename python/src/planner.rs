@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use reachrl::ik::solve::IkTarget;
-use reachrl::plan::agent8::{plan_from, PlanFailure, PlannerParams};
+use reachrl::plan::agent8::{plan_from, PlanFailure, PlannerParams, Requests};
 use reachrl::robot::{load_robot, Robot};
 use reachrl::run::World;
 
@@ -57,13 +57,15 @@ impl Planner {
             })
             .collect();
         let model = self.world.collision.as_deref().filter(|_| self.collisions);
+        // Each state keyed by its row, as the program keys its evaluation episodes.
+        let keys: Vec<u32> = (0..n as u32).collect();
         let plans = py
             .allow_threads(|| {
                 plan_from(
                     &self.robot.chain,
                     &self.world.workspace,
                     model,
-                    (q, &targets),
+                    Requests { starts: q, targets: &targets, keys: &keys },
                     &PlannerParams::default(),
                     self.threads,
                 )

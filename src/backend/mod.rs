@@ -11,7 +11,11 @@ pub use cpu::CpuBackend;
 pub use layout::{EndedEpisode, EnvState, EpisodeEnds, StepOutputs};
 pub use select::{make_backend, BackendKind, BackendSpec};
 
+use std::path::Path;
+
 use crate::env::ObsLayout;
+use crate::error::Result;
+use crate::io::tensors::{OwnedTensor, TensorFile};
 use crate::math::Real;
 
 /// N environments stepped in lockstep.
@@ -49,4 +53,15 @@ pub trait EnvBackend {
     fn snapshot(&self) -> (EnvState, Vec<Real>);
     /// Restores a snapshot taken from a backend of the same size and robot.
     fn restore(&mut self, state: EnvState, obs: Vec<Real>);
+    /// State a wrapper keeps beside [`EnvState`] (Agent 8's trackers,
+    /// [`crate::plan::PlannedEnv`]), as named tensors for the checkpoint's environment file;
+    /// none for a backend itself.
+    fn extra_state(&self) -> Vec<OwnedTensor> {
+        Vec::new()
+    }
+    /// Restores [`EnvBackend::extra_state`] from the checkpoint's environment file `file`
+    /// (read from `path`), after [`EnvBackend::restore`].
+    fn restore_extra(&mut self, _file: &TensorFile, _path: &Path) -> Result<()> {
+        Ok(())
+    }
 }

@@ -49,7 +49,7 @@ macro_rules! training {
 
 /// Every shipped config whose robots are shipped too (the planar test arm's config reads its
 /// URDF from the repository, so it is not among them).
-pub const SHIPPED_CONFIGS: [ShippedConfig; 11] = [
+pub const SHIPPED_CONFIGS: [ShippedConfig; 12] = [
     ShippedConfig {
         path: "configs/sweep.toml",
         kind: ConfigKind::Sweep,
@@ -59,6 +59,11 @@ pub const SHIPPED_CONFIGS: [ShippedConfig; 11] = [
         path: "configs/sweep_agent7_base.toml",
         kind: ConfigKind::Sweep,
         text: include_str!("../../configs/sweep_agent7_base.toml"),
+    },
+    ShippedConfig {
+        path: "configs/sweep_agent8_base.toml",
+        kind: ConfigKind::Sweep,
+        text: include_str!("../../configs/sweep_agent8_base.toml"),
     },
     training!("panda_reach_agent3.toml"),
     training!("panda_reach_agent4.toml"),

@@ -10,6 +10,7 @@ use crate::env::params::{Base, JointLimitParams};
 use crate::env::{Control, EnvParams, RewardWeights, Task};
 use crate::error::{Error, Result};
 use crate::io::did_you_mean::with_hint;
+use crate::plan::agent8::PlannerParams;
 use crate::policy::matmul::Precision;
 
 /// `[env]`: the task's numbers.
@@ -27,7 +28,9 @@ pub struct EnvSection {
     /// Reward coefficients.
     pub reward: RewardWeights,
     /// The base controller the hybrid agents (3, 4) correct and observe: `"dls"` (Agent 5, the
-    /// thesis's pseudo-inverse) or `"nullspace"` (Agent 6: DLS with joint-limit handling).
+    /// thesis's pseudo-inverse), `"nullspace"` (Agent 6: DLS with joint-limit handling) or
+    /// `"planner"` (Agent 8: each episode's planned joint path, then Agent 6 with the damper
+    /// where `[env.damper]` sets it; `docs/agent8.md`).
     #[serde(with = "crate::agent::base_name")]
     pub base: Agent,
     /// Agent 6's parameters, used with `base = "nullspace"` (`docs/agent6.md`).
@@ -60,6 +63,40 @@ pub struct EnvSection {
     /// joint-space gradient, and lose `penalty·(1 − d_min/range)` while a pair is within `range`
     /// (m; `src/env/proximity.rs`). Off by default. CPU backend only.
     pub proximity: crate::env::ProximityParams,
+    /// Agent 8's settings, used with `base = "planner"`: `{ restarts, speed }` (IK starts per
+    /// episode; the share of the joint speed limits the path is followed at). Written out only
+    /// where they differ from the defaults.
+    #[serde(skip_serializing_if = "PlannerSection::is_default")]
+    pub planner: PlannerSection,
+}
+
+/// `[env.planner]`: Agent 8's settings for a learned agent on its base.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlannerSection {
+    /// IK starts per episode: the episode's start, then workspace configurations.
+    pub restarts: usize,
+    /// The share of each joint's speed limit the path is followed at, in (0, 1].
+    pub speed: f32,
+}
+
+impl Default for PlannerSection {
+    fn default() -> Self {
+        let p = PlannerParams::default();
+        PlannerSection { restarts: p.restarts, speed: p.speed }
+    }
+}
+
+impl PlannerSection {
+    /// Whether these are the defaults (`eval --agent planner`'s).
+    pub fn is_default(&self) -> bool {
+        *self == PlannerSection::default()
+    }
+
+    /// The planner's parameters: these, the rest at Agent 8's defaults.
+    pub fn params(&self) -> PlannerParams {
+        PlannerParams { restarts: self.restarts, speed: self.speed, ..PlannerParams::default() }
+    }
 }
 
 impl Default for EnvSection {
@@ -81,6 +118,7 @@ impl Default for EnvSection {
             orientation_error: p.orientation_error,
             damper: p.damper,
             proximity: p.proximity,
+            planner: PlannerSection::default(),
         }
     }
 }
@@ -397,7 +435,8 @@ impl TrainConfig {
         p.damper = self.env.damper;
         p.proximity = self.env.proximity;
         p.base = match self.env.base {
-            Agent::Nullspace => Base::Nullspace(self.env.joint_limits),
+            // Agent 8 hands over to Agent 6 at the goal.
+            Agent::Nullspace | Agent::Planner => Base::Nullspace(self.env.joint_limits),
             _ => Base::Dls,
         };
         p
@@ -482,5 +521,33 @@ mod tests {
         let on = damper("{ influence = 0.03, safety = 0.01, gain = 1.0 }").unwrap().env_params();
         assert_eq!(on.damper, crate::env::DamperParams::AGENT7);
         assert!(on.needs_spheres() && !on.collisions);
+    }
+
+    /// `base = "planner"`: Agent 6 after the hand-over, the planner's settings checked, and a
+    /// config without it written as before.
+    #[test]
+    fn the_planned_base_is_checked_and_written_only_where_set() {
+        let planned = |agent: u8, planner: &str| {
+            parse(&format!(
+                "robot = \"panda\"\ntask = \"reach\"\nagent = {agent}\n[env]\nbase = \"planner\"\n{planner}"
+            ))
+        };
+        let c = planned(3, "").unwrap();
+        assert!(matches!(c.env_params().base, Base::Nullspace(_)));
+        assert_eq!(c.env.planner.params(), PlannerParams::default());
+        assert!(c.to_toml().contains("base = \"planner\"") && !c.to_toml().contains("[env.planner]"));
+        let c = planned(4, "[env.planner]\nspeed = 0.5\n").unwrap();
+        assert_eq!(c.env.planner.params().speed, 0.5);
+        assert_eq!(TrainConfig::parse(&c.to_toml(), Path::new("x.toml")).unwrap().env.planner, c.env.planner);
+        let e = planned(1, "").unwrap_err().to_string();
+        assert!(e.contains("env.base") && e.contains("hybrid agent"), "{e}");
+        let e = planned(3, "[env.planner]\nspeed = 1.5\n").unwrap_err().to_string();
+        assert!(e.contains("env.planner.speed") && e.contains("(0, 1]"), "{e}");
+        let e = planned(3, "[env.planner]\nrestarts = 0\n").unwrap_err().to_string();
+        assert!(e.contains("env.planner.restarts"), "{e}");
+        let e = planned(3, "[env.planner]\nspeeds = 0.5\n").unwrap_err().to_string();
+        assert!(e.contains("speeds"), "{e}");
+        let plain = parse("robot = \"panda\"\ntask = \"reach\"\nagent = 3\n").unwrap();
+        assert!(!plain.to_toml().contains("planner"));
     }
 }

@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use super::TrainConfig;
+use crate::agent::Agent;
 use crate::error::{Error, Result};
 use crate::io::names::{is_plain_file_name, VALID_NAME};
 
@@ -110,6 +111,21 @@ impl TrainConfig {
         }
         if let Some((key, value, valid)) = e.proximity.invalid(|f| format!("env.proximity.{f}")) {
             return fail(&key, value, &valid);
+        }
+        if e.base == Agent::Planner {
+            if !self.agent.hybrid() {
+                return fail(
+                    "env.base",
+                    "\"planner\"".into(),
+                    "with a hybrid agent (3 or 4), which corrects the planned path's velocity; agents 1 and 2 have no base",
+                );
+            }
+            if e.planner.restarts == 0 {
+                return fail("env.planner.restarts", "0".into(), "1 or more");
+            }
+            if !(e.planner.speed > 0.0 && e.planner.speed <= 1.0) {
+                return fail("env.planner.speed", e.planner.speed.to_string(), "in (0, 1]");
+            }
         }
         let l = &e.joint_limits;
         for (k, v) in [

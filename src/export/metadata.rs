@@ -29,7 +29,12 @@ pub struct ActorFacts<'a> {
     pub switching_radius: Option<f32>,
     /// The operand precision the networks were trained in.
     pub precision: crate::policy::matmul::Precision,
+    /// Agent 8's settings where the actor corrects its planned paths (`[env] base = "planner"`).
+    pub planner: Option<crate::plan::agent8::PlannerParams>,
 }
+
+/// What the contract says of a base of planned paths.
+const PLANNED_BASE: &str = "each episode starts on Agent 8's plan (docs/agent8.md): an IK goal nearest the start, restarts from workspace configurations, and a joint path to it free on the sphere model where collisions count; while the arm follows it, qd_pinv in the observation and in the command is the path velocity toward the next waypoint at speed times each joint's limit (the slowest joint setting the pace, within action_bound), and after the last waypoint the base controller below; the program's planner is needed beside the actor";
 
 /// The contract as JSON: robot (links, joints and limits), task, observation layout, action
 /// and command rules, base controller and actuator parameters, switching, episode start and
@@ -148,6 +153,9 @@ pub fn contract(f: &ActorFacts) -> serde_json::Value {
             },
             "dls": "qd_pinv = J^T (J J^T + damping^2 I)^-1 v, J the 3 x n position (reach) or 6 x n (pose: linear rows, then angular) end-effector Jacobian in the base frame",
             "damper": damper,
+            "planned_paths": f.planner.map(|p| json!({
+                "restarts": p.restarts, "speed": p.speed, "clearance_m": p.clearance, "rule": PLANNED_BASE,
+            })),
         },
         "actuator": actuator,
         "quaternions": {"observation_dq": "wxyz", "targets_and_poses": "xyzw"},
@@ -260,6 +268,12 @@ pub fn actor_metadata(f: &ActorFacts) -> Vec<(String, String)> {
                 ),
             ));
         }
+    }
+    if let Some(p) = f.planner {
+        m.push((
+            "base_controller_planned_paths",
+            format!("{PLANNED_BASE} restarts = {}, speed = {}", p.restarts, p.speed),
+        ));
     }
     m.push(("contract_json", contract(f).to_string()));
     m.into_iter().map(|(k, v)| (k.to_owned(), v)).collect()

@@ -98,23 +98,38 @@ pub fn plan(
         .iter()
         .map(|&t| IkTarget { pos: ws.pos[t as usize], quat: pose.then_some(ws.quat[t as usize]) })
         .collect();
-    plan_from(chain, ws, model, (&start_q, &goals), p, threads)
+    let keys: Vec<u32> = (0..goals.len() as u32).collect();
+    plan_from(chain, ws, model, Requests { starts: &start_q, targets: &goals, keys: &keys }, p, threads)
 }
 
-/// Plans from each joint vector of `starts` (`n × dof`, row-major) to `targets[i]` (a
-/// position, and an orientation where the task has one): the first IK start is the episode's
-/// own, the other restarts are configurations of `ws`.
+/// The episodes [`plan_from`] plans: from each joint vector of `starts` (`n × dof`, row-major)
+/// to `targets[i]` (a position, and an orientation where the task has one), with `keys[i]`
+/// keying episode i's random draws (IK restarts, RRT samples), so a plan depends on its own
+/// episode only.
+#[derive(Clone, Copy)]
+pub struct Requests<'a> {
+    /// Start joint vectors, `n × dof`.
+    pub starts: &'a [Real],
+    /// Targets, `n`.
+    pub targets: &'a [IkTarget],
+    /// Random keys, `n`.
+    pub keys: &'a [u32],
+}
+
+/// Plans each of `episodes`: the first IK start is the episode's own, the other restarts are
+/// configurations of `ws`.
 pub fn plan_from(
     chain: &Chain,
     ws: &Arc<Workspace>,
     model: Option<&SphereModel>,
-    episodes: (&[Real], &[IkTarget]),
+    episodes: Requests,
     p: &PlannerParams,
     threads: usize,
 ) -> Result<Plans> {
-    let (starts, targets) = episodes;
+    let Requests { starts, targets, keys } = episodes;
     let (dof, r) = (chain.dof(), p.restarts.max(1));
     assert_eq!(starts.len(), targets.len() * dof, "one start joint vector per target");
+    assert_eq!(keys.len(), targets.len(), "one key per target");
     let opts = IkOptions::default();
     let mut ik_starts = Vec::with_capacity(targets.len() * r * dof);
     let mut ik_targets = Vec::with_capacity(targets.len() * r);
@@ -123,7 +138,7 @@ pub fn plan_from(
             if k == 0 {
                 ik_starts.extend_from_slice(&starts[i * dof..(i + 1) * dof]);
             } else {
-                let from = index(pcg4d(i as u32, k as u32, 0xa8, Stream::TestEpisodes as u32)[0], ws.len() as u32);
+                let from = index(pcg4d(keys[i], k as u32, 0xa8, Stream::TestEpisodes as u32)[0], ws.len() as u32);
                 ik_starts.extend_from_slice(ws.joints(from as usize));
             }
             ik_targets.push(*target);
@@ -154,7 +169,7 @@ pub fn plan_from(
             let clear = solved().filter(|q| model.is_none_or(|m| min_distance(chain, m, q) >= p.clearance));
             let plan = goal(chain, &checker, &start, clear)
                 .or_else(|_| goal(chain, &checker, &start, solved()))
-                .and_then(|g| checker.path(&start, &g, i as u32).ok_or(PlanFailure::NoPath));
+                .and_then(|g| checker.path(&start, &g, keys[i]).ok_or(PlanFailure::NoPath));
             (plan, t0.elapsed().as_secs_f64())
         })
         .unzip();
@@ -195,8 +210,9 @@ fn goal<'a>(
 
 /// Follows one plan: each step moves toward the next waypoint along the straight segment, at
 /// `speed` × the joint speed limits (the joint that needs longest sets the pace), and hands
-/// over to the base controller once the last waypoint is reached.
-#[derive(Clone, Debug)]
+/// over to the base controller once the last waypoint is reached. The default has no plan: the
+/// base controller from the start.
+#[derive(Clone, Debug, Default)]
 pub struct Tracker {
     waypoints: Vec<Config>,
     next: usize,
@@ -207,13 +223,38 @@ impl Tracker {
     pub fn new(plan: &Plan) -> Self {
         match plan {
             Ok(w) => Tracker { waypoints: w.clone(), next: 1 },
-            Err(_) => Tracker { waypoints: Vec::new(), next: 0 },
+            Err(_) => Tracker::default(),
         }
     }
 
     /// Whether the base controller has taken over.
     pub fn handed_over(&self) -> bool {
         self.next >= self.waypoints.len()
+    }
+
+    /// The waypoint it moves toward (the number of waypoints once handed over).
+    pub fn next(&self) -> usize {
+        self.next
+    }
+
+    /// The plan's waypoints, the start included (0 without a plan).
+    pub fn len(&self) -> usize {
+        self.waypoints.len()
+    }
+
+    /// Whether the plan has no waypoints.
+    pub fn is_empty(&self) -> bool {
+        self.waypoints.is_empty()
+    }
+
+    /// Moves on to waypoint `next` of the same plan, as a tracker that had followed it there;
+    /// false (and unchanged) if the plan has fewer waypoints.
+    pub fn resume_at(&mut self, next: usize) -> bool {
+        let fits = next <= self.waypoints.len();
+        if fits {
+            self.next = next;
+        }
+        fits
     }
 
     /// The joint velocity for this step at `q` (`dt` s), or `None` once handed over: each

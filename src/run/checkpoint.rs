@@ -120,6 +120,9 @@ pub struct Checkpoint {
     pub env: EnvState,
     /// Current observations.
     pub obs: Vec<f32>,
+    /// The environment file, for state a wrapper keeps beside [`EnvState`]
+    /// ([`crate::backend::EnvBackend::restore_extra`]).
+    pub env_file: TensorFile,
     /// Counters and curriculum.
     pub state: TrainerState,
     /// Observation statistics, for runs that normalise.
@@ -142,6 +145,7 @@ pub fn save(
     obs_norm: Option<&ObsNorm>,
     env: &EnvState,
     obs: &[f32],
+    extra: Vec<OwnedTensor>,
     state: &TrainerState,
     trained_with: &TrainedWith,
 ) -> Result<PathBuf> {
@@ -184,6 +188,7 @@ pub fn save(
         })
         .collect();
     tensors.push(OwnedTensor::f32("obs", vec![n, obs.len() / n.max(1)], obs));
+    tensors.extend(extra);
     write_tensors(&tmp.join("env.safetensors"), &tensors, HashMap::from([("format".to_owned(), FORMAT.to_owned())]))?;
     let json = TrainerJson {
         format: FORMAT.to_owned(),
@@ -382,6 +387,7 @@ fn read_checkpoint(dir: &Path, j: TrainerJson, expected: &Expected) -> Result<Ch
         adam,
         env: state,
         obs: f("obs", &[n, obs_dim])?,
+        env_file: env,
         state: j.state,
         precision: j.precision,
         dir: dir.to_owned(),

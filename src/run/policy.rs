@@ -154,6 +154,7 @@ impl TrainedPolicy {
             normalised: self.obs_norm.is_some(),
             switching_radius: self.cfg.agent.hybrid().then_some(self.cfg.eval.switching_radius),
             precision: self.cfg.precision.unwrap_or(Precision::Fp32),
+            planner: (self.cfg.env.base == crate::agent::Agent::Planner).then(|| self.cfg.env.planner.params()),
         })
     }
 

@@ -7,12 +7,15 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::policy::TrainedPolicy;
+use crate::agent::Agent;
 use crate::backend::{make_backend, BackendSpec, EnvBackend};
 use crate::collision::{CollisionModel, SphereModel};
 use crate::config::TrainConfig;
+use crate::env::EnvParams;
 use crate::error::Result;
 use crate::io::cache_dir::cache_dir;
-use crate::robot::Robot;
+use crate::plan::PlannedEnv;
+use crate::robot::{Chain, Robot};
 use crate::workspace::cache::load_or_sample;
 use crate::workspace::point_set::{read_point_set, Episodes};
 use crate::workspace::{Workspace, WorkspaceSpec};
@@ -55,19 +58,38 @@ impl World {
         }
     }
 
-    /// `n` environments of `policy`'s run, on the run's backend; with a description of the
-    /// device.
+    /// `n` environments of `policy`'s run ([`World::environments`]).
     pub fn backend(&self, policy: &TrainedPolicy, n: usize) -> Result<(Box<dyn EnvBackend>, String)> {
-        let cfg = &policy.cfg;
-        make_backend(BackendSpec {
+        self.environments(&policy.cfg, &policy.robot.chain, policy.params, n)
+    }
+
+    /// `n` environments of `cfg`'s run on `chain` with `params` (`cfg.env_params()`, as the run
+    /// holds them), on the run's backend, planning each episode where the run's base is Agent
+    /// 8's ([`PlannedEnv`]); with a description of the device.
+    pub fn environments(
+        &self,
+        cfg: &TrainConfig,
+        chain: &Chain,
+        params: EnvParams,
+        n: usize,
+    ) -> Result<(Box<dyn EnvBackend>, String)> {
+        let (env, device) = make_backend(BackendSpec {
             kind: cfg.backend,
-            chain: &policy.robot.chain,
-            params: policy.params,
+            chain,
+            params,
             workspace: self.workspace.clone(),
             collision: self.collision.clone(),
             n_envs: n,
             seed: cfg.seed,
             threads: cfg.threads,
-        })
+        })?;
+        if cfg.env.base != Agent::Planner {
+            return Ok((env, device));
+        }
+        // Paths are checked on the sphere model where collisions count, as Agent 8's are.
+        let model = self.collision.clone().filter(|_| cfg.collisions);
+        let planner = cfg.env.planner.params();
+        let planned = PlannedEnv::new(env, chain, self.workspace.clone(), model, &params, planner, cfg.threads)?;
+        Ok((Box::new(planned), format!("{device}; each episode planned by Agent 8 on the CPU")))
     }
 }

@@ -147,6 +147,7 @@ impl Trainer {
         p.ac.params = ck.params;
         t.adam = ck.adam;
         t.env.restore(ck.env, ck.obs);
+        t.env.restore_extra(&ck.env_file, &ck.dir.join("env.safetensors"))?;
         p.trained = ck.state.trained();
         (t.clock, t.curriculum) = (ck.state.clock, ck.state.curriculum);
         p.obs_norm = ck.obs_norm;
@@ -337,6 +338,7 @@ impl Trainer {
             p.obs_norm.as_ref(),
             &env,
             &obs,
+            self.env.extra_state(),
             &self.state(),
             &crate::run::fingerprint::TrainedWith::of(p),
         )
