@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
+use reachrl::agent::Agent;
 use reachrl::eval::controller::Controller;
 use reachrl::run::policy::TrainedPolicy;
 
@@ -105,6 +106,7 @@ impl Policy {
 
     /// Observations `(n, obs_dim)` for the states `(q, qd, target_pos, target_quat)`.
     fn observe<'py>(&self, py: Python<'py>, states: States<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.stateless()?;
         let (obs, _, n) = observe_batch(&self.controller, &states)?;
         array(py, obs, &[n, self.policy.layout.dim()])
     }
@@ -114,6 +116,7 @@ impl Policy {
     /// `switching` (m) of the target where given.
     #[pyo3(signature = (states, switching=None))]
     fn act<'py>(&self, py: Python<'py>, states: States<'py>, switching: Option<f32>) -> PyResult<Bound<'py, PyAny>> {
+        self.stateless()?;
         let (obs, base, n) = observe_batch(&self.controller, &states)?;
         let dof = self.dof();
         let mut residual = Vec::new();
@@ -124,5 +127,19 @@ impl Policy {
             .flat_map(|(b, r)| self.controller.command(b, Some(r)))
             .collect();
         array(py, cmd, &[n, dof])
+    }
+}
+
+impl Policy {
+    /// Refuses the state-only methods for a run on Agent 8's base, whose base velocity depends
+    /// on each episode's plan.
+    fn stateless(&self) -> PyResult<()> {
+        if self.policy.cfg.env.base != Agent::Planner {
+            return Ok(());
+        }
+        Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "run '{}' corrects Agent 8's planned paths (env.base = \"planner\"): its base velocity depends on each episode's plan, not on the state alone; run it in reachrl.Env, which plans every episode, or write the path velocity (reachrl.Planner's waypoints) into the observation's qd_pinv and call residual()",
+            self.policy.cfg.name
+        )))
     }
 }
