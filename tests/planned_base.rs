@@ -10,7 +10,7 @@ use reachrl::env::{Control, DamperParams, EnvParams, Task};
 use reachrl::eval::pinv::{evaluate_planner, PinvSetup};
 use reachrl::eval::{evaluate, Metrics};
 use reachrl::plan::agent8::PlannerParams;
-use reachrl::robot::load_robot;
+use reachrl::robot::{load_robot, Robot};
 use reachrl::run::World;
 use reachrl::train::Trainer;
 use reachrl::workspace::WorkspaceSpec;
@@ -41,12 +41,18 @@ samples = {SAMPLES}
     TrainConfig::parse(&text, Path::new("planned.toml")).unwrap()
 }
 
-#[test]
-fn zero_actions_on_the_planned_base_run_agent_8s_episodes() {
+/// The config without extra sections, its robot, a workspace cache and the run's world.
+fn panda_world() -> (TrainConfig, Robot, tempfile::TempDir, World) {
     let cfg = config("");
     let robot = load_robot("panda").unwrap();
     let cache = tempfile::tempdir().unwrap();
     let world = World::load(&cfg, &robot, Some(&cache.path().to_path_buf())).unwrap();
+    (cfg, robot, cache, world)
+}
+
+#[test]
+fn zero_actions_on_the_planned_base_run_agent_8s_episodes() {
+    let (cfg, robot, cache, world) = panda_world();
     let episodes = 100;
     let (starts, targets) = world.test_episodes(episodes);
     let params = cfg.env_params();
@@ -72,10 +78,7 @@ fn zero_actions_on_the_planned_base_run_agent_8s_episodes() {
 
 #[test]
 fn the_observation_shows_the_path_velocity_the_environment_commands() {
-    let cfg = config("");
-    let robot = load_robot("panda").unwrap();
-    let cache = tempfile::tempdir().unwrap();
-    let world = World::load(&cfg, &robot, Some(&cache.path().to_path_buf())).unwrap();
+    let (cfg, robot, cache, world) = panda_world();
     let n = 16;
     let params = cfg.env_params();
     let (mut env, _) = world.environments(&cfg, &robot.chain, params, n).unwrap();
