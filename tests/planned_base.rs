@@ -78,7 +78,7 @@ fn zero_actions_on_the_planned_base_run_agent_8s_episodes() {
 
 #[test]
 fn the_observation_shows_the_path_velocity_the_environment_commands() {
-    let (cfg, robot, cache, world) = panda_world();
+    let (cfg, robot, _cache, world) = panda_world();
     let n = 16;
     let params = cfg.env_params();
     let (mut env, _) = world.environments(&cfg, &robot.chain, params, n).unwrap();
