@@ -85,3 +85,25 @@ fn the_thesis_code_runs_rebuild_their_committed_tables() {
         "results/thesis-code/tables.md",
     );
 }
+
+/// `docs/thesis_tables.md` ends with `results/sweep/tables.md`'s tables under "## The tables"
+/// (all but its title and first line), so the page cannot fall behind a rebuilt report.
+#[test]
+fn the_tables_page_shows_the_committed_tables() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let page = std::fs::read_to_string(format!("{root}/docs/thesis_tables.md")).unwrap();
+    let tables = std::fs::read_to_string(format!("{root}/results/sweep/tables.md")).unwrap();
+    let shown = page.split_once("\n## The tables\n").expect("docs/thesis_tables.md has \"## The tables\"").1;
+    let lines = |text: &str, skip: usize| {
+        let mut l: Vec<String> = text.lines().skip(skip).map(|l| l.trim_end().to_owned()).collect();
+        while l.last().is_some_and(|l| l.is_empty()) {
+            l.pop();
+        }
+        l
+    };
+    let (shown, committed) = (lines(shown, 1), lines(&tables, 4));
+    for (i, (a, b)) in shown.iter().zip(&committed).enumerate() {
+        assert_eq!(a, b, "docs/thesis_tables.md's tables, line {} after the heading: copy results/sweep/tables.md's lines after its first four there", i + 2);
+    }
+    assert_eq!(shown.len(), committed.len(), "docs/thesis_tables.md's tables: line count");
+}
