@@ -154,12 +154,12 @@ impl PlannedEnv {
     /// This step's path velocities from the inner observations, and the outputs with them in
     /// `qd_pinv`.
     fn refresh(&mut self) {
-        let (dim, dof) = (self.layout.dim(), self.layout.dof);
+        let dim = self.layout.dim();
         self.outputs.clone_from(self.inner.outputs());
-        let (chain, dt, speed, bound) = (&self.chain, self.dt, self.planner.speed, self.bound);
-        for (e, (t, v)) in self.trackers.iter_mut().zip(&mut self.pending).enumerate() {
-            *v = t.velocity(chain, &self.outputs.obs[e * dim..e * dim + dof], dt, speed, bound);
-        }
+        let mut trackers = std::mem::take(&mut self.trackers);
+        let rows = self.outputs.obs.chunks_exact(dim);
+        self.pending = trackers.iter_mut().zip(rows).map(|(t, row)| self.velocity(t, row)).collect();
+        self.trackers = trackers;
         self.show_pending();
     }
 
