@@ -1,0 +1,86 @@
+//! What a sweep's training cost: each run's rollout and update wall seconds summed over its
+//! `metrics.csv` (every iteration, across resumes; curriculum checks and final evaluations not
+//! included), and the total, as the line `reachrl report` writes under its tables.
+
+use std::path::Path;
+
+use super::spec::Sweep;
+use crate::error::Result;
+use crate::train::log::MetricsTable;
+
+/// One run's training seconds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunCompute {
+    /// Run name.
+    pub name: String,
+    /// Rollout plus update seconds over its iterations.
+    pub seconds: f64,
+    /// Iterations logged.
+    pub iterations: usize,
+}
+
+/// The rollout and update seconds of the run in `dir`, or `None` where it has no
+/// `metrics.csv` (not trained yet). A file without the two columns is an error naming it.
+pub fn run_compute(name: &str, dir: &Path) -> Result<Option<RunCompute>> {
+    let path = dir.join("metrics.csv");
+    if !path.is_file() {
+        return Ok(None);
+    }
+    let table = MetricsTable::read(&path)?;
+    let column = |c: &str| {
+        table.column(c).ok_or_else(|| crate::error::Error::BadData {
+            path: path.clone(),
+            message: format!("no `{c}` column (columns: {})", table.header.join(", ")),
+        })
+    };
+    let (rollout, update) = (column("rollout_s")?, column("update_s")?);
+    let seconds = table.rows.iter().map(|r| r[rollout] + r[update]).sum();
+    Ok(Some(RunCompute { name: name.to_owned(), seconds, iterations: table.rows.len() }))
+}
+
+/// Every run of `sweep` found in `runs_dir`, in the sweep's order.
+pub fn sweep_compute(sweep: &Sweep, runs_dir: &Path) -> Result<Vec<RunCompute>> {
+    let mut found = Vec::new();
+    for run in &sweep.runs {
+        let name = &run.config.name;
+        found.extend(run_compute(name, &runs_dir.join(name))?);
+    }
+    Ok(found)
+}
+
+/// The markdown line: runs, total hours, the longest run.
+pub fn compute_line(runs: &[RunCompute], of: usize) -> String {
+    let total: f64 = runs.iter().map(|r| r.seconds).sum();
+    let longest = runs.iter().max_by(|a, b| a.seconds.total_cmp(&b.seconds));
+    let longest = longest.map_or(String::new(), |r| format!("; longest {} ({:.0} min)", r.name, r.seconds / 60.0));
+    format!(
+        "Training compute: {} of {of} runs trained, {:.1} h of rollouts and updates in all (the wall \
+         seconds each run's `metrics.csv` logs per iteration, on the host that trained it and beside \
+         whatever shared its cores; curriculum checks and final evaluations not included){longest}.\n",
+        runs.len(),
+        total / 3600.0
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sums_rollout_and_update_seconds_of_every_iteration() {
+        let dir = tempfile::tempdir().unwrap();
+        let run = dir.path().join("r");
+        std::fs::create_dir_all(&run).unwrap();
+        std::fs::write(run.join("metrics.csv"), "iteration,rollout_s,sps,update_s\n1,10.5,1,100\n2,9.5,1,80\n")
+            .unwrap();
+        let c = run_compute("r", &run).unwrap().unwrap();
+        assert_eq!((c.seconds, c.iterations), (200.0, 2));
+        assert_eq!(run_compute("none", &dir.path().join("none")).unwrap(), None);
+        let line = compute_line(&[c, RunCompute { name: "s".into(), seconds: 3400.0, iterations: 1 }], 5);
+        assert!(line.starts_with("Training compute: 2 of 5 runs trained, 1.0 h"), "{line}");
+        assert!(line.contains("longest s (57 min)"), "{line}");
+        std::fs::write(run.join("metrics.csv"), "iteration,sps\n1,3\n").unwrap();
+        let e = run_compute("r", &run).unwrap_err().to_string();
+        assert!(e.contains("metrics.csv") && e.contains("rollout_s"), "{e}");
+    }
+}
