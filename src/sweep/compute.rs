@@ -19,11 +19,12 @@ pub struct RunCompute {
     pub iterations: usize,
 }
 
-/// The rollout and update seconds of the run in `dir`, or `None` where it has no
-/// `metrics.csv` (not trained yet). A file without the two columns is an error naming it.
+/// The rollout and update seconds of the finished run in `dir`, or `None` where it has not
+/// finished (no final evaluation, as the tables read it). A `metrics.csv` without the two
+/// columns is an error naming it.
 pub fn run_compute(name: &str, dir: &Path) -> Result<Option<RunCompute>> {
     let path = dir.join("metrics.csv");
-    if !path.is_file() {
+    if !dir.join(crate::run::EVAL_FILE).is_file() {
         return Ok(None);
     }
     let table = MetricsTable::read(&path)?;
@@ -38,7 +39,7 @@ pub fn run_compute(name: &str, dir: &Path) -> Result<Option<RunCompute>> {
     Ok(Some(RunCompute { name: name.to_owned(), seconds, iterations: table.rows.len() }))
 }
 
-/// Every run of `sweep` found in `runs_dir`, in the sweep's order.
+/// Every finished run of `sweep` in `runs_dir`, in the sweep's order.
 pub fn sweep_compute(sweep: &Sweep, runs_dir: &Path) -> Result<Vec<RunCompute>> {
     let mut found = Vec::new();
     for run in &sweep.runs {
@@ -54,7 +55,7 @@ pub fn compute_line(runs: &[RunCompute], of: usize) -> String {
     let longest = runs.iter().max_by(|a, b| a.seconds.total_cmp(&b.seconds));
     let longest = longest.map_or(String::new(), |r| format!("; longest {} ({:.0} min)", r.name, r.seconds / 60.0));
     format!(
-        "Training compute: {} of {of} runs trained, {:.1} h of rollouts and updates in all (the wall \
+        "Training compute: {} of {of} runs finished, {:.1} h of rollouts and updates in all (the wall \
          seconds each run's `metrics.csv` logs per iteration, on the host that trained it and beside \
          whatever shared its cores; curriculum checks and final evaluations not included){longest}.\n",
         runs.len(),
@@ -73,11 +74,13 @@ mod tests {
         std::fs::create_dir_all(&run).unwrap();
         std::fs::write(run.join("metrics.csv"), "iteration,rollout_s,sps,update_s\n1,10.5,1,100\n2,9.5,1,80\n")
             .unwrap();
+        assert_eq!(run_compute("r", &run).unwrap(), None, "not finished: no eval.json");
+        std::fs::write(run.join("eval.json"), "{}").unwrap();
         let c = run_compute("r", &run).unwrap().unwrap();
         assert_eq!((c.seconds, c.iterations), (200.0, 2));
         assert_eq!(run_compute("none", &dir.path().join("none")).unwrap(), None);
         let line = compute_line(&[c, RunCompute { name: "s".into(), seconds: 3400.0, iterations: 1 }], 5);
-        assert!(line.starts_with("Training compute: 2 of 5 runs trained, 1.0 h"), "{line}");
+        assert!(line.starts_with("Training compute: 2 of 5 runs finished, 1.0 h"), "{line}");
         assert!(line.contains("longest s (57 min)"), "{line}");
         std::fs::write(run.join("metrics.csv"), "iteration,sps\n1,3\n").unwrap();
         let e = run_compute("r", &run).unwrap_err().to_string();
