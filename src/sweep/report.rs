@@ -400,7 +400,7 @@ pub fn write_report(sweep: &Sweep, o: &ReportOptions) -> Result<(Vec<ResultTable
         crate::io::write_atomic(&csv, t.csv().as_bytes())?;
         files.others.push(csv);
     }
-    md += &super::compute::compute_line(&super::compute::sweep_compute(sweep, &o.runs_dir)?, sweep.runs.len());
+    md += &super::compute::compute_line(&super::compute::sweep_compute(sweep, &o.runs_dir), sweep.runs.len());
     md += "\n";
     let ignored = ignored_dirs(sweep, &o.runs_dir, &o.out);
     if !ignored.is_empty() {
