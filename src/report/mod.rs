@@ -1,6 +1,7 @@
-//! Tables for people: text tables, evaluation tables and the thesis's tables rebuilt from runs
-//! (the figures' pieces are in [`crate::figure`]).
+//! Tables for people: text tables, evaluation tables, the thesis's tables rebuilt from runs and
+//! their agreement with the thesis (the figures' pieces are in [`crate::figure`]).
 
+pub mod agreement;
 pub mod eval_table;
 pub mod table;
 pub mod thesis_tables;

@@ -167,6 +167,18 @@ fn steps_text(steps: u64) -> String {
 }
 
 impl Row {
+    /// This program's value in column `col`: the run's, or with further seeds their mean and
+    /// half their range; None without a run or where the column does not apply.
+    pub fn value(&self, col: Column) -> Option<(f64, Option<f64>)> {
+        let m = self.metrics.as_ref()?;
+        let values: Vec<f64> = std::iter::once(m).chain(&self.seeds).filter_map(|m| col.ours(m)).collect();
+        if values.len() < 2 {
+            return col.ours(m).map(|v| (v, None));
+        }
+        let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        Some((values.iter().sum::<f64>() / values.len() as f64, Some(0.5 * (hi - lo))))
+    }
+
     /// The agent label, marked with [`SHORT_MARK`] when the run is short.
     pub fn agent_label(&self) -> String {
         match self.steps {
@@ -202,14 +214,15 @@ fn cell(v: Option<f64>, col: Column) -> String {
 /// A row's own value in column `col`: the run's, or with further seeds their mean ± half the
 /// range (`missing` without a run).
 fn ours_cell(r: &Row, col: Column) -> String {
-    let Some(m) = &r.metrics else { return "missing".to_owned() };
-    let values: Vec<f64> = std::iter::once(m).chain(&r.seeds).filter_map(|m| col.ours(m)).collect();
-    if values.len() < 2 {
-        return cell(col.ours(m), col);
+    if r.metrics.is_none() {
+        return "missing".to_owned();
     }
-    let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
-    let mean = values.iter().sum::<f64>() / values.len() as f64;
-    format!("{}±{}", cell(Some(mean), col), cell(Some(0.5 * (hi - lo)), col).trim_start_matches('0'))
+    match r.value(col) {
+        Some((mean, Some(half))) => {
+            format!("{}±{}", cell(Some(mean), col), cell(Some(half), col).trim_start_matches('0'))
+        }
+        v => cell(v.map(|(mean, _)| mean), col),
+    }
 }
 
 impl ResultTable {

@@ -400,6 +400,8 @@ pub fn write_report(sweep: &Sweep, o: &ReportOptions) -> Result<(Vec<ResultTable
         crate::io::write_atomic(&csv, t.csv().as_bytes())?;
         files.others.push(csv);
     }
+    md += &crate::report::agreement::agreement_lines(&tables);
+    md += "\n";
     md += &super::compute::compute_line(&super::compute::sweep_compute(sweep, &o.runs_dir), sweep.runs.len());
     md += "\n";
     let ignored = ignored_dirs(sweep, &o.runs_dir, &o.out);
