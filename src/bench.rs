@@ -298,7 +298,7 @@ impl NetProducts {
             let input = if l == 0 { x } else { &self.acts[l - 1][..rows * n_in] };
             let (lower, upper) = self.dz.split_at_mut(l);
             let dz = View::rows(&upper[0][..rows * n_out], rows, n_out);
-            gemm(kernel, 1.0, dz.t(), View::rows(input, rows, n_in), 1.0, &mut self.grads[off..off + n_out * n_in]);
+            gemm(kernel, 1.0, dz.t(), View::rows(input, rows, n_in), 0.0, &mut self.grads[off..off + n_out * n_in]);
             if l > 0 {
                 gemm(kernel, 1.0, dz, weights(l), 0.0, &mut lower[l - 1][..rows * n_in]);
             }

@@ -1,4 +1,5 @@
-//! The MLP's elementwise passes — bias + tanh forward, tanh gradient and bias-gradient sums —
+//! The MLP's elementwise passes — bias + tanh forward, the bias-gradient sums, and the tanh
+//! gradient fused with the sums of the layer below —
 //! compiled for AVX-512 and for AVX2+FMA and dispatched at run time (the portable build targets
 //! baseline x86-64, whose SSE2 vectors are a quarter of AVX-512's width). The same scalar code
 //! is vectorised each time, with no reassociation, so every path gives the same bits.
@@ -47,8 +48,13 @@ fn column_sums_portable(sums: &mut [f32], rows: &[f32]) {
 }
 
 #[inline(always)]
-fn tanh_grad_portable(d: &mut [f32], a: &[f32]) {
-    d.iter_mut().zip(a).for_each(|(d, a)| *d *= 1.0 - a * a);
+fn tanh_grad_sums_portable(d: &mut [f32], a: &[f32], sums: &mut [f32]) {
+    for (row, act) in d.chunks_exact_mut(sums.len()).zip(a.chunks_exact(sums.len())) {
+        for ((d, a), s) in row.iter_mut().zip(act).zip(sums.iter_mut()) {
+            *d *= 1.0 - a * a;
+            *s += *d;
+        }
+    }
 }
 
 /// The portable passes compiled for one instruction set.
@@ -67,8 +73,8 @@ macro_rules! compiled_for {
             }
 
             #[target_feature(enable = $features)]
-            pub unsafe fn tanh_grad(d: &mut [f32], a: &[f32]) {
-                super::tanh_grad_portable(d, a)
+            pub unsafe fn tanh_grad_sums(d: &mut [f32], a: &[f32], sums: &mut [f32]) {
+                super::tanh_grad_sums_portable(d, a, sums)
             }
         }
     };
@@ -138,9 +144,11 @@ pub fn add_column_sums(sums: &mut [f32], rows: &[f32]) {
     dispatch!(column_sums, column_sums_portable(sums, rows))
 }
 
-/// `d ← d ⊙ (1 − a²)`: the gradient through tanh given its output `a`.
-pub fn tanh_backward(d: &mut [f32], a: &[f32]) {
-    dispatch!(tanh_grad, tanh_grad_portable(d, a))
+/// `d ← d ⊙ (1 − a²)`, the gradient through tanh given its output `a` `(n, sums.len())`, and
+/// the column sums of the result added into `sums` (the bias gradient of the layer below), in
+/// one pass.
+pub fn tanh_backward(d: &mut [f32], a: &[f32], sums: &mut [f32]) {
+    dispatch!(tanh_grad_sums, tanh_grad_sums_portable(d, a, sums))
 }
 
 #[cfg(test)]
@@ -155,9 +163,10 @@ mod tests {
         let worst = xs.iter().zip(&v).map(|(x, t)| (*t as f64 - (*x as f64).tanh()).abs()).fold(0.0, f64::max);
         assert!(worst < 1e-6, "max error {worst}");
         assert_eq!(tanh(50.0), tanh(9.0));
-        let mut d = vec![2.0; 3];
-        tanh_backward(&mut d, &[0.0, 0.5, -1.0]);
-        assert_eq!(d, [2.0, 1.5, 0.0]);
+        let (mut d, mut s) = (vec![2.0; 6], vec![1.0; 3]);
+        tanh_backward(&mut d, &[0.0, 0.5, -1.0, 0.5, 0.0, 0.0], &mut s);
+        assert_eq!(d, [2.0, 1.5, 0.0, 1.5, 2.0, 2.0]);
+        assert_eq!(s, [4.5, 4.5, 3.0]);
         let mut rows = vec![1.0, 2.0, 3.0, 4.0];
         bias_activation(&mut rows, &[10.0, 20.0], false);
         assert_eq!(rows, [11.0, 22.0, 13.0, 24.0]);
@@ -174,31 +183,35 @@ mod tests {
         let bias: Vec<f32> = (0..10).map(|i| i as f32 * 0.1 - 0.5).collect();
         let mut want = xs.clone();
         bias_tanh_portable(&mut want, &bias, true);
-        let mut g_want = xs.clone();
-        tanh_grad_portable(&mut g_want, &want);
+        let (mut g_want, mut gs_want) = (xs.clone(), vec![0.25; 10]);
+        tanh_grad_sums_portable(&mut g_want, &want, &mut gs_want);
         let mut s_want = vec![0.5; 10];
         column_sums_portable(&mut s_want, &xs);
-        type Kernels =
-            (unsafe fn(&mut [f32], &[f32], bool), unsafe fn(&mut [f32], &[f32]), unsafe fn(&mut [f32], &[f32]));
+        type Kernels = (
+            unsafe fn(&mut [f32], &[f32], bool),
+            unsafe fn(&mut [f32], &[f32], &mut [f32]),
+            unsafe fn(&mut [f32], &[f32]),
+        );
         let widths: [(bool, &str, Kernels); 2] = [
-            (width() == Width::Avx512, "AVX-512", (avx512::bias_tanh, avx512::tanh_grad, avx512::column_sums)),
-            (width() != Width::Portable, "AVX2+FMA", (avx2::bias_tanh, avx2::tanh_grad, avx2::column_sums)),
+            (width() == Width::Avx512, "AVX-512", (avx512::bias_tanh, avx512::tanh_grad_sums, avx512::column_sums)),
+            (width() != Width::Portable, "AVX2+FMA", (avx2::bias_tanh, avx2::tanh_grad_sums, avx2::column_sums)),
         ];
         let runs = |w: &(bool, &str, Kernels)| {
             crate::host::ran_on(w.0, &format!("{} elementwise passes against portable", w.1))
         };
         for (_, _, (bias_tanh, tanh_grad, column_sums)) in widths.into_iter().filter(runs) {
             let mut got = xs.clone();
-            let mut g = xs.clone();
+            let (mut g, mut gs) = (xs.clone(), vec![0.25; 10]);
             let mut sums = vec![0.5; 10];
             // SAFETY: only the widths this processor has run.
             unsafe {
                 bias_tanh(&mut got, &bias, true);
-                tanh_grad(&mut g, &got);
+                tanh_grad(&mut g, &got, &mut gs);
                 column_sums(&mut sums, &xs);
             }
             assert_eq!(got, want);
             assert_eq!(g, g_want);
+            assert_eq!(gs, gs_want);
             assert_eq!(sums, s_want);
         }
     }

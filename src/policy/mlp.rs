@@ -82,8 +82,10 @@ pub fn forward(kernel: Kernel, shape: &MlpShape, params: &[f32], x: &[f32], batc
     }
 }
 
-/// Backward pass with `kernel`'s products: given `d_out = ∂L/∂output` `(batch, out)`, adds
-/// `∂L/∂params` into `grads`.
+/// Backward pass with `kernel`'s products: given `d_out = ∂L/∂output` `(batch, out)`, writes
+/// `∂L/∂params` into `grads` (every element; nothing is read). Each weight gradient is its
+/// product written in place, and each hidden layer's bias gradient is summed in the same pass
+/// that takes the gradient through its tanh.
 pub fn backward(
     kernel: Kernel,
     shape: &MlpShape,
@@ -99,21 +101,33 @@ pub fn backward(
     let mut dz = std::mem::take(&mut cache.grads[layers - 1]);
     dz.clear();
     dz.extend_from_slice(&d_out[..batch * shape.output()]);
+    let top_bias = shape.offset(layers) - shape.output()..shape.offset(layers);
+    grads[top_bias.clone()].fill(0.0);
+    add_column_sums(&mut grads[top_bias], &dz);
     for l in (0..layers).rev() {
         let (n_in, n_out) = (shape.sizes[l], shape.sizes[l + 1]);
         let off = shape.offset(l);
         let input = if l == 0 { &x[..batch * n_in] } else { &cache.acts[l - 1][..] };
-        let (gw, gb) = grads[off..off + n_out * (n_in + 1)].split_at_mut(n_out * n_in);
-        // dW += dZᵀ · A_prev
-        gemm(kernel, 1.0, View::rows(&dz, batch, n_out).t(), View::rows(input, batch, n_in), 1.0, gw);
-        add_column_sums(gb, &dz);
+        let (below, this) = grads.split_at_mut(off);
+        // dW = dZᵀ · A_prev
+        gemm(
+            kernel,
+            1.0,
+            View::rows(&dz, batch, n_out).t(),
+            View::rows(input, batch, n_in),
+            0.0,
+            &mut this[..n_out * n_in],
+        );
         if l > 0 {
-            // dA_prev = dZ · W, then through tanh: dZ_prev = dA_prev ⊙ (1 − A_prev²).
+            // dA_prev = dZ · W, then through tanh: dZ_prev = dA_prev ⊙ (1 − A_prev²), its column
+            // sums the bias gradient of layer l − 1 (which ends where this layer begins).
             let mut dprev = std::mem::take(&mut cache.grads[l - 1]);
             dprev.resize(batch * n_in, 0.0);
             let w = View::rows(&params[off..off + n_out * n_in], n_out, n_in);
             gemm(kernel, 1.0, View::rows(&dz, batch, n_out), w, 0.0, &mut dprev);
-            tanh_backward(&mut dprev, input);
+            let bias_below = &mut below[off - n_in..];
+            bias_below.fill(0.0);
+            tanh_backward(&mut dprev, input, bias_below);
             cache.grads[l] = dz;
             dz = dprev;
         }

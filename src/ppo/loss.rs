@@ -71,8 +71,10 @@ pub fn chunk_gradient(
     let mean = output(&w.caches.actor);
     let value = output(&w.caches.critic);
     let dist = Gaussian::new(ac.log_std());
-    w.grads.clear();
+    // The networks' backward passes write every gradient but the log-std's, which the loss
+    // below adds into.
     w.grads.resize(ac.params.len(), 0.0);
+    w.grads[ac.log_std_range()].fill(0.0);
     w.d_mean.clear();
     w.d_mean.resize(b * ad, 0.0);
     w.d_value.resize(b, 0.0);

@@ -7,9 +7,10 @@
 use crate::backend::gpu::rollout::GpuRollout;
 use crate::backend::{EndedEpisode, EnvBackend};
 use crate::policy::actor_critic::clip_actions;
-use crate::policy::actor_critic::{output, Caches};
+use crate::policy::actor_critic::output;
 use crate::policy::MlpCache;
-use crate::ppo::{act, RolloutBuffer};
+use crate::ppo::act::{act, ActScratch};
+use crate::ppo::RolloutBuffer;
 use crate::rng::KeyedRng;
 use crate::run::TrainedPolicy;
 
@@ -69,18 +70,20 @@ impl Rollout {
     }
 
     /// Collects one rollout of `policy` on `env`, advancing the environments, the noise `clock`
-    /// and (where the run normalises) the observation statistics.
+    /// and (where the run normalises) the observation statistics; on the CPU the policy's
+    /// forward pass runs on `pool`.
     pub fn collect(
         &mut self,
         env: &mut dyn EnvBackend,
         policy: &mut TrainedPolicy,
         rng: &KeyedRng,
         clock: &mut u32,
+        pool: &rayon::ThreadPool,
     ) -> Collected {
         if let Some(c) = self.collect_on_gpu(env, policy, clock) {
             return c;
         }
-        Collected { ends: self.collect_on_cpu(env, policy, rng, clock), last_values: None }
+        Collected { ends: self.collect_on_cpu(env, policy, rng, clock, pool), last_values: None }
     }
 
     /// The lockstep rollout, where the environments run on a GPU and observations are not
@@ -120,6 +123,7 @@ impl Rollout {
         policy: &mut TrainedPolicy,
         rng: &KeyedRng,
         clock: &mut u32,
+        pool: &rayon::ThreadPool,
     ) -> Vec<EndedEpisode> {
         let n = policy.cfg.ppo.n_envs;
         let dim = policy.ac.obs_dim;
@@ -127,7 +131,7 @@ impl Rollout {
         let (mut obs, mut actions, mut log_probs, mut values) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         let (mut clipped, mut rewards, mut dones, mut final_obs, mut trunc) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        let mut caches = Caches::default();
+        let mut scratch = ActScratch::default();
         let mut critic = MlpCache::default();
         let mut ends = Vec::new();
         self.buf.clear();
@@ -137,7 +141,7 @@ impl Rollout {
                 norm.update(&env.outputs().obs, n);
             }
             policy.network_input(&env.outputs().obs, &mut obs);
-            act(&policy.ac, &obs, n, rng, *clock, &mut caches, &mut actions, &mut log_probs, &mut values);
+            act(&policy.ac, &obs, n, rng, *clock, pool, &mut scratch, &mut actions, &mut log_probs, &mut values);
             clipped.clone_from(&actions);
             clip_actions(&mut clipped, &policy.limits);
             env.step(&clipped);

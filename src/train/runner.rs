@@ -347,7 +347,7 @@ impl Trainer {
     /// One iteration: rollout, returns, update.
     fn iteration(&mut self) -> IterationLog {
         let t0 = Instant::now();
-        let c = self.rollout.collect(self.env.as_mut(), &mut self.policy, &self.rng, &mut self.clock);
+        let c = self.rollout.collect(self.env.as_mut(), &mut self.policy, &self.rng, &mut self.clock, &self.pool);
         let last_values = c.last_values.unwrap_or_else(|| last_values(self.env.as_ref(), &self.policy));
         let t1 = Instant::now();
         let policy = &mut self.policy;
@@ -391,7 +391,7 @@ impl Trainer {
     /// Collects one rollout with the current policy, without updating it (inspection and
     /// backend parity tests); the environments and counters advance as in training.
     pub fn sample_rollout(&mut self) -> &RolloutBuffer {
-        self.rollout.collect(self.env.as_mut(), &mut self.policy, &self.rng, &mut self.clock);
+        self.rollout.collect(self.env.as_mut(), &mut self.policy, &self.rng, &mut self.clock, &self.pool);
         &self.rollout.buf
     }
 
