@@ -1,7 +1,7 @@
 //! The PPO loss on a chunk of a minibatch, forward and backward:
 //! `L = −mean(min(r·A, clip(r, 1−ε, 1+ε)·A)) + c_v·mean((V − R)²) − c_e·entropy`.
-//! Chunks of one minibatch are processed in parallel; each adds its share (already divided by the
-//! minibatch size) into its own gradient vector.
+//! Chunks of one minibatch are processed in parallel; each writes its share (already divided by
+//! the minibatch size) into its own gradient vector.
 
 use super::buffer::RolloutBuffer;
 use super::update::UpdateSettings;
