@@ -25,6 +25,29 @@ pub struct ActScratch {
     blocks: Vec<Caches>,
 }
 
+/// What sampling needs besides the means, shared by every block of a step: the distribution,
+/// σ = exp(log σ) and the noise's key.
+struct Sampler<'a> {
+    dist: Gaussian<'a>,
+    std: Vec<f32>,
+    rng: &'a KeyedRng,
+    step: u32,
+}
+
+impl Sampler<'_> {
+    /// `a = mean + σ·ε` for environment `env` and its log-probability; ε comes four dimensions
+    /// per draw of the keyed generator.
+    fn sample(&self, env: u32, mean: &[f32], a: &mut [f32]) -> f32 {
+        for (g, (a, (m, s))) in a.chunks_mut(4).zip(mean.chunks(4).zip(self.std.chunks(4))).enumerate() {
+            let eps = self.rng.normals(env, self.step, Stream::Action as u32 + g as u32);
+            for (k, a) in a.iter_mut().enumerate() {
+                *a = m[k] + s[k] * eps[k];
+            }
+        }
+        self.dist.log_prob(a, mean)
+    }
+}
+
 /// Samples `a = mean + σ·ε` for each of `n` observations (ε keyed on (seed, env, `step`)),
 /// writing actions `(n, act_dim)`, their log-probabilities and the critic's values `(n,)`; the
 /// blocks of [`block_rows`] rows run on `pool`.
@@ -42,6 +65,8 @@ pub fn act(
     values: &mut Vec<f32>,
 ) {
     let (d, rows) = (ac.act_dim, block_rows(n));
+    let log_std = ac.log_std();
+    let sampler = Sampler { dist: Gaussian::new(log_std), std: log_std.iter().map(|l| l.exp()).collect(), rng, step };
     scratch.blocks.resize_with(n.div_ceil(rows), Caches::default);
     actions.resize(n * d, 0.0);
     log_probs.resize(n, 0.0);
@@ -56,39 +81,15 @@ pub fn act(
         .enumerate();
     pool.install(|| {
         blocks.for_each(|(b, ((((caches, obs), actions), log_probs), values))| {
-            act_block(ac, obs, b * rows, rng, step, caches, actions, log_probs, values)
+            let m = log_probs.len();
+            ac.forward(obs, m, caches);
+            let mean = output(&caches.actor);
+            for (r, (a, lp)) in actions.chunks_exact_mut(d).zip(log_probs.iter_mut()).enumerate() {
+                *lp = sampler.sample((b * rows + r) as u32, &mean[r * d..(r + 1) * d], a);
+            }
+            values.copy_from_slice(output(&caches.critic));
         })
     });
-}
-
-/// [`act`] on one block whose first row is environment `first`.
-#[allow(clippy::too_many_arguments)]
-fn act_block(
-    ac: &ActorCritic,
-    obs: &[f32],
-    first: usize,
-    rng: &KeyedRng,
-    step: u32,
-    caches: &mut Caches,
-    actions: &mut [f32],
-    log_probs: &mut [f32],
-    values: &mut [f32],
-) {
-    let (n, d) = (log_probs.len(), ac.act_dim);
-    ac.forward(obs, n, caches);
-    let mean = output(&caches.actor);
-    let log_std = ac.log_std();
-    let dist = Gaussian::new(log_std);
-    for r in 0..n {
-        let e = (first + r) as u32;
-        let a = &mut actions[r * d..(r + 1) * d];
-        for k in 0..d {
-            let eps = rng.normals(e, step, Stream::Action as u32 + (k / 4) as u32)[k % 4];
-            a[k] = mean[r * d + k] + log_std[k].exp() * eps;
-        }
-        log_probs[r] = dist.log_prob(a, &mean[r * d..(r + 1) * d]);
-    }
-    values.copy_from_slice(output(&caches.critic));
 }
 
 #[cfg(test)]
